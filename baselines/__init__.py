@@ -1,0 +1,1 @@
+"""Model-based controllers and reference policies, independent of Gymnasium where possible."""

@@ -1,0 +1,17 @@
+"""humanoid-push-envs: Gymnasium environments of a force-controlled humanoid under random pushes.
+
+Importing the package registers the ids in :data:`humanoid_push_envs.registration.ENV_IDS`::
+
+    import gymnasium as gym
+    env = gym.make("humanoid_push_envs:HumanoidPush/Stand-v0", model="thesis72")
+"""
+
+from humanoid_push_envs.errors import ActionError, ConfigError, HumanoidPushError, PhysicsDivergedError
+from humanoid_push_envs.registration import ENV_IDS, register_envs
+
+__version__ = "0.1.0"
+
+register_envs()
+
+__all__ = ["ENV_IDS", "ActionError", "ConfigError", "HumanoidPushError", "PhysicsDivergedError", "register_envs",
+           "__version__"]

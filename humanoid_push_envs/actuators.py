@@ -1,0 +1,134 @@
+"""Action modes: how a policy's action becomes joint torques, evaluated at every physics step.
+
+Built in:
+
+* ``"torque"``: action in [-1, 1]^n, torque τ = a ⊙ τ_max (N·m), held over the control step.
+* ``"pd"``: action in [-1, 1]^n, joint target q_des = q_home + a ⊙ pd_action_scale (rad, clipped to the joint
+  range); τ = clip(Kp (q_des - q) - Kd q̇, ±τ_max), recomputed at every physics step (a joint servo faster than
+  the policy).
+
+Extension point: :func:`register_action_mode` adds a mode (the hydraulic valve model registers
+``"hydraulic"`` this way). A mode is a class with the :class:`ActuatorModel` interface.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Callable, Protocol
+
+import mujoco
+import numpy as np
+
+from humanoid_push_envs.errors import ConfigError
+from humanoid_push_envs.models.builder import HumanoidDescription
+
+
+class ActuatorModel(Protocol):
+    """Interface of an action mode. Torques are written to ``data.ctrl`` (N·m, actuated joint order)."""
+
+    def reset(self, model: mujoco.MjModel, data: mujoco.MjData, rng: np.random.Generator) -> None:
+        """Clear internal state at an episode start."""
+
+    def set_action(self, action: np.ndarray) -> None:
+        """Take a validated, already clipped action in [-1, 1]^n, once per control step."""
+
+    def apply(self, model: mujoco.MjModel, data: mujoco.MjData) -> None:
+        """Write joint torques into ``data.ctrl`` before one physics step (state in ``data`` is current)."""
+
+    def info(self) -> dict:
+        """Mode-specific diagnostics for ``info["actuator"]``."""
+
+
+class TorqueActuator:
+    """``"torque"`` mode: τ = a ⊙ τ_max."""
+
+    def __init__(self, desc: HumanoidDescription, **options):
+        if options:
+            raise ConfigError(f"action_mode='torque' takes no actuator options, got {sorted(options)}")
+        self._limits = desc.torque_limits.copy()
+        self._tau = np.zeros_like(self._limits)
+
+    def reset(self, model, data, rng) -> None:
+        self._tau[:] = 0.0
+
+    def set_action(self, action: np.ndarray) -> None:
+        np.multiply(action, self._limits, out=self._tau)
+
+    def apply(self, model, data) -> None:
+        data.ctrl[:] = self._tau
+
+    def info(self) -> dict:
+        return {}
+
+
+@dataclass(frozen=True)
+class PDGains:
+    """Joint PD gains: per-joint arrays, or ``None`` for the default ``kp = τ_max / 0.15 rad``, ``kd = kp / 25 s⁻¹``."""
+
+    kp: np.ndarray | None = None
+    kd: np.ndarray | None = None
+
+
+class PDActuator:
+    """``"pd"`` mode: joint targets around the home pose, servoed at every physics step."""
+
+    def __init__(self, desc: HumanoidDescription, kp=None, kd=None, pd_action_scale: float | np.ndarray = 0.5):
+        n = len(desc.joint_names)
+        self._limits = desc.torque_limits.copy()
+        self.kp = self._vector("kp", kp, self._limits / 0.15, n)
+        self.kd = self._vector("kd", kd, self.kp / 25.0, n)
+        self.scale = self._vector("pd_action_scale", pd_action_scale, None, n)
+        self._home = desc.home_qpos[7:].copy()
+        self._lo, self._hi = desc.joint_ranges[:, 0].copy(), desc.joint_ranges[:, 1].copy()
+        self.q_des = self._home.copy()
+
+    @staticmethod
+    def _vector(name: str, value, default, n: int) -> np.ndarray:
+        if value is None:
+            return np.asarray(default, dtype=float).copy()
+        v = np.broadcast_to(np.asarray(value, dtype=float), (n,)).copy() if np.ndim(value) == 0 else \
+            np.asarray(value, dtype=float)
+        if v.shape != (n,) or not np.all(np.isfinite(v)) or np.any(v < 0):
+            raise ConfigError(f"{name} must be a non-negative finite scalar or length-{n} array, got {value!r}")
+        return v
+
+    def reset(self, model, data, rng) -> None:
+        self.q_des[:] = self._home
+
+    def set_action(self, action: np.ndarray) -> None:
+        np.clip(self._home + action * self.scale, self._lo, self._hi, out=self.q_des)
+
+    def apply(self, model, data) -> None:
+        tau = self.kp * (self.q_des - data.qpos[7:]) - self.kd * data.qvel[6:]
+        np.clip(tau, -self._limits, self._limits, out=tau)
+        data.ctrl[:] = tau
+
+    def info(self) -> dict:
+        return {"q_des": self.q_des.copy()}
+
+
+ActuatorFactory = Callable[..., ActuatorModel]
+_REGISTRY: dict[str, ActuatorFactory] = {"torque": TorqueActuator, "pd": PDActuator}
+#: Modes that later releases deliver; asking for one before it is registered gives a clear error.
+PLANNED_MODES = {"hydraulic": "the hydraulic valve model (thesis 7.4-7.5) is not part of this release"}
+
+
+def register_action_mode(name: str, factory: ActuatorFactory, *, overwrite: bool = False) -> None:
+    """Register ``factory(desc, **actuator_options) -> ActuatorModel`` under ``name``."""
+    if name in _REGISTRY and not overwrite:
+        raise ConfigError(f"action_mode {name!r} is already registered")
+    _REGISTRY[name] = factory
+
+
+def action_modes() -> tuple[str, ...]:
+    return tuple(_REGISTRY)
+
+
+def make_actuator(name: str, desc: HumanoidDescription, options: dict | None) -> ActuatorModel:
+    if name not in _REGISTRY:
+        why = f" ({PLANNED_MODES[name]})" if name in PLANNED_MODES else ""
+        raise ConfigError(f"action_mode={name!r} is not available{why}; choose one of {list(_REGISTRY)}")
+    try:
+        return _REGISTRY[name](desc, **(options or {}))
+    except TypeError as e:
+        raise ConfigError(f"actuator_options for action_mode={name!r} are invalid: {e}") from None

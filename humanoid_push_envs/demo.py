@@ -1,0 +1,115 @@
+"""The main job of the quick start: one ``HumanoidPush/Stand-v0`` episode under random pushes.
+
+A joint-PD hold policy stands the robot; each push is printed (impulse in N·s, Δv in m/s, direction), then
+whether the robot fell; a plot of COM, COP and push force over time and a JSON summary go to ``--out``.
+
+    hpe-demo --model thesis72 --seed 3 --duration 12 --out runs/demo
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import sys
+from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+
+import humanoid_push_envs  # noqa: F401  (registers the ids)
+from baselines.pd_hold import JointPDHoldPolicy
+from humanoid_push_envs.models import PRESETS
+
+
+def run_episode(model: str, seed: int, duration: float, impulse_range: tuple[float, float],
+                action_mode: str = "torque") -> dict:
+    """Run one episode with the PD hold; return the time series and the push records."""
+    env = gym.make("HumanoidPush/Stand-v0", model=model, action_mode=action_mode, episode_length_s=duration,
+                   push={"impulse_range": impulse_range, "first_time": 1.0, "interval_range": (1.5, 2.5)})
+    policy = JointPDHoldPolicy.from_env(env)
+    obs, info = env.reset(seed=seed)
+    series = {k: [] for k in ("t", "com_x", "com_y", "cop_x", "cop_y", "force_x", "force_y")}
+    pushes, outcome = [], {"fell": False, "reason": None, "time": None}
+    done = False
+    while not done:
+        action, _ = policy.predict(obs)
+        obs, _, terminated, truncated, info = env.step(action)
+        done = terminated or truncated
+        series["t"].append(info["time"])
+        for axis, i in (("x", 0), ("y", 1)):
+            series[f"com_{axis}"].append(float(info["com_pos"][i]))
+            series[f"cop_{axis}"].append(float(info["cop"][i]))
+            series[f"force_{axis}"].append(float(info["push"]["force"][i]))
+        if "push_finished" in info:
+            rec = info["push_finished"]
+            pushes.append(rec)
+            print(f"  push {rec['index']}: t = {rec['start_time']:6.2f} s, J = {rec['impulse']:6.2f} N·s "
+                  f"(Δv = {rec['delta_v']:.3f} m/s), direction {rec['direction_deg']:6.1f}°", flush=True)
+        if terminated:
+            outcome = {"fell": True, "reason": info.get("termination"), "time": info.get("time")}
+    env.close()
+    mass = env.unwrapped.desc.total_mass
+    return {"model": model, "seed": seed, "mass_kg": mass, "series": series, "pushes": pushes, "outcome": outcome}
+
+
+def plot_episode(result: dict, path: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    s = result["series"]
+    t = np.asarray(s["t"])
+    fig, axes = plt.subplots(3, 1, figsize=(9, 7), sharex=True)
+    for ax, axis in zip(axes[:2], ("x", "y")):
+        ax.plot(t, s[f"com_{axis}"], label=f"COM {axis}")
+        ax.plot(t, s[f"cop_{axis}"], label=f"COP {axis}", alpha=0.8)
+        ax.set_ylabel(f"{axis} (m)")
+        ax.legend(loc="upper left")
+        ax.grid(alpha=0.3)
+    axes[2].plot(t, s["force_x"], label="push F_x")
+    axes[2].plot(t, s["force_y"], label="push F_y")
+    axes[2].set_ylabel("force (N)")
+    axes[2].set_xlabel("time (s)")
+    axes[2].legend(loc="upper left")
+    axes[2].grid(alpha=0.3)
+    o = result["outcome"]
+    status = f"fell ({o['reason']}) at {o['time']:.2f} s" if o["fell"] else "stayed up"
+    fig.suptitle(f"Stand-v0, {result['model']} ({result['mass_kg']:.0f} kg), seed {result['seed']}: {status}")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(prog="hpe-demo", description=__doc__.splitlines()[0])
+    p.add_argument("--model", default="primus", choices=sorted(PRESETS))
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--duration", type=float, default=10.0, help="episode length (s)")
+    p.add_argument("--impulse-range", type=float, nargs=2, default=(10.0, 40.0), metavar=("LOW", "HIGH"),
+                   help="push impulse range (N·s)")
+    p.add_argument("--action-mode", default="torque", choices=("torque", "pd"))
+    p.add_argument("--out", type=Path, default=Path("runs/demo"))
+    args = p.parse_args(argv)
+    if not (math.isfinite(args.duration) and args.duration > 0):
+        p.error(f"--duration must be positive, got {args.duration}")
+    print(f"HumanoidPush/Stand-v0, model={args.model}, joint-PD hold ({args.action_mode} mode), seed {args.seed}, "
+          f"{args.duration:g} s, pushes of {args.impulse_range[0]:g}-{args.impulse_range[1]:g} N·s")
+    result = run_episode(args.model, args.seed, args.duration, tuple(args.impulse_range), args.action_mode)
+    o = result["outcome"]
+    print(f"fell: {'yes' if o['fell'] else 'no'}" + (f" ({o['reason']} at t = {o['time']:.2f} s)" if o["fell"] else "")
+          + f"; {len(result['pushes'])} push(es) completed")
+    args.out.mkdir(parents=True, exist_ok=True)
+    plot_path = args.out / "stand_episode.png"
+    plot_episode(result, plot_path)
+    summary = {k: result[k] for k in ("model", "seed", "mass_kg", "pushes", "outcome")}
+    (args.out / "summary.json").write_text(json.dumps(summary, indent=2))
+    print(f"wrote {plot_path} and {args.out / 'summary.json'}")
+    return 0
+
+
+if __name__ == "__main__":
+    os.environ.setdefault("MPLBACKEND", "Agg")
+    sys.exit(main())

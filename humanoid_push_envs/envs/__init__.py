@@ -1,0 +1,30 @@
+"""MuJoCo push environments and the factories that ``gym.make`` calls."""
+
+from __future__ import annotations
+
+from gymnasium.wrappers import TimeLimit
+
+from humanoid_push_envs.envs.base import HumanoidPushEnv
+from humanoid_push_envs.envs.stand import StandEnv
+from humanoid_push_envs.envs.walk import WalkEnv
+from humanoid_push_envs.errors import check_range
+
+
+def _time_limited(env: HumanoidPushEnv, episode_length_s: float) -> TimeLimit:
+    """Wrap in ``TimeLimit`` with ``ceil(episode_length_s / control_dt)`` steps (truncation, not termination)."""
+    length = check_range("episode_length_s", episode_length_s, 0.0, 1e5, lo_open=True)
+    steps = max(1, int(round(length / env.control_dt)))
+    return TimeLimit(env, max_episode_steps=steps)
+
+
+def make_stand(episode_length_s: float = 10.0, **kwargs) -> TimeLimit:
+    """``HumanoidPush/Stand-v0``: :class:`StandEnv` with an episode of ``episode_length_s`` seconds (default 10)."""
+    return _time_limited(StandEnv(**kwargs), episode_length_s)
+
+
+def make_walk(episode_length_s: float = 20.0, **kwargs) -> TimeLimit:
+    """``HumanoidPush/Walk-v0``: :class:`WalkEnv` with an episode of ``episode_length_s`` seconds (default 20)."""
+    return _time_limited(WalkEnv(**kwargs), episode_length_s)
+
+
+__all__ = ["HumanoidPushEnv", "StandEnv", "WalkEnv", "make_stand", "make_walk"]

@@ -1,0 +1,306 @@
+"""Base MuJoCo env: simulation plumbing shared by the push tasks.
+
+Tasks subclass :class:`HumanoidPushEnv` and implement small hooks: ``_task_obs_groups``,
+``_task_reset``, ``_task_obs``, ``_reward_terms``. Everything else (model generation, action modes,
+pushes, sensors, privileged info, falls, divergence, rendering, pickling) lives here.
+
+One control step (``control_dt``, default 0.0025 s, the robot's 400 Hz) runs ``control_dt / physics_dt``
+physics steps. Each physics step: push force into ``xfrc_applied`` (lever arm from the current pose),
+actuator torques from the current state, then ``mj_step2`` + ``mj_step1`` (bitwise the same trajectory
+as ``mj_step``, with the position and velocity quantities left up to date for the observation).
+"""
+
+from __future__ import annotations
+
+import abc
+import math
+from typing import Any
+
+import gymnasium as gym
+import mujoco
+import numpy as np
+
+from humanoid_push_envs.actuators import make_actuator
+from humanoid_push_envs.errors import ActionError, ConfigError, PhysicsDivergedError, check_range
+from humanoid_push_envs.models import describe, resolve_params
+from humanoid_push_envs.physics import RobotPhysics, cross
+from humanoid_push_envs.pushes import PushConfig, PushScheduler
+from humanoid_push_envs.sensors import ObservationLayout, SensorNoise, SensorReader
+
+_DIVERGENCE_WARNINGS = (mujoco.mjtWarning.mjWARN_BADQACC, mujoco.mjtWarning.mjWARN_BADQPOS,
+                        mujoco.mjtWarning.mjWARN_BADQVEL)
+
+
+class HumanoidPushEnv(gym.Env, metaclass=abc.ABCMeta):
+    """A generated force-controlled humanoid under random pushes.
+
+    Args:
+        model: preset name (``"primus"``, ``"thesis72"``), a :class:`HumanoidParams`, or a dict of its fields.
+        control_dt: control period (s), in [1e-4, 0.1].
+        physics_dt: MuJoCo timestep (s); ``control_dt / physics_dt`` must be a whole number.
+        action_mode: ``"torque"``, ``"pd"``, or a mode added with ``register_action_mode``.
+        actuator_options: keyword arguments of the action mode (e.g. ``kp``, ``kd``, ``pd_action_scale``).
+        push: :class:`PushConfig` or dict of its fields.
+        sensor_noise: :class:`SensorNoise` or dict (standard deviations per channel group).
+        joint_velocity_sensing: include joint velocities in the observation (the robot had none).
+        reset_noise_scale: joint-angle noise at reset, uniform ±scale (rad); joint speeds N(0, scale²) rad/s.
+        fall_height_fraction: a fall when the pelvis is below this fraction of its home height, in (0, 1).
+        max_tilt: a fall when the torso tilts more than this from vertical (rad), in (0, π/2].
+        reward_weights: overrides of the task's reward weights (unknown names rejected).
+        render_mode: ``None``, ``"rgb_array"`` or ``"human"``; ``width``/``height`` in pixels.
+    """
+
+    metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 50}
+    DEFAULT_REWARD_WEIGHTS: dict[str, float] = {}
+
+    def __init__(self, model: Any = "primus", control_dt: float = 0.0025, physics_dt: float = 0.00125,
+                 action_mode: str = "torque", actuator_options: dict | None = None, push: Any = None,
+                 sensor_noise: Any = None, joint_velocity_sensing: bool = True, reset_noise_scale: float = 0.01,
+                 fall_height_fraction: float = 0.6, max_tilt: float = 1.0, reward_weights: dict | None = None,
+                 render_mode: str | None = None, width: int = 640, height: int = 480):
+        self._kwargs = {k: v for k, v in locals().items() if k not in ("self", "__class__")}
+        self.params = resolve_params(model)
+        self.desc = describe(self.params)
+        self.control_dt = check_range("control_dt", control_dt, 1e-4, 0.1)
+        physics_dt = check_range("physics_dt", physics_dt, 1e-5, self.control_dt)
+        n_sub = round(self.control_dt / physics_dt)
+        if abs(n_sub * physics_dt - self.control_dt) > 1e-9 * self.control_dt:
+            raise ConfigError(f"control_dt={control_dt} must be a whole multiple of physics_dt={physics_dt}")
+        self.n_substeps = n_sub
+        self.push_config = PushConfig.from_value(push)
+        self.sensor_noise = SensorNoise.from_value(sensor_noise)
+        if not isinstance(joint_velocity_sensing, bool):
+            raise ConfigError(f"joint_velocity_sensing must be True or False, got {joint_velocity_sensing!r}")
+        self.reset_noise_scale = check_range("reset_noise_scale", reset_noise_scale, 0.0, 0.5)
+        self.fall_height_fraction = check_range("fall_height_fraction", fall_height_fraction, 0.0, 1.0,
+                                                lo_open=True, hi_open=True)
+        self.max_tilt = check_range("max_tilt", max_tilt, 0.0, math.pi / 2, lo_open=True)
+        weights = dict(self.DEFAULT_REWARD_WEIGHTS)
+        for k, v in (reward_weights or {}).items():
+            if k not in weights:
+                raise ConfigError(f"reward_weights has unknown term {k!r}; terms are {sorted(weights)}")
+            weights[k] = check_range(f"reward_weights[{k!r}]", v, -1e6, 1e6)
+        self.reward_weights = weights
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ConfigError(f"render_mode={render_mode!r}; choose None or one of {self.metadata['render_modes']}")
+        self.render_mode = render_mode
+        self._width = int(check_range("width", width, 16, 4096))
+        self._height = int(check_range("height", height, 16, 4096))
+        self._action_mode = action_mode
+        self._actuator_options = actuator_options
+        self.joint_names = self.desc.joint_names
+        self._build_sim()
+
+        n = len(self.joint_names)
+        self.action_space = gym.spaces.Box(-1.0, 1.0, (n,), np.float32)
+        self.obs_layout = ObservationLayout(self._sensors.groups + self._task_obs_groups())
+        self.observation_space = gym.spaces.Box(-np.inf, np.inf, (self.obs_layout.size,), np.float32)
+        self.metadata = {**self.metadata, "render_fps": int(round(1.0 / max(self.control_dt, 1 / 50)))}
+        self.push_history = self._push.history
+        self._last_obs = np.zeros(self.obs_layout.size, np.float32)
+        self._diverged = False
+
+    # --- construction ----------------------------------------------------------------------------
+    def _build_sim(self) -> None:
+        self.model = self.desc.make_model()
+        self.model.opt.timestep = self.control_dt / self.n_substeps
+        self.data = mujoco.MjData(self.model)
+        self.physics = RobotPhysics(self.model, self.data, self.desc)
+        self._actuator = make_actuator(self._action_mode, self.desc, self._actuator_options)
+        self._sensors = SensorReader(self.desc.sensor_slices, len(self.desc.joint_names),
+                                     self._kwargs["joint_velocity_sensing"], self.sensor_noise)
+        cfg = self.push_config
+        try:
+            self._push_body = self.model.body(cfg.body).id
+        except KeyError:
+            bodies = [self.model.body(i).name for i in range(1, self.model.nbody)]
+            raise ConfigError(f"push.body={cfg.body!r} is not a body; choose one of {bodies}") from None
+        if cfg.point is not None:
+            self._push_local = np.array(cfg.point)
+        elif cfg.body == "torso":
+            self._push_local = self.model.site("torso_mid").pos.copy()
+        else:
+            self._push_local = np.zeros(3)
+        self._push = PushScheduler(cfg, self.desc.total_mass)
+        self._home_pelvis_z = float(self.desc.home_qpos[2])
+        self._renderer = None
+
+    # --- task hooks --------------------------------------------------------------------------------
+    def _task_obs_groups(self) -> list[tuple[str, int]]:
+        return []
+
+    def _task_reset(self, rng: np.random.Generator, options: dict) -> None:
+        pass
+
+    def _task_obs(self, out: np.ndarray) -> None:
+        pass
+
+    @abc.abstractmethod
+    def _reward_terms(self, ctx: dict, action: np.ndarray) -> dict[str, float]:
+        """Named reward terms (they sum to the reward); keys are those of ``DEFAULT_REWARD_WEIGHTS``."""
+
+    # --- gymnasium API ------------------------------------------------------------------------------
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        super().reset(seed=seed)
+        options = dict(options or {})
+        m, d, rng = self.model, self.data, self.np_random
+        mujoco.mj_resetData(m, d)
+        d.qpos[:] = self.desc.home_qpos
+        s = self.reset_noise_scale
+        if s > 0:
+            d.qpos[7:] += rng.uniform(-s, s, m.nq - 7)
+            d.qvel[6:] = s * rng.standard_normal(m.nv - 6)
+        self._push.reset()
+        self._actuator.reset(m, d, rng)
+        self._task_reset(rng, options)
+        mujoco.mj_forward(m, d)
+        self._diverged = False
+        obs = self._observe()
+        info = self._info(self._privileged(), None, {})
+        return obs, info
+
+    def step(self, action):
+        if self._diverged:
+            raise PhysicsDivergedError("the episode ended because the physics diverged; call reset()")
+        a, clipped = self._validate_action(action)
+        m, d, push, act = self.model, self.data, self._push, self._actuator
+        act.set_action(a)
+        dt = m.opt.timestep
+        body = self._push_body
+        finished = None
+        force = None
+        t_end = d.time + (self.n_substeps - 0.5) * dt
+        for _ in range(self.n_substeps):
+            force, done = push.force(d.time, dt, self.physics.heading, self.np_random)
+            if force is not None:
+                point = self._push_point()
+                d.xfrc_applied[body, :3] = force
+                d.xfrc_applied[body, 3:] = cross(point - d.xipos[body], force)
+            elif d.xfrc_applied[body, 0] != 0.0 or d.xfrc_applied[body, 1] != 0.0:
+                d.xfrc_applied[body] = 0.0
+            finished = done or finished
+            act.apply(m, d)
+            mujoco.mj_step2(m, d)
+            mujoco.mj_step1(m, d)
+        # MuJoCo resets the data (time included) when it meets a non-finite or huge position, velocity or
+        # acceleration, and mj_step1 has just checked positions and velocities: a time that went backwards is
+        # the cheap, exact signal of that; the warning counters say which check fired.
+        if d.time < t_end:
+            return self._diverged_step()
+        obs = self._observe()
+        ctx = self._privileged()
+        terms = self._reward_terms(ctx, a)
+        reason = self._fall_reason(ctx)
+        info = self._info(ctx, force, terms)
+        info["action_clipped"] = clipped
+        if finished is not None:
+            info["push_finished"] = finished.as_dict()
+        if reason is not None:
+            info["termination"] = reason
+        if self.render_mode == "human":
+            self.render()
+        return obs, float(sum(terms.values())), reason is not None, False, info
+
+    def _validate_action(self, action) -> tuple[np.ndarray, bool]:
+        """The action as float64, clipped to [-1, 1], and whether clipping changed it; errors on bad input."""
+        a = np.array(action, dtype=np.float64)
+        n = self.action_space.shape[0]
+        if a.shape != (n,):
+            raise ActionError(f"action has shape {a.shape}; expected ({n},) for the joints {self.joint_names}")
+        lo, hi = a.min(), a.max()
+        if not (math.isfinite(lo) and math.isfinite(hi)):
+            bad = [self.joint_names[i] for i in np.flatnonzero(~np.isfinite(a))]
+            raise ActionError(f"action contains NaN or inf for joints {bad}; MuJoCo would silently zero every "
+                              "control, so the step was refused")
+        if lo < -1.0 or hi > 1.0:
+            np.clip(a, -1.0, 1.0, out=a)
+            return a, True
+        return a, False
+
+    def _diverged_step(self):
+        self._diverged = True
+        terms = {k: 0.0 for k in self.DEFAULT_REWARD_WEIGHTS}
+        w = self.data.warning
+        fired = [mujoco.mjtWarning(i).name for i in _DIVERGENCE_WARNINGS if w[i].number > 0]
+        info = {"physics_diverged": True, "termination": "physics_diverged", "mujoco_warnings": fired,
+                "reward_terms": terms, "time": float("nan"), "push": self._push.state(None, np.zeros(3))}
+        return self._last_obs.copy(), 0.0, True, False, info
+
+    # --- observation and info -----------------------------------------------------------------------
+    def _observe(self) -> np.ndarray:
+        out = np.empty(self.obs_layout.size, np.float32)
+        self._sensors.read(self.data.sensordata, self.np_random, out)
+        self._task_obs(out)
+        self._last_obs = out
+        return out.copy()
+
+    def _privileged(self) -> dict:
+        return self.physics.snapshot()
+
+    def _push_point(self) -> np.ndarray:
+        """World position of the push application point (m)."""
+        d, b = self.data, self._push_body
+        return d.xpos[b] + d.xmat[b].reshape(3, 3) @ self._push_local
+
+    def _info(self, ctx: dict, force, terms: dict) -> dict:
+        ctx["time"] = float(self.data.time)
+        ctx["push"] = self._push.state(force, self._push_point())
+        ctx["reward_terms"] = terms
+        ctx["physics_diverged"] = False
+        return ctx
+
+    def _fall_reason(self, ctx: dict) -> str | None:
+        """Fall rule: pelvis low, torso tilted, or a non-foot geom on the floor (checked in this order)."""
+        ph = self.physics
+        if ph.pelvis_height() < self.fall_height_fraction * self._home_pelvis_z:
+            return "pelvis_low"
+        if ctx["torso_tilt"] > self.max_tilt:
+            return "torso_tilt"
+        if ph.fall_contact():
+            return "ground_contact"
+        return None
+
+    # --- rendering ------------------------------------------------------------------------------------
+    def render(self):
+        if self.render_mode is None:
+            gym.logger.warn("render() called with render_mode=None; pass render_mode='rgb_array' or 'human'")
+            return None
+        if self._renderer is None:
+            from gymnasium.envs.mujoco.mujoco_rendering import MujocoRenderer
+            self._renderer = MujocoRenderer(self.model, self.data, width=self._width, height=self._height,
+                                            camera_name="track")
+        return self._renderer.render(self.render_mode)
+
+    def close(self):
+        if self._renderer is not None:
+            self._renderer.close()
+            self._renderer = None
+
+    # --- pickling: rebuild the model from its description, restore the full integration state ---------------
+    def __getstate__(self):
+        state = {k: v for k, v in self.__dict__.items()
+                 if k not in ("model", "data", "physics", "_renderer", "_sensors", "_actuator")}
+        state["_mj_state"] = self._get_mj_state()
+        state["_actuator_state"] = self._actuator.__dict__.copy()
+        return state
+
+    def __setstate__(self, state):
+        mj_state = state.pop("_mj_state")
+        actuator_state = state.pop("_actuator_state")
+        self.__dict__.update(state)
+        self._build_sim_keep_push()
+        self._actuator.__dict__.update(actuator_state)
+        mujoco.mj_setState(self.model, self.data, mj_state, mujoco.mjtState.mjSTATE_INTEGRATION)
+        mujoco.mj_forward(self.model, self.data)
+
+    def _get_mj_state(self) -> np.ndarray:
+        spec = mujoco.mjtState.mjSTATE_INTEGRATION
+        out = np.empty(mujoco.mj_stateSize(self.model, spec))
+        mujoco.mj_getState(self.model, self.data, out, spec)
+        return out
+
+    def _build_sim_keep_push(self) -> None:
+        push = self._push
+        self._build_sim()
+        self._push = push
+        self.push_history = push.history

@@ -1,0 +1,74 @@
+"""``HumanoidPush/Walk-v0``: walk forward at a commanded speed under random pushes."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from humanoid_push_envs.envs.base import HumanoidPushEnv
+from humanoid_push_envs.errors import ConfigError, check_range
+
+
+class WalkEnv(HumanoidPushEnv):
+    """Walking at a commanded forward speed, sampled per episode and observed as the ``command`` group.
+
+    Args (besides :class:`HumanoidPushEnv`'s):
+        command_speed_range: (low, high) of the commanded forward speed (m/s), uniform per episode, within
+            [-1, 2]. ``reset(options={"command_speed": v})`` fixes it for one episode.
+        tracking_sigma: width of the speed-tracking kernel (m/s).
+
+    Reward terms: ``alive`` (w), ``velocity_tracking`` = w·exp(-((v_fwd - v_cmd)/σ)²) with v_fwd the COM
+    velocity along the pelvis heading, ``lateral_velocity`` = -w·v_lat², ``upright`` = -w·tilt²,
+    ``effort`` = -w·mean(a²).
+    """
+
+    DEFAULT_REWARD_WEIGHTS = {"alive": 0.5, "velocity_tracking": 1.0, "lateral_velocity": 0.5, "upright": 1.0,
+                              "effort": 0.01}
+
+    def __init__(self, *args, command_speed_range: tuple[float, float] = (0.0, 0.6), tracking_sigma: float = 0.25,
+                 **kwargs):
+        try:
+            lo, hi = (float(v) for v in command_speed_range)
+        except (TypeError, ValueError):
+            raise ConfigError(f"command_speed_range must be a (low, high) pair, got {command_speed_range!r}") from None
+        check_range("command_speed_range[0]", lo, -1.0, 2.0)
+        check_range("command_speed_range[1]", hi, lo, 2.0)
+        self.command_speed_range = (lo, hi)
+        self.tracking_sigma = check_range("tracking_sigma", tracking_sigma, 0.0, 10.0, lo_open=True)
+        self.command_speed = lo
+        super().__init__(*args, **kwargs)
+        self._kwargs.update(command_speed_range=self.command_speed_range, tracking_sigma=self.tracking_sigma)
+
+    def _task_obs_groups(self) -> list[tuple[str, int]]:
+        return [("command", 1)]
+
+    def _task_reset(self, rng: np.random.Generator, options: dict) -> None:
+        if "command_speed" in options:
+            lo, hi = -1.0, 2.0
+            self.command_speed = check_range("options['command_speed']", options["command_speed"], lo, hi)
+        else:
+            self.command_speed = float(rng.uniform(*self.command_speed_range))
+
+    def _task_obs(self, out: np.ndarray) -> None:
+        out[self.obs_layout["command"]] = self.command_speed
+
+    def _info(self, ctx: dict, force, terms: dict) -> dict:
+        info = super()._info(ctx, force, terms)
+        info["command_speed"] = self.command_speed
+        return info
+
+    def _reward_terms(self, ctx: dict, action: np.ndarray) -> dict[str, float]:
+        w = self.reward_weights
+        h = self.physics.heading()
+        v = ctx["com_vel"]
+        v_fwd = math.cos(h) * v[0] + math.sin(h) * v[1]
+        v_lat = -math.sin(h) * v[0] + math.cos(h) * v[1]
+        err = (v_fwd - self.command_speed) / self.tracking_sigma
+        return {
+            "alive": w["alive"],
+            "velocity_tracking": w["velocity_tracking"] * math.exp(-err * err),
+            "lateral_velocity": -w["lateral_velocity"] * v_lat * v_lat,
+            "upright": -w["upright"] * ctx["torso_tilt"] ** 2,
+            "effort": -w["effort"] * float(action @ action) / action.shape[0],
+        }

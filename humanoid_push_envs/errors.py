@@ -1,0 +1,52 @@
+"""Exception hierarchy of the project, rooted at :class:`HumanoidPushError`."""
+
+from __future__ import annotations
+
+
+class HumanoidPushError(Exception):
+    """Root of every error raised on purpose by humanoid-push-envs, baselines and agents."""
+
+
+class ConfigError(HumanoidPushError, ValueError):
+    """An invalid keyword argument or parameter value.
+
+    The message always names the field and the allowed range or choices.
+    """
+
+
+class ActionError(HumanoidPushError, ValueError):
+    """An action of the wrong shape, or containing NaN or inf."""
+
+
+class PhysicsDivergedError(HumanoidPushError, RuntimeError):
+    """Raised when stepping an episode that already ended because the physics diverged."""
+
+
+def check_range(name: str, value: float, lo: float | None = None, hi: float | None = None,
+                *, lo_open: bool = False, hi_open: bool = False) -> float:
+    """Return ``float(value)`` if it is finite and inside the interval, else raise :class:`ConfigError`.
+
+    ``lo_open``/``hi_open`` make the corresponding bound strict.
+    """
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise ConfigError(f"{name} must be a number, got {value!r}") from None
+    lo_s = "-inf" if lo is None else f"{lo:g}"
+    hi_s = "inf" if hi is None else f"{hi:g}"
+    interval = f"{'(' if lo_open or lo is None else '['}{lo_s}, {hi_s}{')' if hi_open or hi is None else ']'}"
+    bad = v != v or v in (float("inf"), float("-inf"))
+    if lo is not None:
+        bad |= v < lo or (lo_open and v == lo)
+    if hi is not None:
+        bad |= v > hi or (hi_open and v == hi)
+    if bad:
+        raise ConfigError(f"{name}={value!r} is out of range; allowed {interval}")
+    return v
+
+
+def check_choice(name: str, value: object, choices: tuple[str, ...]) -> str:
+    """Return ``value`` if it is one of ``choices``, else raise :class:`ConfigError` listing them."""
+    if value not in choices:
+        raise ConfigError(f"{name}={value!r} is not allowed; choose one of {', '.join(map(repr, choices))}")
+    return value  # type: ignore[return-value]

@@ -1,0 +1,161 @@
+"""Named physics accessors (dm_control style): the privileged truth about the simulated robot.
+
+All quantities are in the world frame (x forward at reset, z up, ground at z = 0), SI units. They read a
+``MjData`` that has been forwarded: position/velocity quantities describe the current state, contact
+wrenches the last physics step.
+"""
+
+from __future__ import annotations
+
+import math
+
+import mujoco
+import numpy as np
+
+from humanoid_push_envs.models.builder import HumanoidDescription
+
+SIDES = ("l", "r")
+
+
+def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """a × b over the last axis of 3-vectors (broadcasting); several times faster than ``np.cross`` on tiny arrays."""
+    a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
+    b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
+    return np.stack((a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0), axis=-1)
+
+
+class RobotPhysics:
+    """Accessors over one env's ``(model, data)``; indices are resolved once."""
+
+    def __init__(self, model: mujoco.MjModel, data: mujoco.MjData, desc: HumanoidDescription,
+                 contact_threshold: float = 5.0):
+        self.model, self.data, self.desc = model, data, desc
+        self.gravity = float(-model.opt.gravity[2])
+        self.mass = desc.total_mass
+        sl = desc.sensor_slices
+        self._com, self._comvel, self._angmom = sl["com_pos"], sl["com_vel"], sl["angmom"]
+        self.pelvis = model.body("pelvis").id
+        self.torso = model.body("torso").id
+        self.feet = np.array([model.body(f"{s}_foot").id for s in SIDES])
+        self.soles = np.array([model.site(f"{s}_sole").id for s in SIDES])
+        self._root = model.body_rootid[self.feet[0]]
+        self.contact_threshold = contact_threshold  # N of normal force for "in contact"
+        floor = model.geom("floor").id
+        foot_geoms = {model.geom(f"{s}_foot").id for s in SIDES}
+        self._floor = floor
+        # Geoms whose touching the floor counts as a fall (everything but the feet and the floor).
+        self._fall_geom = np.ones(model.ngeom, dtype=bool)
+        self._fall_geom[list(foot_geoms | {floor})] = False
+
+    # --- whole-body -----------------------------------------------------------------------------
+    def com_position(self) -> np.ndarray:
+        """Robot COM (m)."""
+        return self.data.sensordata[self._com].copy()
+
+    def com_velocity(self) -> np.ndarray:
+        """Robot COM velocity (m/s)."""
+        return self.data.sensordata[self._comvel].copy()
+
+    def angular_momentum(self) -> np.ndarray:
+        """Angular momentum about the COM (kg·m²/s)."""
+        return self.data.sensordata[self._angmom].copy()
+
+    def capture_point(self, com: np.ndarray, com_vel: np.ndarray) -> np.ndarray:
+        """Instantaneous capture point ξ = x + ẋ/ω, ω = √(g/z) (thesis Eq. 3.13), on the ground (x, y)."""
+        omega = math.sqrt(self.gravity / max(com[2], 0.05))
+        return com[:2] + com_vel[:2] / omega
+
+    def heading(self) -> float:
+        """Pelvis yaw (rad): angle of its x axis projected on the ground."""
+        r = self.data.xmat[self.pelvis]
+        return math.atan2(r[3], r[0])
+
+    def torso_tilt(self) -> float:
+        """Angle between the torso's z axis and the world vertical (rad)."""
+        return math.acos(max(-1.0, min(1.0, self.data.xmat[self.torso][8])))
+
+    def pelvis_height(self) -> float:
+        return float(self.data.xpos[self.pelvis][2])
+
+    # --- feet -----------------------------------------------------------------------------------
+    def foot_pose(self) -> tuple[np.ndarray, np.ndarray]:
+        """Sole-centre positions (2, 3) and foot orientations as w, x, y, z quaternions (2, 4), left first."""
+        return self.data.site_xpos[self.soles], self.data.xquat[self.feet]
+
+    def _wrench_scalars(self) -> tuple[list, list, list]:
+        """Per foot [F_x, F_y, F_z] (N) and [M_x, M_y] about the world origin (N·m), as Python floats.
+
+        From ``cfrc_ext`` (the external wrench on each body about its tree's COM c): M_o = M_c + c × F.
+        Scalar arithmetic: on 2 x 6 numbers it is several times faster than numpy.
+        """
+        cx, cy, cz = self.data.subtree_com[self._root].tolist()
+        forces, moments = [], []
+        for nx, ny, _nz, fx, fy, fz in self.data.cfrc_ext[self.feet].tolist():
+            forces.append([fx, fy, fz])
+            moments.append([nx + cy * fz - cz * fy, ny + cz * fx - cx * fz])
+        return forces, moments, self.data.site_xpos[self.soles].tolist()
+
+    def foot_wrenches(self) -> tuple[np.ndarray, np.ndarray]:
+        """Ground reaction on each foot: forces (2, 3) N and horizontal moments about the world origin (2, 2) N·m."""
+        forces, moments, _ = self._wrench_scalars()
+        return np.array(forces), np.array(moments)
+
+    def foot_wrench(self, side: str) -> tuple[np.ndarray, np.ndarray]:
+        """One foot's ground reaction force (N) and moment about its sole centre (N·m), world frame."""
+        i = SIDES.index(side)
+        ext = self.data.cfrc_ext[self.feet[i]]
+        force = ext[3:].copy()
+        lever = self.data.site_xpos[self.soles[i]] - self.data.subtree_com[self._root]
+        return force, ext[:3] - cross(lever, force)
+
+    def _cop_scalars(self, forces: list, moments: list, soles: list) -> tuple[list, list, list]:
+        """Total COP, per-foot COPs and contact flags on the ground plane z = 0 (see :meth:`cop`)."""
+        foot_cop, contact = [], []
+        sx = sy = sw = 0.0
+        for (fx, fy, fz), (mx, my), sole in zip(forces, moments, soles):
+            on = fz > self.contact_threshold
+            p = [-my / fz, mx / fz] if on else sole[:2]
+            if on:
+                sx += p[0] * fz
+                sy += p[1] * fz
+                sw += fz
+            foot_cop.append(p)
+            contact.append(on)
+        if sw > 0:
+            cop = [sx / sw, sy / sw]
+        else:
+            cop = [0.5 * (soles[0][0] + soles[1][0]), 0.5 * (soles[0][1] + soles[1][1])]
+        return cop, foot_cop, contact
+
+    def cop(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Total COP (2,), per-foot COPs (2, 2) and contact flags (2,) on the ground plane z = 0.
+
+        Per foot p = (-M_y / F_z, M_x / F_z) from the moment about the origin; the total COP is the
+        F_z-weighted mean over feet in contact (thesis Eq. 6.33, with true rather than sensed wrenches). A
+        foot out of contact reports its sole centre; with no contact at all the total COP is the mean of
+        the sole centres, so nothing is ever NaN.
+        """
+        cop, foot_cop, contact = self._cop_scalars(*self._wrench_scalars())
+        return np.array(cop), np.array(foot_cop), np.array(contact)
+
+    def snapshot(self) -> dict:
+        """All privileged quantities of the current state, as fresh arrays (see the env's ``info``)."""
+        d = self.data
+        sd = d.sensordata
+        com, com_vel = sd[self._com].copy(), sd[self._comvel].copy()  # never alias simulator memory
+        forces, moments, soles = self._wrench_scalars()
+        cop, foot_cop, contact = self._cop_scalars(forces, moments, soles)
+        x, y, z = com.tolist()
+        omega = math.sqrt(self.gravity / max(z, 0.05))
+        vx, vy, _ = com_vel.tolist()
+        return {"com_pos": com, "com_vel": com_vel, "cop": np.array(cop),
+                "capture_point": np.array([x + vx / omega, y + vy / omega]),
+                "foot_pos": np.array(soles), "foot_quat": d.xquat[self.feet], "foot_contact": np.array(contact),
+                "foot_force": np.array(forces), "foot_cop": np.array(foot_cop), "torso_tilt": self.torso_tilt()}
+
+    def fall_contact(self) -> bool:
+        """True when a non-foot geom touches the floor."""
+        if self.data.ncon == 0:
+            return False
+        # The robot's geoms collide with the floor only, so every contact has the floor on one side.
+        return bool(self._fall_geom[self.data.contact.geom].any())
