@@ -2,11 +2,26 @@
 
 from __future__ import annotations
 
+import contextlib
+import os
+import warnings
+
+# Offscreen rendering on a CPU machine goes through Mesa's EGL; set before mujoco is imported.
+os.environ.setdefault("MUJOCO_GL", "egl")
+
 import numpy as np
 import pytest
 
 import humanoid_push_envs  # noqa: F401  (registers the ids)
 from humanoid_push_envs.registration import ENV_IDS
+
+#: Environment-checker warnings that are accepted (README, "Environment checks"); every other warning fails.
+#: Sensor readings have no physical bound, so the observation Box is unbounded, as in Gymnasium's own
+#: MuJoCo envs (Humanoid-v5 draws the same two warnings).
+CHECKER_WARNING_WHITELIST = (
+    r".*A Box observation space minimum value is -infinity.*",
+    r".*A Box observation space maximum value is infinity.*",
+)
 
 MUJOCO_IDS = [i for i, ep in ENV_IDS.items() if ep.startswith("humanoid_push_envs.envs:")]
 
@@ -28,3 +43,13 @@ def rollout(env, actions, seed):
         if term or trunc:
             obs, _ = env.reset()
     return np.array(out_obs), np.array(out_rew), pushes
+
+
+@contextlib.contextmanager
+def strict_warnings():
+    """Turn every warning into an error except the documented checker whitelist."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        for pattern in CHECKER_WARNING_WHITELIST:
+            warnings.filterwarnings("ignore", message=pattern)
+        yield

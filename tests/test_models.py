@@ -67,6 +67,13 @@ def test_custom_parameters_and_joint_overrides():
     assert m.actuator("l_knee").ctrlrange[1] == pytest.approx(90.0)
 
 
+def test_compiled_joint_ranges_are_in_radians():
+    d = describe(PRIMUS)
+    m = d.make_model()
+    np.testing.assert_allclose(m.jnt_range[1:], d.joint_ranges, rtol=1e-6)
+    assert m.jnt_range[m.joint("l_knee").id][1] == pytest.approx(2.3, rel=1e-6)
+
+
 def test_right_side_ranges_are_mirrored():
     d = describe(PRIMUS)
     lo, hi = PRIMUS.joints["hip_roll"].range

@@ -246,6 +246,7 @@ class HumanoidPushEnv(gym.Env, metaclass=abc.ABCMeta):
         ctx["time"] = float(self.data.time)
         ctx["push"] = self._push.state(force, self._push_point())
         ctx["reward_terms"] = terms
+        ctx["actuator"] = self._actuator.info()
         ctx["physics_diverged"] = False
         return ctx
 

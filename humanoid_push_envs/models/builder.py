@@ -101,11 +101,14 @@ def _build_spec(params: HumanoidParams, seg: SegmentLengths, H: float) -> tuple[
     mr = anth.MASS_RATIO
     s = mujoco.MjSpec()
     s.modelname = f"humanoid_{params.name}"
+    s.compiler.degree = False  # every angle here is in radians (MjSpec defaults to degrees, like MJCF)
     s.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
     s.add_texture(name="grid", type=mujoco.mjtTexture.mjTEXTURE_2D, builtin=mujoco.mjtBuiltin.mjBUILTIN_CHECKER,
                   rgb1=[0.25, 0.3, 0.35], rgb2=[0.35, 0.4, 0.45], width=256, height=256)
     s.add_material(name="grid", textures=["", "grid"], texrepeat=[8, 8], reflectance=0.1)
-    s.worldbody.add_light(pos=[0, 0, 4], dir=[0, 0, -1], diffuse=[0.8, 0.8, 0.8])
+    s.visual.headlight.ambient = [0.35, 0.35, 0.35]
+    s.visual.headlight.diffuse = [0.6, 0.6, 0.6]
+    s.worldbody.add_light(pos=[0, 0, 4], dir=[0, 0, -1], diffuse=[0.6, 0.6, 0.6])
     s.worldbody.add_geom(name="floor", type=_G.mjGEOM_PLANE, size=[20, 20, 0.1], material="grid",
                          contype=1, conaffinity=2, condim=3, friction=[params.foot_friction, 0.005, 0.0001])
     names: list[str] = []

@@ -1,0 +1,246 @@
+"""Env behaviour: bad input, divergence, observation layout, rewards, falls, action modes, rendering."""
+
+from __future__ import annotations
+
+import math
+import os
+import subprocess
+import sys
+
+import gymnasium as gym
+import mujoco
+import numpy as np
+import pytest
+
+from baselines.pd_hold import JointPDHoldPolicy
+from humanoid_push_envs.actuators import PDActuator, action_modes
+from humanoid_push_envs.envs import StandEnv, WalkEnv
+from humanoid_push_envs.errors import ActionError, ConfigError, PhysicsDivergedError
+
+
+@pytest.fixture
+def env():
+    e = StandEnv(push={"enabled": False})
+    e.reset(seed=0)
+    return e
+
+
+def test_wrong_action_shape_raises_value_error(env):
+    with pytest.raises(ValueError, match=r"shape \(20,\); expected \(21,\)"):
+        env.step(np.zeros(20))
+
+
+@pytest.mark.parametrize("bad", [np.nan, np.inf, -np.inf])
+def test_non_finite_action_raises_clear_error(env, bad):
+    a = np.zeros(21)
+    a[env.joint_names.index("l_hip_pitch")] = bad
+    before = env.data.qpos.copy()
+    with pytest.raises(ActionError, match=r"NaN or inf for joints \['l_hip_pitch'\]"):
+        env.step(a)
+    assert np.array_equal(env.data.qpos, before)  # nothing was stepped
+
+
+def test_out_of_range_actions_are_clipped(env):
+    a = np.full(21, 5.0)
+    _, _, _, _, info = env.step(a)
+    assert info["action_clipped"]
+    np.testing.assert_allclose(env.data.ctrl, env.desc.torque_limits)
+    _, _, _, _, info = env.step(np.full(21, 0.5))
+    assert not info["action_clipped"]
+    np.testing.assert_allclose(env.data.ctrl, 0.5 * env.desc.torque_limits)
+
+
+@pytest.mark.parametrize("kwargs,match", [
+    ({"control_dt": 0.0}, r"control_dt=0.0 is out of range; allowed \[0.0001, 0.1\]"),
+    ({"physics_dt": 0.001}, "whole multiple of physics_dt"),
+    ({"action_mode": "velocity"}, r"action_mode='velocity' is not available; choose one of"),
+    ({"action_mode": "hydraulic"}, r"hydraulic valve model"),
+    ({"sensor_noise": {"lidar": 1.0}}, "unknown channels"),
+    ({"sensor_noise": {"imu_gyro": -1.0}}, r"sensor_noise.imu_gyro=-1.0 is out of range"),
+    ({"reset_noise_scale": 2.0}, r"reset_noise_scale=2.0 is out of range; allowed \[0, 0.5\]"),
+    ({"max_tilt": 3.0}, "max_tilt"),
+    ({"fall_height_fraction": 1.0}, "fall_height_fraction"),
+    ({"reward_weights": {"speed": 1.0}}, "unknown term 'speed'"),
+    ({"render_mode": "ascii"}, "render_mode"),
+    ({"joint_velocity_sensing": "yes"}, "joint_velocity_sensing"),
+    ({"model": "atlas"}, "not a preset"),
+    ({"actuator_options": {"kp": -1.0}, "action_mode": "pd"}, "kp must be"),
+    ({"actuator_options": {"gain": 1.0}}, "takes no actuator options"),
+])
+def test_invalid_keywords_name_the_field_and_range(kwargs, match):
+    with pytest.raises(ConfigError, match=match):
+        StandEnv(**kwargs)
+
+
+def test_invalid_keywords_through_gym_make():
+    with pytest.raises(ConfigError, match="episode_length_s"):
+        gym.make("HumanoidPush/Stand-v0", episode_length_s=-1)
+    with pytest.raises(TypeError, match="unexpected keyword"):
+        gym.make("HumanoidPush/Stand-v0", gravity=3)
+    with pytest.raises(ConfigError, match=r"command_speed_range\[1\]"):
+        gym.make("HumanoidPush/Walk-v0", command_speed_range=(0.5, 0.1))
+
+
+@pytest.mark.parametrize("field,value", [("qvel", np.nan), ("qvel", 1e12), ("qpos", np.nan)])
+def test_divergence_terminates_explicitly(env, field, value):
+    for _ in range(5):
+        env.step(np.zeros(21))
+    last_obs = env._last_obs.copy()
+    getattr(env.data, field)[8] = value
+    obs, reward, terminated, truncated, info = env.step(np.zeros(21))
+    assert terminated and not truncated
+    assert info["physics_diverged"] is True and info["termination"] == "physics_diverged"
+    assert info["mujoco_warnings"]
+    assert np.all(np.isfinite(obs)) and np.array_equal(obs, last_obs)
+    assert reward == 0.0 and sum(info["reward_terms"].values()) == 0.0
+    with pytest.raises(PhysicsDivergedError):
+        env.step(np.zeros(21))
+    obs, info = env.reset(seed=0)
+    assert np.all(np.isfinite(obs)) and not info["physics_diverged"]
+    obs, _, terminated, _, info = env.step(np.zeros(21))
+    assert not terminated and not info["physics_diverged"]
+
+
+def test_observation_layout_names_the_channels(env):
+    layout = env.obs_layout
+    assert layout.names == ("joint_pos", "joint_vel", "joint_torque", "imu_quat", "imu_gyro", "imu_accel", "ft_l",
+                            "ft_r")
+    obs, _ = env.reset(seed=0)
+    np.testing.assert_allclose(layout.get(obs, "joint_pos"), env.data.qpos[7:], atol=1e-6)
+    np.testing.assert_allclose(layout.get(obs, "imu_quat"), env.data.xquat[1], atol=1e-6)
+    # At rest the accelerometer reads +g up, in the (nearly level) pelvis frame.
+    for _ in range(200):
+        obs, *_ = env.step(JointPDHoldPolicy.from_env(env).predict(obs)[0])
+    assert layout.get(obs, "imu_accel")[2] == pytest.approx(9.81, abs=0.3)
+    # Both F/T sensors together carry about the weight below the ankles' mass.
+    fz = layout.get(obs, "ft_l")[2] + layout.get(obs, "ft_r")[2]
+    feet = 2 * env.model.body("l_foot").mass[0]
+    assert -fz == pytest.approx((env.desc.total_mass - feet) * 9.81, rel=0.05)
+    with pytest.raises(KeyError, match="no observation group 'lidar'"):
+        layout["lidar"]
+
+
+def test_observation_never_aliases_simulator_memory(env):
+    obs, info = env.reset(seed=0)
+    saved_obs, saved_com = obs.copy(), info["com_pos"].copy()
+    env.step(np.full(21, 0.3))
+    assert np.array_equal(obs, saved_obs) and np.array_equal(info["com_pos"], saved_com)
+
+
+def test_joint_velocity_sensing_off_removes_the_channel():
+    e = StandEnv(joint_velocity_sensing=False)
+    assert "joint_vel" not in e.obs_layout
+    assert e.observation_space.shape[0] == StandEnv().observation_space.shape[0] - 21
+
+
+def test_sensor_noise_is_seeded_and_has_the_right_size():
+    e = StandEnv(sensor_noise={"joint_pos": 0.01}, reset_noise_scale=0.0, push={"enabled": False})
+    o1, _ = e.reset(seed=3)
+    clean = e.data.qpos[7:].copy()
+    o2, _ = e.reset(seed=3)
+    assert np.array_equal(o1, o2)
+    err = e.obs_layout.get(o1, "joint_pos") - clean
+    assert 0.003 < err.std() < 0.03
+    assert np.array_equal(e.obs_layout.get(o1, "imu_gyro"), e.obs_layout.get(o2, "imu_gyro"))
+
+
+def test_privileged_truth_in_info_not_in_observation(env):
+    _, info = env.reset(seed=0)
+    for key in ("com_pos", "com_vel", "cop", "capture_point", "foot_pos", "foot_quat", "foot_contact"):
+        assert key in info
+    assert info["foot_contact"].tolist() == [True, True]
+    com, vel = info["com_pos"], info["com_vel"]
+    omega = math.sqrt(9.81 / com[2])
+    np.testing.assert_allclose(info["capture_point"], com[:2] + vel[:2] / omega, atol=1e-12)
+    # Quiet stance under the PD hold: the COP sits under the COM and between the feet.
+    policy = JointPDHoldPolicy.from_env(env)
+    obs = env._last_obs
+    for _ in range(600):
+        obs, _, _, _, info = env.step(policy.predict(obs)[0])
+    assert np.linalg.norm(info["cop"] - info["com_pos"][:2]) < 0.01
+    assert info["foot_pos"][1, 1] < info["cop"][1] < info["foot_pos"][0, 1]
+
+
+def test_reward_terms_sum_to_reward(mujoco_id):
+    env = gym.make(mujoco_id)
+    env.reset(seed=0)
+    rng = np.random.default_rng(0)
+    for _ in range(50):
+        _, r, term, _, info = env.step(rng.uniform(-0.2, 0.2, 21))
+        assert r == pytest.approx(sum(info["reward_terms"].values()), abs=1e-12)
+        assert set(info["reward_terms"]) == set(env.unwrapped.DEFAULT_REWARD_WEIGHTS)
+        if term:
+            break
+
+
+def test_fall_terminates_with_a_reason_and_truncation_by_time_limit():
+    env = gym.make("HumanoidPush/Stand-v0", action_mode="pd",
+                   push={"first_time": 0.1, "impulse_range": (150.0, 150.0), "direction_deg": 0.0})
+    env.reset(seed=0)
+    for _ in range(2000):
+        _, _, term, trunc, info = env.step(np.zeros(21))
+        if term or trunc:
+            break
+    assert term and not trunc
+    assert info["termination"] in ("pelvis_low", "torso_tilt", "ground_contact")
+    short = gym.make("HumanoidPush/Stand-v0", action_mode="pd", episode_length_s=0.05, push={"enabled": False})
+    short.reset(seed=0)
+    results = [short.step(np.zeros(21)) for _ in range(20)]
+    assert [r[3] for r in results] == [False] * 19 + [True]
+    assert not any(r[2] for r in results)
+
+
+def test_pd_mode_holds_home_pose_and_tracks_targets():
+    e = StandEnv(action_mode="pd", push={"enabled": False}, reset_noise_scale=0.0)
+    e.reset(seed=0)
+    for _ in range(800):
+        _, _, term, _, info = e.step(np.zeros(21))
+    assert not term
+    err = e.data.qpos[7:] - e.desc.home_qpos[7:]
+    assert np.abs(err).max() < 0.05
+    assert isinstance(e._actuator, PDActuator)
+    target = np.zeros(21)
+    i = e.joint_names.index("l_elbow")
+    target[i] = -1.0  # elbow to home - 0.5 rad
+    for _ in range(400):
+        _, _, _, _, info = e.step(target)
+    assert e.data.qpos[7 + i] == pytest.approx(e.desc.home_qpos[7 + i] - 0.5, abs=0.02)
+    assert "q_des" in info["actuator"]
+    assert set(action_modes()) >= {"torque", "pd"}
+
+
+def test_walk_command_is_sampled_observed_and_settable():
+    e = WalkEnv(command_speed_range=(0.2, 0.4))
+    speeds = {float(e.reset(seed=s)[0][e.obs_layout["command"]][0]) for s in range(5)}
+    assert len(speeds) == 5 and all(0.2 <= v <= 0.4 for v in speeds)
+    obs, info = e.reset(seed=0, options={"command_speed": 0.7})
+    assert obs[e.obs_layout["command"]][0] == pytest.approx(0.7) and info["command_speed"] == 0.7
+
+
+def _gl_backend_works() -> bool:
+    """Probe offscreen GL in a subprocess, so that a missing backend cannot leave a broken context here."""
+    code = "import mujoco; c = mujoco.GLContext(16, 16); c.make_current(); c.free()"
+    return subprocess.run([sys.executable, "-c", code], capture_output=True, timeout=60).returncode == 0
+
+
+@pytest.mark.render
+def test_rgb_array_rendering_or_clean_skip():
+    if not _gl_backend_works():
+        pytest.skip(f"no offscreen OpenGL backend (MUJOCO_GL={os.environ.get('MUJOCO_GL')!r})")
+    e = StandEnv(render_mode="rgb_array", width=96, height=64)
+    e.reset(seed=0)
+    frame = e.render()
+    e.close()
+    assert frame.shape == (64, 96, 3) and frame.dtype == np.uint8 and frame.std() > 5
+
+
+def test_render_without_mode_warns_and_returns_none(env):
+    with pytest.warns(UserWarning, match="render_mode=None"):
+        assert env.render() is None
+
+
+def test_model_body_names_unique_and_ctrl_limits(env):
+    names = [env.model.body(i).name for i in range(env.model.nbody)]
+    assert len(names) == len(set(names))
+    assert env.model.nu == 21 and np.all(env.model.actuator_ctrllimited == 1)
+    assert env.model.opt.integrator == mujoco.mjtIntegrator.mjINT_IMPLICITFAST
