@@ -24,7 +24,13 @@ from humanoid_push_envs.models.builder import HumanoidDescription
 
 
 class ActuatorModel(Protocol):
-    """Interface of an action mode. Torques are written to ``data.ctrl`` (N·m, actuated joint order)."""
+    """Interface of an action mode. Torques are written to ``data.ctrl`` (N·m, actuated joint order).
+
+    ``per_substep``: ``apply`` is called before every physics step when True, else once per control step
+    (the torque is then held over the control period).
+    """
+
+    per_substep: bool
 
     def reset(self, model: mujoco.MjModel, data: mujoco.MjData, rng: np.random.Generator) -> None:
         """Clear internal state at an episode start."""
@@ -40,7 +46,9 @@ class ActuatorModel(Protocol):
 
 
 class TorqueActuator:
-    """``"torque"`` mode: τ = a ⊙ τ_max."""
+    """``"torque"`` mode: τ = a ⊙ τ_max, held over the control step."""
+
+    per_substep = False
 
     def __init__(self, desc: HumanoidDescription, **options):
         if options:
@@ -71,6 +79,8 @@ class PDGains:
 
 class PDActuator:
     """``"pd"`` mode: joint targets around the home pose, servoed at every physics step."""
+
+    per_substep = True
 
     def __init__(self, desc: HumanoidDescription, kp=None, kd=None, pd_action_scale: float | np.ndarray = 0.5):
         n = len(desc.joint_names)

@@ -46,6 +46,12 @@ class RobotPhysics:
         # Geoms whose touching the floor counts as a fall (everything but the feet and the floor).
         self._fall_geom = np.ones(model.ngeom, dtype=bool)
         self._fall_geom[list(foot_geoms | {floor})] = False
+        # Views into MjData, taken once: an MjData attribute access builds a new array object each time,
+        # which costs more than the arithmetic done with it here. The buffers never move.
+        self._sd, self._cfrc, self._scom = data.sensordata, data.cfrc_ext, data.subtree_com
+        self._site, self._xquat, self._xmat, self._xpos = data.site_xpos, data.xquat, data.xmat, data.xpos
+        self._lf, self._rf = (int(b) for b in self.feet)
+        self._ls, self._rs = (int(b) for b in self.soles)
 
     # --- whole-body -----------------------------------------------------------------------------
     def com_position(self) -> np.ndarray:
@@ -67,15 +73,16 @@ class RobotPhysics:
 
     def heading(self) -> float:
         """Pelvis yaw (rad): angle of its x axis projected on the ground."""
-        r = self.data.xmat[self.pelvis]
+        r = self._xmat[self.pelvis]
         return math.atan2(r[3], r[0])
 
     def torso_tilt(self) -> float:
         """Angle between the torso's z axis and the world vertical (rad)."""
-        return math.acos(max(-1.0, min(1.0, self.data.xmat[self.torso][8])))
+        return math.acos(max(-1.0, min(1.0, float(self._xmat[self.torso, 8]))))
 
     def pelvis_height(self) -> float:
-        return float(self.data.xpos[self.pelvis][2])
+        """Pelvis origin height above the ground (m)."""
+        return float(self._xpos[self.pelvis, 2])
 
     # --- feet -----------------------------------------------------------------------------------
     def foot_pose(self) -> tuple[np.ndarray, np.ndarray]:
@@ -88,12 +95,14 @@ class RobotPhysics:
         From ``cfrc_ext`` (the external wrench on each body about its tree's COM c): M_o = M_c + c × F.
         Scalar arithmetic: on 2 x 6 numbers it is several times faster than numpy.
         """
-        cx, cy, cz = self.data.subtree_com[self._root].tolist()
+        cx, cy, cz = self._scom[self._root].tolist()
+        cfrc = self._cfrc
         forces, moments = [], []
-        for nx, ny, _nz, fx, fy, fz in self.data.cfrc_ext[self.feet].tolist():
+        for b in (self._lf, self._rf):
+            nx, ny, _nz, fx, fy, fz = cfrc[b].tolist()
             forces.append([fx, fy, fz])
             moments.append([nx + cy * fz - cz * fy, ny + cz * fx - cx * fz])
-        return forces, moments, self.data.site_xpos[self.soles].tolist()
+        return forces, moments, [self._site[self._ls].tolist(), self._site[self._rs].tolist()]
 
     def foot_wrenches(self) -> tuple[np.ndarray, np.ndarray]:
         """Ground reaction on each foot: forces (2, 3) N and horizontal moments about the world origin (2, 2) N·m."""
@@ -140,8 +149,7 @@ class RobotPhysics:
 
     def snapshot(self) -> dict:
         """All privileged quantities of the current state, as fresh arrays (see the env's ``info``)."""
-        d = self.data
-        sd = d.sensordata
+        sd = self._sd
         com, com_vel = sd[self._com].copy(), sd[self._comvel].copy()  # never alias simulator memory
         forces, moments, soles = self._wrench_scalars()
         cop, foot_cop, contact = self._cop_scalars(forces, moments, soles)
@@ -150,7 +158,7 @@ class RobotPhysics:
         vx, vy, _ = com_vel.tolist()
         return {"com_pos": com, "com_vel": com_vel, "cop": np.array(cop),
                 "capture_point": np.array([x + vx / omega, y + vy / omega]),
-                "foot_pos": np.array(soles), "foot_quat": d.xquat[self.feet], "foot_contact": np.array(contact),
+                "foot_pos": np.array(soles), "foot_quat": self._xquat[self.feet], "foot_contact": np.array(contact),
                 "foot_force": np.array(forces), "foot_cop": np.array(foot_cop), "torso_tilt": self.torso_tilt()}
 
     def fall_contact(self) -> bool:

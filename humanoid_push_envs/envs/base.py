@@ -122,6 +122,7 @@ class HumanoidPushEnv(gym.Env, metaclass=abc.ABCMeta):
         else:
             self._push_local = np.zeros(3)
         self._push = PushScheduler(cfg, self.desc.total_mass)
+        self._xpos, self._xmat = self.data.xpos, self.data.xmat  # views, taken once (see RobotPhysics)
         self._home_pelvis_z = float(self.desc.home_qpos[2])
         self._renderer = None
 
@@ -151,6 +152,7 @@ class HumanoidPushEnv(gym.Env, metaclass=abc.ABCMeta):
             d.qpos[7:] += rng.uniform(-s, s, m.nq - 7)
             d.qvel[6:] = s * rng.standard_normal(m.nv - 6)
         self._push.reset()
+        self._xfrc_set = False
         self._actuator.reset(m, d, rng)
         self._task_reset(rng, options)
         mujoco.mj_forward(m, d)
@@ -169,17 +171,25 @@ class HumanoidPushEnv(gym.Env, metaclass=abc.ABCMeta):
         body = self._push_body
         finished = None
         force = None
+        per_substep = act.per_substep
+        if not per_substep:
+            act.apply(m, d)
         t_end = d.time + (self.n_substeps - 0.5) * dt
         for _ in range(self.n_substeps):
-            force, done = push.force(d.time, dt, self.physics.heading, self.np_random)
+            if push.active or d.time + dt > push.next_start:
+                force, done = push.force(d.time, dt, self.physics.heading, self.np_random)
+                finished = done or finished
+            else:
+                force = None
             if force is not None:
-                point = self._push_point()
                 d.xfrc_applied[body, :3] = force
-                d.xfrc_applied[body, 3:] = cross(point - d.xipos[body], force)
-            elif d.xfrc_applied[body, 0] != 0.0 or d.xfrc_applied[body, 1] != 0.0:
+                d.xfrc_applied[body, 3:] = cross(self._push_point() - d.xipos[body], force)
+                self._xfrc_set = True
+            elif self._xfrc_set:
                 d.xfrc_applied[body] = 0.0
-            finished = done or finished
-            act.apply(m, d)
+                self._xfrc_set = False
+            if per_substep:
+                act.apply(m, d)
             mujoco.mj_step2(m, d)
             mujoco.mj_step1(m, d)
         # MuJoCo resets the data (time included) when it meets a non-finite or huge position, velocity or
@@ -204,15 +214,15 @@ class HumanoidPushEnv(gym.Env, metaclass=abc.ABCMeta):
     def _validate_action(self, action) -> tuple[np.ndarray, bool]:
         """The action as float64, clipped to [-1, 1], and whether clipping changed it; errors on bad input."""
         a = np.array(action, dtype=np.float64)
-        n = self.action_space.shape[0]
-        if a.shape != (n,):
-            raise ActionError(f"action has shape {a.shape}; expected ({n},) for the joints {self.joint_names}")
-        lo, hi = a.min(), a.max()
-        if not (math.isfinite(lo) and math.isfinite(hi)):
+        if a.shape != self.action_space.shape:
+            raise ActionError(f"action has shape {a.shape}; expected {self.action_space.shape} for the joints "
+                              f"{self.joint_names}")
+        peak = float(np.abs(a).max())  # NaN and inf propagate through abs and max
+        if not math.isfinite(peak):
             bad = [self.joint_names[i] for i in np.flatnonzero(~np.isfinite(a))]
             raise ActionError(f"action contains NaN or inf for joints {bad}; MuJoCo would silently zero every "
                               "control, so the step was refused")
-        if lo < -1.0 or hi > 1.0:
+        if peak > 1.0:
             np.clip(a, -1.0, 1.0, out=a)
             return a, True
         return a, False
@@ -238,9 +248,9 @@ class HumanoidPushEnv(gym.Env, metaclass=abc.ABCMeta):
         return self.physics.snapshot()
 
     def _push_point(self) -> np.ndarray:
-        """World position of the push application point (m)."""
-        d, b = self.data, self._push_body
-        return d.xpos[b] + d.xmat[b].reshape(3, 3) @ self._push_local
+        """World position of the push application point (m): x_body + R_body · p_local."""
+        b = self._push_body
+        return self._xpos[b] + self._xmat[b].reshape(3, 3) @ self._push_local
 
     def _info(self, ctx: dict, force, terms: dict) -> dict:
         ctx["time"] = float(self.data.time)

@@ -1,0 +1,139 @@
+"""env.step throughput against raw MuJoCo stepping on the same model, substeps and states (run by hand).
+
+For each case the env is stepped N times (the timed pass), then the same seed and actions are replayed
+to record the MuJoCo integration state before every step, and raw ``mj_step`` x substeps is timed from
+each recorded state (restoring the state is not timed). Gymnasium's Humanoid-v5 is measured the same way.
+Resets are never timed. One process, one core, cases interleaved over ``--repeats`` rounds; the median
+round is reported, with the ratio env / raw computed within each round.
+
+    python benchmarks/bench_env_throughput.py --steps 4000 --repeats 3 --json runs/bench_env.json
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import statistics
+import time
+
+os.environ.setdefault("OMP_NUM_THREADS", "1")
+
+import gymnasium as gym  # noqa: E402
+import mujoco  # noqa: E402
+import numpy as np  # noqa: E402
+
+import humanoid_push_envs  # noqa: E402,F401
+
+STATE = mujoco.mjtState.mjSTATE_INTEGRATION
+
+
+def _actions(space, kind: str, n: int, seed: int) -> list[np.ndarray]:
+    if kind == "zero":
+        return [np.zeros(space.shape, np.float32)] * n
+    rng = np.random.default_rng(seed)
+    return [rng.uniform(space.low, space.high).astype(np.float32) for _ in range(n)]
+
+
+def _time_env(env, actions, seed: int) -> float:
+    env.reset(seed=seed)
+    total = 0.0
+    for a in actions:
+        t0 = time.perf_counter()
+        _, _, term, trunc, _ = env.step(a)
+        total += time.perf_counter() - t0
+        if term or trunc:
+            env.reset()
+    return total
+
+
+def _record_states(env, actions, seed: int) -> list[np.ndarray]:
+    m, d = env.unwrapped.model, env.unwrapped.data
+    size = mujoco.mj_stateSize(m, STATE)
+    env.reset(seed=seed)
+    states = []
+    for a in actions:
+        s = np.empty(size)
+        mujoco.mj_getState(m, d, s, STATE)
+        states.append(s)
+        _, _, term, trunc, _ = env.step(a)
+        if term or trunc:
+            env.reset()
+    return states
+
+
+def _time_raw(model, states, substeps: int, ctrls: list[np.ndarray] | None) -> float:
+    data = mujoco.MjData(model)
+    total = 0.0
+    for i, s in enumerate(states):
+        mujoco.mj_setState(model, data, s, STATE)
+        if ctrls is not None:
+            data.ctrl[:] = ctrls[i]
+        t0 = time.perf_counter()
+        for _ in range(substeps):
+            mujoco.mj_step(model, data)
+        total += time.perf_counter() - t0
+    return total
+
+
+def measure(case: dict, steps: int, seed: int) -> dict:
+    env = gym.make(case["id"], **case.get("kwargs", {}))
+    u = env.unwrapped
+    actions = _actions(env.action_space, case["actions"], steps, seed)
+    if hasattr(u, "n_substeps"):  # HumanoidPush: torque mode, ctrl = a * tau_max
+        substeps, control_dt = u.n_substeps, u.control_dt
+        ctrls = [np.clip(a, -1, 1) * u.desc.torque_limits for a in actions] \
+            if u._action_mode == "torque" else None
+    else:  # Gymnasium MujocoEnv: ctrl = action, frame_skip physics steps
+        substeps, control_dt = u.frame_skip, u.dt
+        ctrls = [np.asarray(a, float) for a in actions]
+    _time_env(env, actions[: min(200, steps)], seed)  # warm-up
+    t_env = _time_env(env, actions, seed)
+    states = _record_states(env, actions, seed)
+    t_raw = _time_raw(u.model, states, substeps, ctrls)
+    env.close()
+    return {"env_steps_per_s": steps / t_env, "raw_steps_per_s": steps / t_raw,
+            "real_time_factor": steps * control_dt / t_env, "overhead_ratio": t_env / t_raw,
+            "control_dt": control_dt, "substeps": substeps}
+
+
+CASES = [
+    {"name": "Stand-v0 torque, zero actions", "id": "HumanoidPush/Stand-v0", "actions": "zero"},
+    {"name": "Stand-v0 torque, random actions", "id": "HumanoidPush/Stand-v0", "actions": "random"},
+    {"name": "Stand-v0 pd, zero actions", "id": "HumanoidPush/Stand-v0", "actions": "zero",
+     "kwargs": {"action_mode": "pd"}},
+    {"name": "Walk-v0 torque, random actions", "id": "HumanoidPush/Walk-v0", "actions": "random"},
+    {"name": "Gymnasium Humanoid-v5, zero actions", "id": "Humanoid-v5", "actions": "zero"},
+    {"name": "Gymnasium Humanoid-v5, random actions", "id": "Humanoid-v5", "actions": "random"},
+]
+
+
+def main() -> None:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--steps", type=int, default=4000)
+    p.add_argument("--repeats", type=int, default=3)
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--json", default=None, help="write the results here")
+    args = p.parse_args()
+    rounds: dict[str, list[dict]] = {c["name"]: [] for c in CASES}
+    for _ in range(args.repeats):
+        for case in CASES:
+            rounds[case["name"]].append(measure(case, args.steps, args.seed))
+    rows = []
+    print(f"| case | env steps/s | raw steps/s | env/raw | real-time x | control dt (s) x substeps |")
+    print("|---|---|---|---|---|---|")
+    for case in CASES:
+        rs = rounds[case["name"]]
+        med = {k: statistics.median(r[k] for r in rs) for k in rs[0]}
+        rows.append({"case": case["name"], **med})
+        print(f"| {case['name']} | {med['env_steps_per_s']:,.0f} | {med['raw_steps_per_s']:,.0f} | "
+              f"{med['overhead_ratio']:.2f} | {med['real_time_factor']:.1f} | "
+              f"{med['control_dt']:g} x {int(med['substeps'])} |")
+    if args.json:
+        os.makedirs(os.path.dirname(args.json) or ".", exist_ok=True)
+        with open(args.json, "w") as f:
+            json.dump({"steps": args.steps, "repeats": args.repeats, "rows": rows}, f, indent=2)
+
+
+if __name__ == "__main__":
+    main()
