@@ -50,3 +50,23 @@ def check_choice(name: str, value: object, choices: tuple[str, ...]) -> str:
     if value not in choices:
         raise ConfigError(f"{name}={value!r} is not allowed; choose one of {', '.join(map(repr, choices))}")
     return value  # type: ignore[return-value]
+
+
+def config_from_value(cls, value, name: str):
+    """Accept an instance of the dataclass ``cls``, a dict of its fields (unknown keys rejected) or ``None``.
+
+    ``name`` is the keyword the value came from, used in error messages.
+    """
+    import dataclasses
+
+    if value is None:
+        return cls()
+    if isinstance(value, cls):
+        return value
+    if isinstance(value, dict):
+        names = {f.name for f in dataclasses.fields(cls)}
+        unknown = set(value) - names
+        if unknown:
+            raise ConfigError(f"{name} has unknown fields {sorted(unknown)}; allowed {sorted(names)}")
+        return cls(**value)
+    raise ConfigError(f"{name} must be a {cls.__name__} or dict, got {type(value).__name__}")

@@ -15,7 +15,7 @@ from typing import Callable
 
 import numpy as np
 
-from humanoid_push_envs.errors import ConfigError, check_choice, check_range
+from humanoid_push_envs.errors import ConfigError, check_choice, check_range, config_from_value
 
 PULSE_SHAPES = ("rect", "half_sine")
 
@@ -80,17 +80,7 @@ class PushConfig:
     @classmethod
     def from_value(cls, value: "PushConfig | dict | None") -> "PushConfig":
         """Accept a config, a dict of fields (unknown keys rejected) or ``None`` (defaults)."""
-        if value is None:
-            return cls()
-        if isinstance(value, cls):
-            return value
-        if isinstance(value, dict):
-            names = set(cls.__dataclass_fields__)
-            unknown = set(value) - names
-            if unknown:
-                raise ConfigError(f"push has unknown fields {sorted(unknown)}; allowed {sorted(names)}")
-            return cls(**value)
-        raise ConfigError(f"push must be a PushConfig or dict, got {type(value).__name__}")
+        return config_from_value(cls, value, "push")
 
 
 @dataclass

@@ -28,7 +28,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from humanoid_push_envs.errors import ConfigError, check_range
+from humanoid_push_envs.errors import ConfigError, check_range, config_from_value
 
 #: Sensor groups that can enter the observation, in order.
 SENSOR_GROUPS = ("joint_pos", "joint_vel", "joint_torque", "imu_quat", "imu_gyro", "imu_accel", "ft_l", "ft_r")
@@ -57,17 +57,8 @@ class SensorNoise:
 
     @classmethod
     def from_value(cls, value: "SensorNoise | dict | None") -> "SensorNoise":
-        if value is None:
-            return cls()
-        if isinstance(value, cls):
-            return value
-        if isinstance(value, dict):
-            names = {f.name for f in dataclasses.fields(cls)}
-            unknown = set(value) - names
-            if unknown:
-                raise ConfigError(f"sensor_noise has unknown channels {sorted(unknown)}; allowed {sorted(names)}")
-            return cls(**value)
-        raise ConfigError(f"sensor_noise must be a SensorNoise or dict, got {type(value).__name__}")
+        """Accept a config, a dict of channel stds (unknown keys rejected) or ``None`` (no noise)."""
+        return config_from_value(cls, value, "sensor_noise")
 
 
 class ObservationLayout:

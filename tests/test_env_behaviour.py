@@ -55,7 +55,7 @@ def test_out_of_range_actions_are_clipped(env):
     ({"physics_dt": 0.001}, "whole multiple of physics_dt"),
     ({"action_mode": "velocity"}, r"action_mode='velocity' is not available; choose one of"),
     ({"action_mode": "hydraulic"}, r"hydraulic valve model"),
-    ({"sensor_noise": {"lidar": 1.0}}, "unknown channels"),
+    ({"sensor_noise": {"lidar": 1.0}}, "unknown fields"),
     ({"sensor_noise": {"imu_gyro": -1.0}}, r"sensor_noise.imu_gyro=-1.0 is out of range"),
     ({"reset_noise_scale": 2.0}, r"reset_noise_scale=2.0 is out of range; allowed \[0, 0.5\]"),
     ({"max_tilt": 3.0}, "max_tilt"),

@@ -95,6 +95,24 @@ def _add_joint(body, name: str, kind: str, side: str, params: HumanoidParams, na
     limits.append(spec.torque_limit)
 
 
+def _add_limb(parent, pos: list, side: str, parts, M: float, H: float, joint_args: tuple):
+    """A chain of capsule segments hanging along -z; ``parts`` is ((segment, length, joint kinds), ...).
+
+    Returns the last segment and the position of its distal joint, for what hangs below it.
+    """
+    for part, length, kinds in parts:
+        m = anth.MASS_RATIO[part] * M
+        rad = anth.RADIUS_RATIO[part] * H
+        b = parent.add_body(name=f"{side}_{part}", pos=pos, mass=m, explicitinertial=True,
+                            ipos=[0, 0, -anth.COM_RATIO[part] * length], inertia=_limb_inertia(m, length, part, rad))
+        for kind in kinds:
+            _add_joint(b, f"{side}_{kind}", kind, side, *joint_args)
+        b.add_geom(name=f"{side}_{part}", type=_G.mjGEOM_CAPSULE, fromto=[0, 0, -rad, 0, 0, -length + rad],
+                   size=[rad, 0, 0], rgba=[0.6, 0.6, 0.65, 1], **_BODY_GEOM)
+        parent, pos = b, [0, 0, -length]
+    return parent, pos
+
+
 def _build_spec(params: HumanoidParams, seg: SegmentLengths, H: float) -> tuple[mujoco.MjSpec, dict]:
     """Build the spec; ``H`` (body-height scale, m) sizes the limb radii and the trunk boxes."""
     M = params.total_mass
@@ -114,6 +132,7 @@ def _build_spec(params: HumanoidParams, seg: SegmentLengths, H: float) -> tuple[
     names: list[str] = []
     ranges: list[tuple[float, float]] = []
     limits: list[float] = []
+    joint_args = (params, names, ranges, limits)
 
     pelvis_w = params.stance_width + 0.08 * H
     pelvis = s.worldbody.add_body(name="pelvis", mass=mr["pelvis"] * M, ipos=[0, 0, 0], explicitinertial=True,
@@ -132,7 +151,7 @@ def _build_spec(params: HumanoidParams, seg: SegmentLengths, H: float) -> tuple[
                             ipos=[0, 0, anth.COM_RATIO["torso"] * seg.torso],
                             inertia=_box_inertia(torso_m, 0.14 * H, torso_w, seg.torso))
     for kind in TORSO_KINDS:
-        _add_joint(torso, kind, kind, "c", params, names, ranges, limits)
+        _add_joint(torso, kind, kind, "c", *joint_args)
     torso.add_geom(name="torso", type=_G.mjGEOM_BOX, size=[0.07 * H, torso_w / 2, seg.torso / 2],
                    pos=[0, 0, seg.torso / 2], rgba=[0.45, 0.5, 0.7, 1], **_BODY_GEOM)
     torso.add_site(name="torso_mid", pos=[0, 0, seg.torso / 2], size=[0.01, 0.01, 0.01])
@@ -143,40 +162,20 @@ def _build_spec(params: HumanoidParams, seg: SegmentLengths, H: float) -> tuple[
     head.add_geom(name="head", type=_G.mjGEOM_SPHERE, size=[head_r, 0, 0], rgba=[0.8, 0.7, 0.6, 1], **_BODY_GEOM)
     arm_parts = (("upper_arm", seg.upper_arm, ARM_KINDS[:2]), ("forearm", seg.forearm, ARM_KINDS[2:]))
     for side, sign in (("l", 1.0), ("r", -1.0)):
-        parent, pos = torso, [0, sign * seg.shoulder_width / 2, seg.torso]
-        for part, length, kinds in arm_parts:
-            m = mr[part] * M
-            rad = anth.RADIUS_RATIO[part] * H
-            b = parent.add_body(name=f"{side}_{part}", pos=pos, mass=m, explicitinertial=True,
-                                ipos=[0, 0, -anth.COM_RATIO[part] * length],
-                                inertia=_limb_inertia(m, length, part, rad))
-            for kind in kinds:
-                _add_joint(b, f"{side}_{kind}", kind, side, params, names, ranges, limits)
-            b.add_geom(name=f"{side}_{part}", type=_G.mjGEOM_CAPSULE, fromto=[0, 0, -rad, 0, 0, -length + rad],
-                       size=[rad, 0, 0], rgba=[0.6, 0.6, 0.65, 1], **_BODY_GEOM)
-            parent, pos = b, [0, 0, -length]
+        _add_limb(torso, [0, sign * seg.shoulder_width / 2, seg.torso], side, arm_parts, M, H, joint_args)
 
     # Legs.
     foot_m = mr["foot"] * M
     foot_cx = (params.ankle_to_toe - params.ankle_to_heel) / 2
     for side, sign in (("l", 1.0), ("r", -1.0)):
-        parent, pos = pelvis, [0, sign * params.stance_width / 2, -seg.pelvis / 2]
-        for part, length, kinds in (("thigh", seg.thigh, LEG_KINDS[:3]), ("shank", seg.shank, LEG_KINDS[3:4])):
-            m = mr[part] * M
-            rad = anth.RADIUS_RATIO[part] * H
-            b = parent.add_body(name=f"{side}_{part}", pos=pos, mass=m, explicitinertial=True,
-                                ipos=[0, 0, -anth.COM_RATIO[part] * length],
-                                inertia=_limb_inertia(m, length, part, rad))
-            for kind in kinds:
-                _add_joint(b, f"{side}_{kind}", kind, side, params, names, ranges, limits)
-            b.add_geom(name=f"{side}_{part}", type=_G.mjGEOM_CAPSULE, fromto=[0, 0, -rad, 0, 0, -length + rad],
-                       size=[rad, 0, 0], rgba=[0.6, 0.6, 0.65, 1], **_BODY_GEOM)
-            parent, pos = b, [0, 0, -length]
+        leg_parts = (("thigh", seg.thigh, LEG_KINDS[:3]), ("shank", seg.shank, LEG_KINDS[3:4]))
+        parent, pos = _add_limb(pelvis, [0, sign * params.stance_width / 2, -seg.pelvis / 2], side, leg_parts, M, H,
+                                joint_args)
         foot = parent.add_body(name=f"{side}_foot", pos=pos, mass=foot_m, explicitinertial=True,
                                ipos=[foot_cx, 0, -seg.ankle_height / 2],
                                inertia=_box_inertia(foot_m, params.foot_length, params.foot_width, seg.ankle_height))
         for kind in LEG_KINDS[4:]:
-            _add_joint(foot, f"{side}_{kind}", kind, side, params, names, ranges, limits)
+            _add_joint(foot, f"{side}_{kind}", kind, side, *joint_args)
         foot.add_geom(name=f"{side}_foot", type=_G.mjGEOM_BOX, pos=[foot_cx, 0, -seg.ankle_height / 2],
                       size=[params.foot_length / 2, params.foot_width / 2, seg.ankle_height / 2],
                       rgba=[0.3, 0.3, 0.35, 1], contype=2, conaffinity=1, condim=3,

@@ -11,7 +11,7 @@ import dataclasses
 from dataclasses import dataclass, field
 from typing import Mapping
 
-from humanoid_push_envs.errors import ConfigError, check_range
+from humanoid_push_envs.errors import ConfigError, check_range, config_from_value
 
 #: Actuated joint kinds, in the order the builder creates them on each side.
 LEG_KINDS = ("hip_yaw", "hip_roll", "hip_pitch", "knee", "ankle_pitch", "ankle_roll")
@@ -172,9 +172,5 @@ def resolve_params(model: "str | HumanoidParams | Mapping") -> HumanoidParams:
                               "or pass a HumanoidParams")
         return PRESETS[model]
     if isinstance(model, Mapping):
-        names = {f.name for f in dataclasses.fields(HumanoidParams)}
-        unknown = set(model) - names
-        if unknown:
-            raise ConfigError(f"model has unknown fields {sorted(unknown)}; allowed {sorted(names)}")
-        return HumanoidParams(**model)
+        return config_from_value(HumanoidParams, dict(model), "model")
     raise ConfigError(f"model must be a preset name, HumanoidParams or dict, got {type(model).__name__}")
