@@ -1,0 +1,111 @@
+"""Analytic stability regions of standing balance (thesis 3.3) and the push limits they imply.
+
+ξ = x + ẋ/ω is the capture point. COP balancing (ankle strategy) recovers iff δ⁻ < ξ < δ⁺ (Eq. 3.15).
+CMP balancing (hip strategy, bang-bang flywheel of Eqs. 3.19-3.26) widens this by a margin M past each edge.
+
+**Correction to Eq. (3.26).** With a = τ_max/(m g) and z = e^{ωT}, Eq. (3.24) reads
+(ξ0 − δ⁺ − a) z² + 2 a z − a < 0, i.e. ξ0 − δ⁺ < a (z − 1)² / z² = a (1 − e^{−ωT})². The printed Eq. (3.26)
+has a (e^{ωT} − 1)², which drops the 1/z² when solving (3.24) for ξ0 and overstates the margin about
+four-fold for thesis72 (0.058 m against 0.0144 m). The closed-loop simulation of the bang-bang controller
+(tests/test_simple_models_sim.py) falls for capture points between the two bounds, so the corrected
+margin is the default; ``form="thesis"`` gives the printed one. A coast phase between the two torque
+pulses does not help: with u·w = T_max² the product (1 − e^{−ωu})(1 − e^{−ωw}) peaks at u = w.
+
+A push of impulse J on a robot at rest gives Δv = J/m; the largest recoverable one from x = 0 is
+Δv = edge · ω for the support edge in the push direction.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from baselines.simple_models.params import SimpleModelParams
+from humanoid_push_envs.errors import check_choice
+
+
+def capture_point(x, xd, omega: float):
+    """ξ = x + ẋ/ω (Eq. 3.15)."""
+    return np.asarray(x) + np.asarray(xd) / omega
+
+
+def cop_stable(p: SimpleModelParams, x, xd) -> np.ndarray:
+    """COP-balancing region, Eq. (3.15): δ⁻ < x + ẋ/ω < δ⁺ (sagittal)."""
+    xi = capture_point(x, xd, p.omega)
+    return (p.foot_back < xi) & (xi < p.foot_front)
+
+
+def t_max(p: SimpleModelParams) -> float:
+    """Longest bang-bang half period that keeps |θ| ≤ θ_max, Eq. (3.23): √(I θ_max / τ_max) (s)."""
+    if p.tau_max == 0:
+        return 0.0
+    return math.sqrt(p.flywheel_inertia * p.theta_max / p.tau_max)
+
+
+MARGIN_FORMS = ("corrected", "thesis")
+
+
+def cmp_margin(p: SimpleModelParams, form: str = "corrected") -> float:
+    """How far CMP balancing moves the capture-point bound past each foot edge (m).
+
+    ``"corrected"``: a (1 − e^{−ω T_max})², solved from Eq. (3.24); ``"thesis"``: a (e^{ω T_max} − 1)² as
+    printed in Eq. (3.26). See the module docstring.
+    """
+    check_choice("form", form, MARGIN_FORMS)
+    a = p.tau_max / (p.mass * p.gravity)
+    z = math.exp(p.omega * t_max(p))
+    return a * (1.0 - 1.0 / z) ** 2 if form == "corrected" else a * (z - 1.0) ** 2
+
+
+def cmp_stable(p: SimpleModelParams, x, xd, form: str = "corrected") -> np.ndarray:
+    """CMP-balancing (bang-bang flywheel) region, Eq. (3.26) (corrected margin by default)."""
+    xi = capture_point(x, xd, p.omega)
+    m = cmp_margin(p, form)
+    return (p.foot_back - m < xi) & (xi < p.foot_front + m)
+
+
+def bang_bang_half_period(p: SimpleModelParams, xi0: float, target: float) -> float:
+    """Smallest T ≤ T_max of the bang-bang profile (3.19) that brings ξ(2T) to ``target`` (Eqs. 3.24-3.25).
+
+    With the COP held at the edge δ on the side of the fall and a = τ_max/(m g), the capture point after
+    the profile is ξ(2T) − δ = (ξ0 − δ − a) z² + 2 a z − a with z = e^{ωT}. Returns T_max when the target
+    cannot be reached, 0 when no flywheel action is needed.
+    """
+    sign = 1.0 if xi0 >= 0 else -1.0
+    delta = p.foot_front if sign > 0 else p.foot_back
+    a = p.tau_max / (p.mass * p.gravity)
+    e0 = sign * (xi0 - delta)  # distance beyond the edge, > 0 when falling out of COP balancing
+    et = sign * (target - delta)
+    if e0 <= et or a == 0:
+        return 0.0
+    # (e0 - a) z^2 + 2 a z - a - et = 0, root in [1, z_max]
+    z_max = math.exp(p.omega * t_max(p))
+    qa, qb, qc = e0 - a, 2 * a, -a - et
+    if abs(qa) < 1e-15:
+        z = -qc / qb
+    else:
+        disc = qb * qb - 4 * qa * qc
+        if disc < 0:
+            return t_max(p)
+        roots = [(-qb + s * math.sqrt(disc)) / (2 * qa) for s in (1.0, -1.0)]
+        good = [r for r in roots if 1.0 - 1e-12 <= r]
+        if not good:
+            return t_max(p)
+        z = min(good)
+    return min(t_max(p), math.log(max(z, 1.0)) / p.omega)
+
+
+def push_limits(p: SimpleModelParams) -> dict[str, dict[str, float]]:
+    """Largest recoverable push from rest (x = ẋ = 0) per standing strategy, as Δv (m/s) and J (N·s).
+
+    Directions: forward (toe edge), backward (heel edge), lateral (outer edge of the double support).
+    """
+    w = p.omega
+    lateral = p.stance_width / 2 + p.foot_width / 2
+    out = {}
+    for name, extra in (("ankle", 0.0), ("hip", cmp_margin(p)), ("hip_eq326_as_printed", cmp_margin(p, "thesis"))):
+        for direction, edge in (("forward", p.foot_front), ("backward", -p.foot_back), ("lateral", lateral)):
+            dv = (edge + extra) * w
+            out[f"{name}_{direction}"] = {"delta_v": dv, "impulse": dv * p.mass}
+    return out
