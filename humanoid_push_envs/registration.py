@@ -12,6 +12,9 @@ import gymnasium as gym
 ENV_IDS: dict[str, str] = {
     "HumanoidPush/Stand-v0": "humanoid_push_envs.envs:make_stand",
     "HumanoidPush/Walk-v0": "humanoid_push_envs.envs:make_walk",
+    "HumanoidPush/LIPM-v0": "humanoid_push_envs.envs:make_lipm",
+    "HumanoidPush/LIPMFlywheel-v0": "humanoid_push_envs.envs:make_lipm_flywheel",
+    "HumanoidPush/LIPMStep-v0": "humanoid_push_envs.envs:make_lipm_step",
 }
 
 

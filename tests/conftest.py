@@ -23,11 +23,19 @@ CHECKER_WARNING_WHITELIST = (
     r".*A Box observation space maximum value is infinity.*",
 )
 
-MUJOCO_IDS = [i for i, ep in ENV_IDS.items() if ep.startswith("humanoid_push_envs.envs:")]
+MUJOCO_IDS = ["HumanoidPush/Stand-v0", "HumanoidPush/Walk-v0"]
+SIMPLE_IDS = ["HumanoidPush/LIPM-v0", "HumanoidPush/LIPMFlywheel-v0", "HumanoidPush/LIPMStep-v0"]
+assert sorted(MUJOCO_IDS + SIMPLE_IDS) == sorted(ENV_IDS), "a registered id is missing from the test lists"
 
 
 @pytest.fixture(params=MUJOCO_IDS)
 def mujoco_id(request) -> str:
+    return request.param
+
+
+@pytest.fixture(params=MUJOCO_IDS + SIMPLE_IDS)
+def env_id(request) -> str:
+    """Every registered id."""
     return request.param
 
 

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 from gymnasium.utils.env_checker import check_env as gym_check_env
 
-from tests.conftest import rollout, strict_warnings
+from tests.conftest import MUJOCO_IDS, rollout, strict_warnings
 
 
 def _actions(env, n, seed=0):
@@ -18,24 +18,28 @@ def _actions(env, n, seed=0):
     return [rng.uniform(-0.3, 0.3, env.action_space.shape).astype(np.float32) for _ in range(n)]
 
 
-def test_gymnasium_check_env(mujoco_id):
-    env = gym.make(mujoco_id)
+def test_gymnasium_check_env(env_id):
+    env = gym.make(env_id)
     with strict_warnings():
         gym_check_env(env.unwrapped, skip_render_check=True)
 
 
-def test_sb3_check_env(mujoco_id):
+def test_sb3_check_env(env_id):
     from stable_baselines3.common.env_checker import check_env as sb3_check_env
 
-    env = gym.make(mujoco_id)
+    env = gym.make(env_id)
     with strict_warnings():
         sb3_check_env(env.unwrapped, warn=True)
 
 
-def test_seeded_determinism_bitwise_over_1000_steps(mujoco_id):
+def test_seeded_determinism_bitwise_over_1000_steps(env_id):
     kwargs = dict(push={"first_time": 0.2, "interval_range": (0.3, 0.5), "impulse_range": (5.0, 30.0)},
-                  sensor_noise={"joint_pos": 1e-3, "imu_gyro": 1e-2}, episode_length_s=1.5)
-    a, b = gym.make(mujoco_id, **kwargs), gym.make(mujoco_id, **kwargs)
+                  episode_length_s=1.5)
+    if env_id in MUJOCO_IDS:
+        kwargs["sensor_noise"] = {"joint_pos": 1e-3, "imu_gyro": 1e-2}
+    else:
+        kwargs["reset_noise_scale"] = 0.01
+    a, b = gym.make(env_id, **kwargs), gym.make(env_id, **kwargs)
     actions = _actions(a, 1000)
     obs_a, rew_a, push_a = rollout(a, actions, seed=123)
     obs_b, rew_b, push_b = rollout(b, actions, seed=123)
@@ -46,18 +50,18 @@ def test_seeded_determinism_bitwise_over_1000_steps(mujoco_id):
     assert not np.array_equal(obs_a[:51], obs_c)
 
 
-def test_reset_after_episode_equals_fresh_reset(mujoco_id):
-    used = gym.make(mujoco_id, episode_length_s=0.25)
+def test_reset_after_episode_equals_fresh_reset(env_id):
+    used = gym.make(env_id, episode_length_s=0.25)
     used.reset(seed=5)
     for a in _actions(used, 150):  # 100 steps per episode: crosses one truncation
         *_, term, trunc, _ = used.step(a)
         if term or trunc:
             used.reset()
-    fresh = gym.make(mujoco_id, episode_length_s=0.25)
+    fresh = gym.make(env_id, episode_length_s=0.25)
     o1, i1 = used.reset(seed=9)
     o2, i2 = fresh.reset(seed=9)
     assert np.array_equal(o1, o2)
-    for k in ("com_pos", "com_vel", "cop", "foot_pos"):
+    for k in ("com_pos", "com_vel", "cop", "capture_point"):
         assert np.array_equal(i1[k], i2[k])
     acts = _actions(used, 100, seed=3)
     r1 = rollout(used, acts, seed=9)
@@ -65,8 +69,8 @@ def test_reset_after_episode_equals_fresh_reset(mujoco_id):
     assert np.array_equal(r1[0], r2[0]) and np.array_equal(r1[1], r2[1])
 
 
-def test_pickle_round_trip_continues_bitwise(mujoco_id):
-    env = gym.make(mujoco_id, push={"first_time": 0.1, "interval_range": (0.2, 0.3)})
+def test_pickle_round_trip_continues_bitwise(env_id):
+    env = gym.make(env_id, push={"first_time": 0.1, "interval_range": (0.2, 0.3)})
     env.reset(seed=4)
     acts = _actions(env, 200, seed=1)
     for a in acts[:100]:
@@ -80,8 +84,8 @@ def test_pickle_round_trip_continues_bitwise(mujoco_id):
     assert [p.as_dict() for p in env.unwrapped.push_history] == [p.as_dict() for p in clone.unwrapped.push_history]
 
 
-def test_sync_and_async_vector_envs_agree(mujoco_id):
-    fns = [lambda: gym.make(mujoco_id, episode_length_s=0.2) for _ in range(2)]
+def test_sync_and_async_vector_envs_agree(env_id):
+    fns = [lambda: gym.make(env_id, episode_length_s=0.2) for _ in range(2)]
     sync = gym.vector.SyncVectorEnv(fns)
     asyn = gym.vector.AsyncVectorEnv(fns)
     try:

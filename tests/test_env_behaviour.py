@@ -161,12 +161,12 @@ def test_privileged_truth_in_info_not_in_observation(env):
     assert info["foot_pos"][1, 1] < info["cop"][1] < info["foot_pos"][0, 1]
 
 
-def test_reward_terms_sum_to_reward(mujoco_id):
-    env = gym.make(mujoco_id)
+def test_reward_terms_sum_to_reward(env_id):
+    env = gym.make(env_id)
     env.reset(seed=0)
     rng = np.random.default_rng(0)
     for _ in range(50):
-        _, r, term, _, info = env.step(rng.uniform(-0.2, 0.2, 21))
+        _, r, term, _, info = env.step(rng.uniform(-0.2, 0.2, env.action_space.shape))
         assert r == pytest.approx(sum(info["reward_terms"].values()), abs=1e-12)
         assert set(info["reward_terms"]) == set(env.unwrapped.DEFAULT_REWARD_WEIGHTS)
         if term:

@@ -5,6 +5,7 @@ from __future__ import annotations
 from gymnasium.wrappers import TimeLimit
 
 from humanoid_push_envs.envs.base import HumanoidPushEnv
+from humanoid_push_envs.envs.lipm_envs import LIPMEnv, LIPMFlywheelEnv, LIPMStepEnv
 from humanoid_push_envs.envs.stand import StandEnv
 from humanoid_push_envs.envs.walk import WalkEnv
 from humanoid_push_envs.errors import check_range
@@ -27,4 +28,17 @@ def make_walk(episode_length_s: float = 20.0, **kwargs) -> TimeLimit:
     return _time_limited(WalkEnv(**kwargs), episode_length_s)
 
 
-__all__ = ["HumanoidPushEnv", "StandEnv", "WalkEnv", "make_stand", "make_walk"]
+def _simple(cls, default_length: float):
+    def make(episode_length_s: float = default_length, **kwargs) -> TimeLimit:
+        return _time_limited(cls(**kwargs), episode_length_s)
+
+    make.__doc__ = f"{cls.__name__} with an episode of ``episode_length_s`` seconds (default {default_length:g})."
+    return make
+
+
+make_lipm = _simple(LIPMEnv, 5.0)
+make_lipm_flywheel = _simple(LIPMFlywheelEnv, 5.0)
+make_lipm_step = _simple(LIPMStepEnv, 5.0)
+
+__all__ = ["HumanoidPushEnv", "LIPMEnv", "LIPMFlywheelEnv", "LIPMStepEnv", "StandEnv", "WalkEnv", "make_lipm",
+           "make_lipm_flywheel", "make_lipm_step", "make_stand", "make_walk"]

@@ -1,0 +1,189 @@
+"""Shared plumbing of the pure-numpy simple-model envs (no MuJoCo): LIPM, LIPM + flywheel, LIPM + stepping.
+
+State per horizontal axis (x sagittal, y lateral): COM position and velocity, COP, and for the flywheel
+env the flywheel angle and rate. The dynamics are the exactly discretized models of
+:mod:`baselines.simple_models.lipm`, with the push entering as an external acceleration F/m averaged over
+each control step (so the applied impulse is exact). Pushes use the same :class:`PushConfig` and report the
+same ``info["push"]`` / ``info["push_finished"]`` records as the MuJoCo envs; the pushed "body" is the point
+mass, so ``push.body`` and ``push.point`` must stay at their defaults.
+"""
+
+from __future__ import annotations
+
+import abc
+import math
+
+import gymnasium as gym
+import numpy as np
+
+from baselines.simple_models.lipm import StateSpace
+from baselines.simple_models.params import SimpleModelParams, resolve
+from humanoid_push_envs.errors import ActionError, ConfigError, check_choice, check_range
+from humanoid_push_envs.pushes import PushConfig, PushScheduler
+from humanoid_push_envs.sensors import ObservationLayout
+
+
+def with_external_acceleration(model: StateSpace) -> StateSpace:
+    """Append an input column for an external acceleration on ẋ (Eq. 3.8 with a = f/m)."""
+    col = np.zeros((model.A.shape[0], 1))
+    col[model.state_names.index("xd"), 0] = 1.0
+    return StateSpace(model.A, np.hstack([model.B, col]), model.state_names, model.input_names + ("a_ext",))
+
+
+class SimpleModelPushEnv(gym.Env, metaclass=abc.ABCMeta):
+    """Base of the simple-model envs.
+
+    Args:
+        params: preset name (``"thesis72"``), :class:`SimpleModelParams`, or dict of its fields.
+        control_dt: step period (s).
+        action_mode: ``"rate"`` (a → COP rate a·max_cop_rate) or ``"target"`` (a → COP target over the
+            support; the COP moves toward it at up to max_cop_rate).
+        max_cop_rate: COP speed limit (m/s).
+        push: :class:`PushConfig` or dict (impulses on the point mass).
+        reset_noise_scale: initial COM position noise, uniform ±scale (m), and speed noise N(0, scale²) m/s.
+        reward_weights: overrides of the named reward terms.
+    """
+
+    metadata = {"render_modes": []}
+    DEFAULT_REWARD_WEIGHTS = {"alive": 1.0, "capture_point": 10.0, "effort": 0.01}
+    ACTION_MODES = ("rate", "target")
+
+    def __init__(self, params="thesis72", control_dt: float = 0.01, action_mode: str = "rate",
+                 max_cop_rate: float = 2.0, push=None, reset_noise_scale: float = 0.0,
+                 reward_weights: dict | None = None):
+        self.params: SimpleModelParams = resolve(params)
+        self.control_dt = check_range("control_dt", control_dt, 1e-4, 0.1)
+        self.action_mode = check_choice("action_mode", action_mode, self.ACTION_MODES)
+        self.max_cop_rate = check_range("max_cop_rate", max_cop_rate, 0.0, 100.0, lo_open=True)
+        self.push_config = PushConfig.from_value(push)
+        if self.push_config.body != "torso" or self.push_config.point is not None:
+            raise ConfigError("push.body and push.point do not apply to a point-mass model; leave them unset")
+        self.reset_noise_scale = check_range("reset_noise_scale", reset_noise_scale, 0.0, 0.05)
+        weights = dict(self.DEFAULT_REWARD_WEIGHTS)
+        for k, v in (reward_weights or {}).items():
+            if k not in weights:
+                raise ConfigError(f"reward_weights has unknown term {k!r}; terms are {sorted(weights)}")
+            weights[k] = check_range(f"reward_weights[{k!r}]", v, -1e6, 1e6)
+        self.reward_weights = weights
+        self.omega = self.params.omega
+        self._push = PushScheduler(self.push_config, self.params.mass)
+        self.push_history = self._push.history
+        groups = self._obs_groups()
+        self.obs_layout = ObservationLayout(groups)
+        self.observation_space = gym.spaces.Box(-np.inf, np.inf, (self.obs_layout.size,), np.float32)
+        self.action_space = gym.spaces.Box(-1.0, 1.0, (self._action_size(),), np.float32)
+        self._time = 0.0
+
+    # --- hooks --------------------------------------------------------------------------------------
+    @abc.abstractmethod
+    def _obs_groups(self) -> list[tuple[str, int]]: ...
+
+    @abc.abstractmethod
+    def _action_size(self) -> int: ...
+
+    @abc.abstractmethod
+    def _reset_state(self, rng: np.random.Generator, options: dict) -> None: ...
+
+    @abc.abstractmethod
+    def _advance(self, a: list, accel: tuple[float, float]) -> None:
+        """Integrate one control step with the validated action (floats) and the push acceleration (m/s²)."""
+
+    @abc.abstractmethod
+    def _observation(self) -> list[float]: ...
+
+    @abc.abstractmethod
+    def _com(self) -> tuple[float, float, float, float]:
+        """(x, y, ẋ, ẏ) of the COM."""
+
+    @abc.abstractmethod
+    def _cop(self) -> tuple[float, float]: ...
+
+    @abc.abstractmethod
+    def _fall_reason(self, xi: tuple[float, float]) -> str | None:
+        """Why the capture point ``xi`` is beyond every support the model can still reach, or None."""
+
+    @abc.abstractmethod
+    def _support_centre(self) -> tuple[float, float]: ...
+
+    # --- COP helpers ------------------------------------------------------------------------------------
+    def _cop_rate(self, a_cop: list, cop: float, lo: float, hi: float, i: int) -> float:
+        """COP rate (m/s) for one axis from the action, limited so that the COP stays in [lo, hi]."""
+        r, dt = self.max_cop_rate, self.control_dt
+        if self.action_mode == "rate":
+            u = a_cop[i] * r
+        else:
+            target = lo + (a_cop[i] + 1.0) * 0.5 * (hi - lo)
+            u = min(r, max(-r, (target - cop) / dt))
+        return min((hi - cop) / dt, max((lo - cop) / dt, u))
+
+    # --- gymnasium API ------------------------------------------------------------------------------------
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        super().reset(seed=seed)
+        self._time = 0.0
+        self._push.reset()
+        self._reset_state(self.np_random, dict(options or {}))
+        return self._obs(), self._info(None, {})
+
+
+    def _validate(self, action) -> tuple[list[float], bool]:
+        """The action as Python floats clipped to [-1, 1], and whether clipping changed it; errors on bad input.
+
+        Plain floats, not an array: on 2-6 numbers Python arithmetic is several times faster than numpy.
+        """
+        if type(action) is np.ndarray and action.shape == self.action_space.shape:
+            vals = action.tolist()
+        else:
+            arr = np.asarray(action, dtype=np.float64)
+            if arr.shape != self.action_space.shape:
+                raise ActionError(f"action has shape {arr.shape}; expected {self.action_space.shape}")
+            vals = arr.tolist()
+        clipped = False
+        for i, v in enumerate(vals):
+            if not math.isfinite(v):
+                bad = [j for j, w in enumerate(vals) if not math.isfinite(w)]
+                raise ActionError(f"action contains NaN or inf at indices {bad}")
+            if v > 1.0 or v < -1.0:
+                vals[i] = 1.0 if v > 1.0 else -1.0
+                clipped = True
+        return vals, clipped
+
+    def step(self, action):
+        a, clipped = self._validate(action)
+        dt = self.control_dt
+        push = self._push
+        force, finished = (None, None)
+        if push.active or self._time + dt > push.next_start:
+            force, finished = push.force(self._time, dt, lambda: 0.0, self.np_random)
+        m = self.params.mass
+        accel = (0.0, 0.0) if force is None else (float(force[0]) / m, float(force[1]) / m)
+        self._advance(a, accel)
+        self._time += dt
+        x, y, vx, vy = self._com()
+        xi = (x + vx / self.omega, y + vy / self.omega)
+        cx, cy = self._support_centre()
+        w = self.reward_weights
+        ex, ey = xi[0] - cx, xi[1] - cy
+        terms = {"alive": w["alive"], "capture_point": -w["capture_point"] * (ex * ex + ey * ey),
+                 "effort": -w["effort"] * sum(v * v for v in a) / len(a)}
+        reason = self._fall_reason(xi)
+        info = self._info(force, terms, (x, y, vx, vy), xi)
+        info["action_clipped"] = clipped
+        if finished is not None:
+            info["push_finished"] = finished.as_dict()
+        if reason is not None:
+            info["termination"] = reason
+        return self._obs(), terms["alive"] + terms["capture_point"] + terms["effort"], reason is not None, \
+            False, info
+
+    def _obs(self) -> np.ndarray:
+        return np.array(self._observation(), dtype=np.float32)
+
+    def _info(self, force, terms: dict, com=None, xi=None) -> dict:
+        x, y, vx, vy = self._com() if com is None else com
+        if xi is None:
+            xi = (x + vx / self.omega, y + vy / self.omega)
+        z = self.params.com_height
+        pos = np.array([x, y, z])
+        return {"time": self._time, "com_pos": pos, "com_vel": np.array([vx, vy, 0.0]), "cop": np.array(self._cop()),
+                "capture_point": np.array(xi), "push": self._push.state(force, pos), "reward_terms": terms,
+                "physics_diverged": False}

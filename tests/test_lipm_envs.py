@@ -1,0 +1,173 @@
+"""The pure-numpy simple-model envs: dynamics, pushes, fall rules, stepping and validation."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from baselines.simple_models import THESIS72 as p
+from baselines.simple_models.controllers import cop_feedback
+from baselines.simple_models.regions import cmp_margin
+from humanoid_push_envs.envs import LIPMEnv, LIPMFlywheelEnv, LIPMStepEnv
+from humanoid_push_envs.errors import ActionError, ConfigError
+
+
+def _forward_push(J, duration=1e-3):
+    return {"impulse_range": (J, J), "direction_deg": 0.0, "first_time": 0.05, "duration": duration,
+            "max_pushes": 1}
+
+
+def _ankle_policy(env):
+    """Capture-point COP law (target mode, unlimited rate in effect): a = COP target over the support."""
+    (xlo, xhi), (ylo, yhi) = env._lim
+
+    def act(obs):
+        x, y, vx, vy = obs[0], obs[1], obs[2], obs[3]
+        cx = cop_feedback(p, x, vx)
+        cy = min(yhi, max(ylo, 3.0 * (y + vy / p.omega)))
+        return np.array([2 * (cx - xlo) / (xhi - xlo) - 1, 2 * (cy - ylo) / (yhi - ylo) - 1], np.float32)
+
+    return act
+
+
+@pytest.mark.parametrize("J,survives", [(22.2, True), (23.0, False)])
+def test_lipm_fall_rule_is_the_ankle_bound(J, survives):
+    """A near-instantaneous forward push: the capture-point controller survives just below 22.55 N·s, and the
+    env ends the episode at once above it (the capture point left the support). The controller sees the push
+    one 2 ms step late, which costs a factor e^{-ω dt} (0.6 %) of the bound."""
+    env = LIPMEnv(action_mode="target", control_dt=0.002, max_cop_rate=100.0, push=_forward_push(J))
+    obs, _ = env.reset(seed=0)
+    act = _ankle_policy(env)
+    terminated, steps = False, 0
+    while not terminated and steps < 2500:
+        obs, _, terminated, _, info = env.step(act(obs))
+        steps += 1
+    assert terminated is (not survives)
+    if not survives:
+        assert info["termination"] == "capture_point_outside_support" and steps <= 30
+    else:
+        assert abs(info["com_vel"][0]) < 1e-2
+
+
+def test_push_changes_momentum_by_the_impulse():
+    """Linear dynamics: the difference between pushed and unpushed runs after a short pulse is Δv = J/m."""
+    runs = []
+    for J in (0.0, 7.2):
+        env = LIPMEnv(push=_forward_push(J, duration=0.005) if J else {"enabled": False})
+        env.reset(seed=0)
+        for _ in range(7):
+            _, _, _, _, info = env.step(np.zeros(2, np.float32))
+        runs.append(info)
+    dv = runs[1]["com_vel"][0] - runs[0]["com_vel"][0]
+    assert dv == pytest.approx(7.2 / 72.0, rel=2e-3)  # ω²·x·dt corrections during 20 ms are ~1e-3
+
+
+def test_push_records_in_physical_units():
+    env = LIPMEnv(push={"impulse_range": (10.0, 10.0), "first_time": 0.1, "duration": 0.1, "max_pushes": 1})
+    env.reset(seed=3)
+    records = []
+    for _ in range(40):
+        _, _, _, _, info = env.step(np.zeros(2, np.float32))
+        if "push_finished" in info:
+            records.append(info["push_finished"])
+    assert len(records) == 1
+    assert records[0]["impulse"] == pytest.approx(10.0, rel=1e-12)
+    assert records[0]["delta_v"] == pytest.approx(10.0 / 72.0, rel=1e-12)
+
+
+def test_cop_stays_in_the_support_and_rate_is_limited():
+    env = LIPMEnv(action_mode="rate", max_cop_rate=1.0, push={"enabled": False})
+    env.reset(seed=0)
+    prev = env._cop()
+    for _ in range(50):
+        _, _, term, _, info = env.step(np.array([1.0, -1.0], np.float32))
+        cop = info["cop"]
+        assert p.foot_back <= cop[0] <= p.foot_front
+        assert abs(cop[0] - prev[0]) <= 1.0 * env.control_dt + 1e-12
+        prev = cop
+        if term:
+            break
+    assert cop[0] == pytest.approx(p.foot_front)
+
+
+def test_flywheel_env_extends_the_recoverable_region():
+    """A push between the ankle and hip bounds: recoverable only with the flywheel, which stays in range."""
+    J = 24.5  # ankle bound 22.55 N·s, hip bound 25.79 N·s
+    env = LIPMFlywheelEnv(action_mode="target", max_cop_rate=100.0, push=_forward_push(J))
+    obs, _ = env.reset(seed=0)
+    assert not LIPMEnv(push=_forward_push(J))._fall_reason((J / 72 / p.omega + 1e-9, 0.0)) is None
+    from baselines.simple_models.controllers import BangBangFlywheel
+
+    ctrl, t0 = BangBangFlywheel(p), None
+    for k in range(400):
+        t = k * env.control_dt
+        if t0 is None and obs[2] > 0.1:
+            t0 = t
+        cop, tau = ctrl(t - t0, obs[0], obs[2]) if t0 is not None else (0.0, 0.0)
+        a = np.array([cop / p.foot_front, 0.0, tau / p.tau_max, 0.0], np.float32)
+        obs, _, term, _, info = env.step(a)
+        assert not term
+        assert abs(obs[env.obs_layout["theta"]][0]) <= p.theta_max + 1e-9
+    assert abs(info["com_vel"][0]) < 0.05
+    assert env._margin == pytest.approx(cmp_margin(p))
+
+
+def test_step_env_places_the_foot_and_widens_the_support():
+    env = LIPMStepEnv(push={"enabled": False})
+    obs, info = env.reset(seed=0)
+    lay = env.obs_layout
+    a = np.array([0.0, 0.0, 0.6, 0.0, -1.0, -1.0], np.float32)  # right foot 0.3 m forward, 0.2 s
+    obs, _, _, _, info = env.step(a)
+    assert obs[lay["phase"]][0] == -1.0 and info["swing_foot"] == "right"
+    assert 0.18 < obs[lay["time_to_touchdown"]][0] <= 0.2
+    hold = np.zeros(6, np.float32)
+    for _ in range(25):
+        obs, _, term, _, info = env.step(hold)
+    assert obs[lay["phase"]][0] == 0.0 and info["swing_foot"] is None
+    feet = obs[lay["feet"]].reshape(2, 2)
+    assert feet[1, 0] == pytest.approx(0.3, abs=1e-6)
+    gap = env.min_width + 0.5 * (env.max_width - env.min_width)
+    assert feet[0, 1] - feet[1, 1] == pytest.approx(gap, abs=1e-6)
+    assert env._poly[:, 0].max() == pytest.approx(0.3 + p.foot_front)
+
+
+def test_step_recovers_a_push_beyond_the_hip_bound():
+    """40 N·s forward: beyond ankle and hip; a step of the right foot 0.45 m ahead and out to the side (the lateral
+    capture step of Eq. 3.34 lands outside the falling side), then capture-point COP
+    control over the new double support, brings the COM to rest."""
+    env = LIPMStepEnv(action_mode="target", max_cop_rate=100.0, push=_forward_push(40.0))
+    obs, _ = env.reset(seed=0)
+    stepped = False
+    for _ in range(400):
+        lo, hi = env._poly.min(axis=0), env._poly.max(axis=0)
+        centre = 0.5 * (lo + hi)
+        xi = obs[0:2] + obs[2:4] / p.omega
+        cop = np.clip(centre + 3.0 * (xi - centre), lo, hi)
+        a = np.zeros(6, np.float32)
+        a[:2] = 2 * (cop - lo) / np.maximum(hi - lo, 1e-9) - 1
+        if not stepped and obs[2] > 0.3:
+            a[2:] = [0.9, 0.25, -1.0, -1.0]  # right foot 0.45 m ahead, 0.35 m from the left (outward), quickest
+            stepped = True
+        obs, _, term, _, info = env.step(a)
+        assert not term, info.get("termination")
+    assert stepped and info["feet"][1, 0] == pytest.approx(0.45, abs=1e-6)
+    assert abs(info["com_vel"][0]) < 0.02
+
+
+def test_simple_env_validation():
+    with pytest.raises(ConfigError, match="action_mode"):
+        LIPMEnv(action_mode="torque")
+    with pytest.raises(ConfigError, match="push.body and push.point"):
+        LIPMEnv(push={"body": "pelvis"})
+    with pytest.raises(ConfigError, match="max_width"):
+        LIPMStepEnv(min_width=0.4, max_width=0.2)
+    with pytest.raises(ConfigError, match="not a preset"):
+        LIPMEnv(params="atlas")
+    env = LIPMEnv()
+    env.reset(seed=0)
+    with pytest.raises(ActionError, match="shape"):
+        env.step(np.zeros(3))
+    with pytest.raises(ActionError, match="NaN or inf"):
+        env.step(np.array([np.nan, 0.0]))
+    _, _, _, _, info = env.step(np.array([3.0, 0.0]))
+    assert info["action_clipped"]

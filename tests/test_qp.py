@@ -1,0 +1,89 @@
+"""The QP layer: statuses, exactness (KKT residual), and agreement of the backends on the project's QPs."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from baselines.qp import QPProblem, QPSolveError, QPStatus, make_solver, solve_qp
+from baselines.simple_models import THESIS72
+from baselines.simple_models.controllers import FlywheelMPC
+from humanoid_push_envs.errors import ConfigError
+
+BACKENDS = ["daqp", "osqp"]
+
+
+def _random_qp(seed: int, n=12, m=8):
+    rng = np.random.default_rng(seed)
+    M = rng.normal(size=(n, n))
+    H = M @ M.T + 0.1 * np.eye(n)
+    A = rng.normal(size=(m, n))
+    lo, hi = -rng.uniform(0.1, 1, m), rng.uniform(0.1, 1, m)
+    lo[0] = hi[0] = 0.2  # one equality
+    return QPProblem(H, rng.normal(size=n), A, lo, hi)
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+@pytest.mark.parametrize("seed", range(5))
+def test_kkt_residual_below_1e_6(backend, seed):
+    p = _random_qp(seed)
+    r = make_solver(backend).solve(p)
+    assert r.status is QPStatus.SOLVED and r.ok
+    assert p.kkt_residual(r.x, r.y) <= 1e-6
+
+
+def test_backends_agree_on_the_flywheel_mpc_qp():
+    """The receding-horizon QP of Eqs. (3.27)-(3.28) for a pushed state, where the θ limit is active."""
+    mpc = FlywheelMPC(THESIS72)
+    prob = mpc.problem(np.array([0.0, 0.0, 0.34, 0.0]))
+    res = {b: make_solver(b).solve(prob) for b in BACKENDS}
+    for b, r in res.items():
+        assert r.ok, b
+        assert prob.kkt_residual(r.x, r.y) <= 1e-6, b
+    # The applied input and the optimal value agree; late-horizon torques are nearly free (R_τ = 1e-5 on an
+    # input with a tiny effect: cond(H) ~ 4e10), so those entries may differ along the flat directions.
+    np.testing.assert_allclose(res["osqp"].x[:2], res["daqp"].x[:2], atol=1e-5)
+    assert res["osqp"].objective == pytest.approx(res["daqp"].objective, rel=1e-7)
+    assert np.any(np.abs(res["daqp"].y[100:]) > 0)  # some θ constraints are active
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_infeasible_is_reported_not_hidden(backend):
+    A = np.array([[1.0, 0.0], [1.0, 0.0]])
+    r = solve_qp(np.eye(2), np.zeros(2), A, [1.0, -np.inf], [np.inf, 0.0], backend=backend)
+    assert r.status is QPStatus.PRIMAL_INFEASIBLE and not r.ok
+    assert np.all(np.isfinite(r.x))
+    with pytest.raises(QPSolveError, match="primal_infeasible"):
+        r.raise_for_status()
+    assert r.raise_for_status.__self__.problem is not None
+
+
+def test_iteration_limit_is_a_failure():
+    p = _random_qp(1, n=30, m=40)
+    r = make_solver("osqp", max_iter=3, polishing=False).solve(p)
+    assert r.status in (QPStatus.MAX_ITER, QPStatus.SOLVED_INACCURATE) and not r.ok
+    r = make_solver("daqp", iter_limit=1).solve(p)
+    assert not r.ok
+
+
+def test_unconstrained_and_bad_input():
+    r = solve_qp(2 * np.eye(3), np.array([2.0, -4.0, 0.0]))
+    np.testing.assert_allclose(r.x, [-1.0, 2.0, 0.0], atol=1e-12)
+    with pytest.raises(ConfigError, match="NaN"):
+        QPProblem(np.eye(2), [np.nan, 0], np.zeros((0, 2)), [], [])
+    with pytest.raises(ConfigError, match="l > u"):
+        QPProblem(np.eye(2), [0, 0], np.eye(2), [1, 1], [0, 0])
+    with pytest.raises(ConfigError, match="shape"):
+        QPProblem(np.eye(3), [0, 0], np.eye(2), [0, 0], [1, 1])
+    with pytest.raises(ConfigError, match="backend"):
+        make_solver("gurobi")
+
+
+def test_osqp_reuses_its_pattern_and_warm_starts():
+    solver = make_solver("osqp")
+    p1, p2 = _random_qp(3), _random_qp(3)
+    p2.f = p2.f + 0.01
+    r1 = solver.solve(p1)
+    r2 = solver.solve(p2)
+    assert r1.ok and r2.ok and solver._shape == (p1.n, p1.m)
+    assert p2.kkt_residual(r2.x, r2.y) <= 1e-6
