@@ -33,9 +33,9 @@ def test_kkt_residual_below_1e_6(backend, seed):
 
 
 def test_backends_agree_on_the_flywheel_mpc_qp():
-    """The receding-horizon QP of Eqs. (3.27)-(3.28) for a pushed state, where the θ limit is active."""
+    """The receding-horizon QP of Eqs. (3.27)-(3.28) mid-recovery (flywheel spinning), where θ limits are active."""
     mpc = FlywheelMPC(THESIS72)
-    prob = mpc.problem(np.array([0.0, 0.0, 0.34, 0.0]))
+    prob = mpc.problem(np.array([0.05, 0.3, 0.3, 2.0]))
     res = {b: make_solver(b).solve(prob) for b in BACKENDS}
     for b, r in res.items():
         assert r.ok, b
