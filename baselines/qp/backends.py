@@ -19,10 +19,55 @@ _DAQP_STATUS = {1: QPStatus.SOLVED, 2: QPStatus.SOLVED, -1: QPStatus.PRIMAL_INFE
                 -2: QPStatus.NUMERICAL_ERROR, -3: QPStatus.DUAL_INFEASIBLE, -4: QPStatus.MAX_ITER,
                 -5: QPStatus.DUAL_INFEASIBLE, -6: QPStatus.NUMERICAL_ERROR}
 
-#: OSQP settings used unless overridden (OSQP 1.x names: polishing, warm_starting).
-OSQP_DEFAULTS = dict(verbose=False, eps_abs=1e-9, eps_rel=1e-9, eps_prim_inf=1e-9, eps_dual_inf=1e-9,
-                     max_iter=200_000, polishing=True, polish_refine_iter=10, scaling=25, adaptive_rho=True,
+#: OSQP settings used unless overridden (OSQP 1.x names: polishing, warm_starting). ADMM reaches 1e-6
+#: quickly; the exact answer then comes from an active-set refinement (:func:`refine_active_set`), because
+#: on these ill-conditioned QPs (cond(H) ~ 1e10) OSQP's own polishing often fails and tighter tolerances
+#: cost 10^4-10^5 iterations.
+OSQP_DEFAULTS = dict(verbose=False, eps_abs=1e-6, eps_rel=1e-6, eps_prim_inf=1e-7, eps_dual_inf=1e-7,
+                     max_iter=100_000, polishing=True, polish_refine_iter=10, scaling=25, adaptive_rho=True,
                      warm_starting=True)
+#: KKT residual accepted as exact after refinement.
+EXACT_KKT = 1e-9
+
+
+def refine_active_set(p: QPProblem, x: np.ndarray, y: np.ndarray, max_iter: int = 20
+                      ) -> tuple[np.ndarray, np.ndarray] | None:
+    """Primal-dual active-set iterations from an approximate solution; the exact (x, y) or None.
+
+    The initial working set is the rows whose bound the iterate touches (or whose dual is clearly non-zero);
+    each iteration solves the equality-constrained KKT system, adds violated rows and drops rows whose
+    multiplier has the wrong sign.
+    """
+    Ax = p.A @ x
+    scale = max(1.0, float(np.abs(Ax).max(initial=0)))
+    tol = 1e-6 * scale
+    upper = (np.abs(Ax - p.u) <= tol) | (y > 1e-9)
+    lower = (np.abs(Ax - p.l) <= tol) | (y < -1e-9)
+    eq = p.l == p.u
+    for _ in range(max_iter):
+        work_u, work_l = (upper & ~lower) | eq, lower & ~upper & ~eq
+        rows = np.flatnonzero(work_u | work_l)
+        b = np.where(work_u, p.u, p.l)[rows]
+        Aa = p.A[rows]
+        k = rows.size
+        K = np.zeros((p.n + k, p.n + k))
+        K[:p.n, :p.n], K[:p.n, p.n:], K[p.n:, :p.n] = p.H, Aa.T, Aa
+        rhs = np.concatenate([-p.f, b])
+        try:
+            sol = np.linalg.solve(K, rhs)
+        except np.linalg.LinAlgError:  # degenerate working set (dependent active rows): min-norm multipliers
+            sol = np.linalg.lstsq(K, rhs, rcond=None)[0]
+        xs = sol[:p.n]
+        ys = np.zeros(p.m)
+        ys[rows] = sol[p.n:]
+        Ax = p.A @ xs
+        viol_u, viol_l = Ax > p.u + tol * 1e-3, Ax < p.l - tol * 1e-3
+        wrong = (work_u & ~eq & (ys < -1e-12)) | (work_l & (ys > 1e-12))
+        if not (viol_u.any() or viol_l.any() or wrong.any()):
+            return xs, ys
+        upper = (work_u | viol_u) & ~(wrong & work_u)
+        lower = (work_l | viol_l) & ~(wrong & work_l)
+    return None
 
 
 class DaqpSolver:
@@ -66,13 +111,16 @@ class DaqpSolver:
 
 class OsqpSolver:
     """OSQP with a fixed sparsity pattern: the first solve sets up, later solves of same-shaped problems update
-    the numeric values only (and warm-start)."""
+    the numeric values only (and warm-start). ``refine=True`` (default) finishes with
+    :func:`refine_active_set`; a result whose KKT residual stays above 1e-6 is reported as SOLVED_INACCURATE
+    even when OSQP calls it solved."""
 
     name = "osqp"
 
-    def __init__(self, **settings):
+    def __init__(self, refine: bool = True, **settings):
         import osqp  # noqa: F401
 
+        self.refine = refine
         self.settings = {**OSQP_DEFAULTS, **settings}
         self._solver = None
         self._shape = None
@@ -111,6 +159,13 @@ class OsqpSolver:
                   }.get(sv, QPStatus.NUMERICAL_ERROR)
         x = np.asarray(res.x, dtype=float) if res.x is not None else np.zeros(p.n)
         y = np.asarray(res.y, dtype=float) if res.y is not None else np.zeros(p.m)
+        if status in (QPStatus.SOLVED, QPStatus.SOLVED_INACCURATE, QPStatus.MAX_ITER) and self.refine \
+                and np.all(np.isfinite(x)) and np.all(np.isfinite(y)):
+            refined = refine_active_set(p, x, y)
+            if refined is not None and p.kkt_residual(*refined) <= EXACT_KKT:
+                x, y, status = refined[0], refined[1], QPStatus.SOLVED
+            elif status is QPStatus.SOLVED and p.kkt_residual(x, y) > 1e-6:
+                status = QPStatus.SOLVED_INACCURATE
         if not np.all(np.isfinite(x)):
             x, status = np.where(np.isfinite(x), x, 0.0), (QPStatus.NUMERICAL_ERROR if status is QPStatus.SOLVED
                                                           else status)
