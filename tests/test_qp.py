@@ -69,7 +69,7 @@ def test_infeasible_is_reported_not_hidden(backend):
 
 def test_iteration_limit_is_a_failure():
     p = _random_qp(1, n=30, m=40)
-    r = make_solver("osqp", max_iter=3, polishing=False).solve(p)
+    r = make_solver("osqp", max_iter=3, polishing=False, refine=False).solve(p)
     assert r.status in (QPStatus.MAX_ITER, QPStatus.SOLVED_INACCURATE) and not r.ok
     r = make_solver("daqp", iter_limit=1).solve(p)
     assert not r.ok
