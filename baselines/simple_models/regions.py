@@ -96,6 +96,21 @@ def bang_bang_half_period(p: SimpleModelParams, xi0: float, target: float) -> fl
     return min(t_max(p), math.log(max(z, 1.0)) / p.omega)
 
 
+def ankle_limit_pulse(p: SimpleModelParams, duration: float, edge: float | None = None) -> float:
+    """Largest rectangular push (N·s) of ``duration`` D from rest that COP balancing recovers.
+
+    With the COP at the edge δ from the push start and the push acceleration a = J/(m D), the capture point
+    obeys ξ̇ = ω(ξ − δ) + a/ω, so ξ(D) = (δ − a/ω²)(1 − e^{ωD}); requiring ξ(D) ≤ δ gives
+    J ≤ m ω² δ D e^{ωD} / (e^{ωD} − 1), which tends to the impulsive bound m ω δ (Eq. 3.15) as D → 0.
+    """
+    delta = p.foot_front if edge is None else edge
+    w = p.omega
+    if duration <= 0:
+        return p.mass * w * delta
+    z = math.exp(w * duration)
+    return p.mass * w * w * delta * duration * z / (z - 1.0)
+
+
 def push_limits(p: SimpleModelParams) -> dict[str, dict[str, float]]:
     """Largest recoverable push from rest (x = ẋ = 0) per standing strategy, as Δv (m/s) and J (N·s).
 

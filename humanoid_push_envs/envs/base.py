@@ -100,6 +100,11 @@ class HumanoidPushEnv(gym.Env, metaclass=abc.ABCMeta):
         self._last_obs = np.zeros(self.obs_layout.size, np.float32)
         self._diverged = False
 
+    @property
+    def total_mass(self) -> float:
+        """Total mass of the robot (kg)."""
+        return self.desc.total_mass
+
     # --- construction ----------------------------------------------------------------------------
     def _build_sim(self) -> None:
         self.model = self.desc.make_model()

@@ -74,6 +74,11 @@ class SimpleModelPushEnv(gym.Env, metaclass=abc.ABCMeta):
         self.action_space = gym.spaces.Box(-1.0, 1.0, (self._action_size(),), np.float32)
         self._time = 0.0
 
+    @property
+    def total_mass(self) -> float:
+        """Mass of the point mass (kg)."""
+        return self.params.mass
+
     # --- hooks --------------------------------------------------------------------------------------
     @abc.abstractmethod
     def _obs_groups(self) -> list[tuple[str, int]]: ...

@@ -1,0 +1,118 @@
+"""``hpe-eval``: evaluate a policy with the push-recovery protocol; exit non-zero when it falls short.
+
+    hpe-eval --policy baselines.policies:pd_hold --env HumanoidPush/Stand-v0 --env-kwargs '{"model": "thesis72"}' \\
+        --directions 8 --seeds 0 1 2 --impulses 0:60:10 --out runs/eval/pd_hold
+    hpe-eval ... --min-success 0.9 --at-impulse 15        # CI gate: success rate >= 0.9 at 15 N·s
+    hpe-eval ... --min-max-impulse 20                      # CI gate: max recoverable >= 20 N·s, every direction
+
+Exit codes: 0 pass, 1 a gate failed, 2 bad arguments (unknown env, bad policy path, ...).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from humanoid_push_envs.errors import ConfigError
+from humanoid_push_envs.evaluation.policies import policy_factory
+from humanoid_push_envs.evaluation.protocol import PushScenario, SuccessRule
+from humanoid_push_envs.evaluation.sweep import evaluate
+
+
+def _impulses(text: str | None) -> list[float]:
+    """``"a:b:step"`` (inclusive) or a comma list."""
+    if not text:
+        return []
+    if ":" in text:
+        a, b, step = (float(v) for v in text.split(":"))
+        if step <= 0 or b < a:
+            raise ValueError(f"impulse range {text!r} needs low <= high and step > 0")
+        n = int(round((b - a) / step))
+        return [round(a + i * step, 9) for i in range(n + 1)]
+    return [float(v) for v in text.split(",")]
+
+
+def _directions(values: list[str]) -> list[float]:
+    if len(values) == 1 and values[0].isdigit() and int(values[0]) in (1, 2, 4, 8, 16):
+        n = int(values[0])
+        return [360.0 * i / n for i in range(n)]
+    return [float(v) for v in ",".join(values).split(",")]
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="hpe-eval", description=__doc__.splitlines()[0],
+                                formatter_class=argparse.RawDescriptionHelpFormatter, epilog=__doc__)
+    p.add_argument("--policy", required=True, help="module:attribute (factory(env), class with from_env, "
+                                                   "object with predict, or callable)")
+    p.add_argument("--env", default="HumanoidPush/Stand-v0")
+    p.add_argument("--env-kwargs", default="{}", help="JSON dict of env keyword arguments")
+    p.add_argument("--impulses", default="", help="grid, 'low:high:step' or 'a,b,c' (N·s)")
+    p.add_argument("--directions", nargs="+", default=["0"],
+                   help="degrees (0 forward, 90 left), or a count 1/2/4/8/16 of evenly spaced ones")
+    p.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
+    p.add_argument("--no-bisect", action="store_true", help="skip the maximum-impulse search")
+    p.add_argument("--resolution", type=float, default=0.5, help="bisection resolution (N·s)")
+    p.add_argument("--max-impulse", type=float, default=200.0, help="upper limit of the search (N·s)")
+    p.add_argument("--duration", type=float, default=0.1, help="push duration (s)")
+    p.add_argument("--shape", default="rect", choices=("rect", "half_sine"))
+    p.add_argument("--settle-time", type=float, default=1.0, help="time before the push (s)")
+    p.add_argument("--recovery-window", type=float, default=3.0)
+    p.add_argument("--speed-threshold", type=float, default=0.1)
+    p.add_argument("--workers", type=int, default=None, help="worker processes (default: all cores)")
+    p.add_argument("--out", type=Path, default=None, help="folder for results.json and the plots")
+    p.add_argument("--min-success", type=float, default=None, help="gate: success rate at --at-impulse")
+    p.add_argument("--at-impulse", type=float, default=None)
+    p.add_argument("--min-max-impulse", type=float, default=None, help="gate: every direction's maximum (N·s)")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = build_parser()
+    args = p.parse_args(argv)
+    try:
+        env_kwargs = json.loads(args.env_kwargs)
+        if not isinstance(env_kwargs, dict):
+            raise ValueError("--env-kwargs must be a JSON object")
+        impulses = _impulses(args.impulses)
+        directions = _directions(args.directions)
+        if (args.min_success is None) != (args.at_impulse is None):
+            raise ValueError("--min-success and --at-impulse go together")
+        if args.at_impulse is not None and args.at_impulse not in impulses:
+            impulses = sorted(set(impulses) | {args.at_impulse})
+        scenario = PushScenario(env_id=args.env, env_kwargs=env_kwargs, duration=args.duration, shape=args.shape,
+                                settle_time=args.settle_time)
+        rule = SuccessRule(args.recovery_window, args.speed_threshold)
+        policy_factory(args.policy)  # fail fast on a bad path, before any worker starts
+        result = evaluate(args.policy, scenario, impulses, directions, args.seeds, rule, bisect=not args.no_bisect,
+                          resolution=args.resolution, max_impulse=args.max_impulse, workers=args.workers,
+                          progress=not args.quiet)
+    except (ConfigError, ValueError) as e:
+        print(f"hpe-eval: error: {e}", file=sys.stderr)
+        return 2
+    print(result.table())
+    if args.out:
+        path = result.save(args.out / "results.json")
+        plots = result.plot(args.out)
+        print(f"wrote {path} and {len(plots)} plot(s) in {args.out}")
+    failed = []
+    if args.min_success is not None:
+        rate = result.success_rate(args.at_impulse)
+        if rate < args.min_success:
+            failed.append(f"success rate {rate:.2f} < {args.min_success:g} at {args.at_impulse:g} N·s")
+    if args.min_max_impulse is not None:
+        if args.no_bisect:
+            print("hpe-eval: error: --min-max-impulse needs the bisection", file=sys.stderr)
+            return 2
+        worst = min(m["impulse"] for m in result.maxima.values())
+        if worst < args.min_max_impulse:
+            failed.append(f"max recoverable impulse {worst:.2f} N·s < {args.min_max_impulse:g} N·s")
+    for f in failed:
+        print(f"FAIL: {f}")
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,191 @@
+"""The push-recovery protocol: one scenario, one trial, one documented success rule.
+
+A trial resets the env with a seed, lets the policy stand for ``settle_time``, applies exactly one push of
+impulse J (N·s) in a fixed horizontal direction (degrees relative to the robot's heading, 0 = forward,
+90 = left) at the pushed body's point, and watches a recovery window after the push ends.
+
+Success rule (:class:`SuccessRule`): no fall and no physics divergence from the reset until
+``recovery_window`` seconds after the push ends, and the horizontal COM speed below ``speed_threshold`` at
+the end of the window (standing). Failure reasons: ``"fall"`` (the env terminated; its
+``info["termination"]`` is kept), ``"fall_before_push"``, ``"diverged"``, ``"not_recovered"`` (still moving
+at the end of the window), ``"policy_error"`` (an exception, NaN or a wrong shape from the policy).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass, field
+
+import gymnasium as gym
+import numpy as np
+
+import humanoid_push_envs  # noqa: F401  (registers the ids)
+from humanoid_push_envs.errors import ConfigError, check_choice, check_range
+from humanoid_push_envs.pushes import PULSE_SHAPES
+
+
+@dataclass(frozen=True)
+class PushScenario:
+    """Everything that defines the push of a trial, except its impulse and direction (swept)."""
+
+    env_id: str = "HumanoidPush/Stand-v0"
+    env_kwargs: dict = field(default_factory=dict)
+    body: str = "torso"  # pushed body (MuJoCo envs); point-mass envs push the COM
+    point: tuple[float, float, float] | None = None  # body frame (m); None: mid-torso
+    duration: float = 0.1  # s
+    shape: str = "rect"
+    settle_time: float = 1.0  # s from reset to the push (standing); for Walk-v0, the push time
+
+    def __post_init__(self) -> None:
+        if self.env_id not in gym.registry:
+            raise ConfigError(f"env_id={self.env_id!r} is not registered; known HumanoidPush ids: "
+                              f"{sorted(k for k in gym.registry if k.startswith('HumanoidPush/'))}")
+        if "push" in self.env_kwargs or "episode_length_s" in self.env_kwargs:
+            raise ConfigError("env_kwargs must not set 'push' or 'episode_length_s': the protocol sets them")
+        check_range("duration", self.duration, 1e-4, 10.0)
+        check_choice("shape", self.shape, PULSE_SHAPES)
+        check_range("settle_time", self.settle_time, 0.0, 100.0)
+
+    def push_config(self, impulse: float, direction_deg: float) -> dict:
+        cfg = {"impulse_range": (impulse, impulse), "direction_deg": direction_deg, "duration": self.duration,
+               "shape": self.shape, "first_time": self.settle_time, "max_pushes": 1}
+        if not self.env_id.startswith("HumanoidPush/LIPM"):
+            cfg["body"] = self.body
+            cfg["point"] = self.point
+        return cfg
+
+    def as_dict(self) -> dict:
+        return dataclasses.asdict(self)
+
+
+@dataclass(frozen=True)
+class SuccessRule:
+    recovery_window: float = 3.0  # s after the push ends
+    speed_threshold: float = 0.1  # m/s, horizontal COM speed at the end of the window
+
+    def __post_init__(self) -> None:
+        check_range("recovery_window", self.recovery_window, 0.0, 100.0, lo_open=True)
+        check_range("speed_threshold", self.speed_threshold, 0.0, 10.0, lo_open=True)
+
+
+@dataclass
+class TrialRecord:
+    """One trial's outcome and trajectory summary (SI units)."""
+
+    target_impulse: float  # N·s, as asked
+    impulse: float  # N·s, as applied (reported by the env)
+    direction_deg: float
+    seed: int
+    success: bool
+    reason: str | None  # None on success
+    detail: str | None  # env termination reason or the policy error
+    delta_v: float  # m/s, impulse / mass
+    peak_com_offset: float  # m, largest horizontal COM distance from its position at the push start
+    steps_taken: int  # foot touchdowns after the push start
+    time_to_recover: float | None  # s after the push end until the COM speed stays under the threshold
+    end_time: float  # s of simulated time
+
+    def as_dict(self) -> dict:
+        return dataclasses.asdict(self)
+
+
+class PolicyError(RuntimeError):
+    pass
+
+
+def _act(policy, obs, state, first: bool, space: gym.spaces.Box):
+    """Call an SB3-style ``predict`` or a plain callable; check the action."""
+    try:
+        if hasattr(policy, "predict"):
+            action, state = policy.predict(obs, state=state, episode_start=np.array([first]), deterministic=True)
+        else:
+            action = policy(obs)
+    except Exception as e:  # the policy's own failure is the trial's outcome, not the sweep's
+        raise PolicyError(f"{type(e).__name__}: {e}") from e
+    action = np.asarray(action, dtype=np.float64)
+    if action.shape != space.shape:
+        raise PolicyError(f"action shape {action.shape}, expected {space.shape}")
+    if not np.all(np.isfinite(action)):
+        raise PolicyError("action contains NaN or inf")
+    return action, state
+
+
+def _touchdowns(prev, info) -> int:
+    if "foot_contact" in info:
+        cur = info["foot_contact"]
+        return 0 if prev is None else int(np.sum(cur & ~prev))
+    if "swing_foot" in info:
+        return int(prev is not None and prev is not False and info["swing_foot"] is None)
+    return 0
+
+
+def _contact_state(info):
+    if "foot_contact" in info:
+        return info["foot_contact"].copy()
+    if "swing_foot" in info:
+        return info["swing_foot"] is not None
+    return None
+
+
+def run_trial(scenario: PushScenario, policy_factory, impulse: float, direction_deg: float, seed: int,
+              rule: SuccessRule = SuccessRule()) -> TrialRecord:
+    """Run one trial. ``policy_factory(env)`` returns a fresh policy (SB3 ``predict`` or a callable)."""
+    length = scenario.settle_time + scenario.duration + rule.recovery_window + 0.05
+    env = gym.make(scenario.env_id, **scenario.env_kwargs, push=scenario.push_config(impulse, direction_deg),
+                   episode_length_s=length)
+    mass = env.unwrapped.total_mass
+    push_start = scenario.settle_time
+    push_end = push_start + scenario.duration
+    window_end = push_end + rule.recovery_window
+    try:
+        policy = policy_factory(env)
+        if hasattr(policy, "reset"):
+            policy.reset()
+    except Exception as e:
+        return TrialRecord(impulse, impulse, direction_deg, seed, False, "policy_error",
+                           f"{type(e).__name__}: {e}", impulse / mass, 0.0, 0, None, 0.0)
+    obs, info = env.reset(seed=seed)
+    state, first = None, True
+    com0 = None
+    peak, steps, contact = 0.0, 0, None
+    slow_since = None
+    applied = impulse
+    reason = detail = None
+    t = 0.0
+    while True:
+        try:
+            action, state = _act(policy, obs, state, first, env.action_space)
+        except PolicyError as e:
+            reason, detail = "policy_error", str(e)
+            break
+        first = False
+        obs, _, terminated, truncated, info = env.step(action)
+        t = float(info["time"]) if math.isfinite(info["time"]) else t
+        if "push_finished" in info:
+            applied = info["push_finished"]["impulse"]
+        if info.get("physics_diverged"):
+            reason, detail = "diverged", ",".join(info.get("mujoco_warnings", []))
+            break
+        if t >= push_start:
+            if com0 is None:
+                com0 = info["com_pos"][:2].copy()
+            peak = max(peak, float(np.hypot(*(info["com_pos"][:2] - com0))))
+            steps += _touchdowns(contact, info)
+            contact = _contact_state(info)
+        if terminated:
+            reason = "fall" if t >= push_start else "fall_before_push"
+            detail = info.get("termination")
+            break
+        if t >= push_end:
+            speed = float(np.hypot(*info["com_vel"][:2]))
+            slow_since = (slow_since if slow_since is not None else t) if speed < rule.speed_threshold else None
+        if t >= window_end - 1e-9 or truncated:
+            if slow_since is None:
+                reason = "not_recovered"
+            break
+    env.close()
+    ttr = None if slow_since is None or reason is not None else max(0.0, slow_since - push_end)
+    return TrialRecord(target_impulse=impulse, impulse=applied, direction_deg=direction_deg, seed=seed, success=reason is None, reason=reason,
+                       detail=detail, delta_v=applied / mass, peak_com_offset=peak, steps_taken=steps,
+                       time_to_recover=ttr, end_time=t)
