@@ -17,9 +17,14 @@ ENV_IDS: dict[str, str] = {
     "HumanoidPush/LIPMStep-v0": "humanoid_push_envs.envs:make_lipm_step",
 }
 
+#: Wrapper ids (not tested as plain envs: they take another id, see agents.residual).
+WRAPPER_IDS: dict[str, str] = {
+    "HumanoidPush/Residual-v0": "agents.residual:make_residual_env",
+}
+
 
 def register_envs() -> None:
     """Register every id in :data:`ENV_IDS` (idempotent)."""
-    for env_id, entry_point in ENV_IDS.items():
+    for env_id, entry_point in {**ENV_IDS, **WRAPPER_IDS}.items():
         if env_id not in gym.registry:
             gym.register(id=env_id, entry_point=entry_point, disable_env_checker=False)

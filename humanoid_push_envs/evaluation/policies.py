@@ -5,7 +5,9 @@ The attribute may be:
 * a factory taking the env (its first parameter is named ``env``), returning a policy;
 * a class with a ``from_env(env)`` classmethod;
 * an object with an SB3-style ``predict(observation, state, episode_start, deterministic)``;
-* a plain callable ``observation -> action``.
+* a plain callable ``observation -> action``;
+
+or the string is the path of a saved agent (a training run folder or its ``model.zip``).
 """
 
 from __future__ import annotations
@@ -43,8 +45,18 @@ def _is_env_factory(obj) -> bool:
 
 
 def policy_factory(obj):
-    """Turn a resolved attribute (or a live object) into ``factory(env) -> policy``."""
+    """Turn a resolved attribute (or a live object) into ``factory(env) -> policy``.
+
+    A string that names an existing training run folder or saved ``.zip`` loads that stable-baselines3
+    agent (``agents.policy.load_run``, the ``rl`` extra).
+    """
     if isinstance(obj, str):
+        from pathlib import Path
+
+        if Path(obj).exists() and (Path(obj).is_dir() or obj.endswith(".zip")):
+            from agents.policy import load_run
+
+            return load_run(obj)
         obj = resolve_attribute(obj)
     if inspect.isclass(obj):
         if hasattr(obj, "from_env"):

@@ -1,0 +1,67 @@
+"""``hpe-agents``: train, resume and evaluate stable-baselines3 agents.
+
+    hpe-agents train configs/agents/ppo_lipm.yaml --out runs/agents/ppo_lipm
+    hpe-agents resume runs/agents/ppo_lipm --timesteps 100000
+    hpe-agents evaluate runs/agents/ppo_lipm --directions 8 --seeds 0 1 2     (any hpe-eval option)
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from humanoid_push_envs.errors import ConfigError
+
+
+def main(argv: list[str] | None = None) -> int:
+    argv = list(sys.argv[1:] if argv is None else argv)
+    p = argparse.ArgumentParser(prog="hpe-agents", description=__doc__.splitlines()[0])
+    sub = p.add_subparsers(dest="cmd", required=True)
+    t = sub.add_parser("train")
+    t.add_argument("config", type=Path)
+    t.add_argument("--out", type=Path, required=True)
+    t.add_argument("--timesteps", type=int, default=None, help="override total_timesteps")
+    t.add_argument("--no-progress", action="store_true")
+    r = sub.add_parser("resume")
+    r.add_argument("run", type=Path)
+    r.add_argument("--timesteps", type=int, required=True)
+    r.add_argument("--no-progress", action="store_true")
+    e = sub.add_parser("evaluate", help="hpe-eval on the run's env with the saved policy")
+    e.add_argument("run", type=Path)
+    if argv[:1] == ["evaluate"]:
+        args, rest = p.parse_known_args(argv)
+    else:
+        args, rest = p.parse_args(argv), []
+    try:
+        if args.cmd == "train":
+            from agents.config import load_config
+            from agents.train import train
+
+            cfg = load_config(args.config, {"total_timesteps": args.timesteps} if args.timesteps else None)
+            m = train(cfg, args.out, progress_bar=not args.no_progress)
+        elif args.cmd == "resume":
+            from agents.train import resume
+
+            m = resume(args.run, args.timesteps, progress_bar=not args.no_progress)
+        else:
+            import json
+
+            from agents.config import load_config
+            from agents.policy import CONFIG_FILE, run_dir_of
+            from humanoid_push_envs.evaluation.cli import main as eval_main
+
+            run = run_dir_of(args.run)
+            cfg = load_config(run / CONFIG_FILE)
+            base = ["--policy", str(run), "--env", cfg.env.id, "--env-kwargs", json.dumps(cfg.env.kwargs)]
+            return eval_main(base + rest)
+    except ConfigError as err:
+        print(f"hpe-agents: error: {err}", file=sys.stderr)
+        return 2
+    print(f"{m['steps_this_run']} steps in {m['wall_time_s']:.1f} s: {m['env_steps_per_s']:.0f} env steps/s "
+          f"with {m['n_envs']} envs")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

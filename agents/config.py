@@ -1,0 +1,142 @@
+"""Training configuration: YAML files in ``configs/agents/``, validated field by field.
+
+Unknown keys and wrong types raise :class:`ConfigError` naming the key's path (``eval.freq``) and the
+expected type; algorithm hyperparameters are checked against the stable-baselines3 constructor.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import inspect
+import types
+import typing
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import yaml
+
+from humanoid_push_envs.errors import ConfigError
+
+ALGOS = ("PPO", "SAC")
+VEC_ENVS = ("dummy", "subproc")
+
+
+@dataclass
+class EnvSpec:
+    id: str
+    kwargs: dict = field(default_factory=dict)
+
+
+@dataclass
+class NormalizeSpec:
+    observations: bool = True
+    rewards: bool = True
+    clip_obs: float = 10.0
+
+
+@dataclass
+class EvalSpec:
+    freq: int = 20_000  # env steps between evaluations (all envs together)
+    n_episodes: int = 5
+    seed: int = 10_000
+
+
+@dataclass
+class ResidualSpec:
+    base_policy: str  # "module:attribute"
+    scale: float = 0.2
+    clip: float = 1.0
+    base_in_obs: bool = True
+
+
+@dataclass
+class TrainConfig:
+    algo: str
+    env: EnvSpec
+    total_timesteps: int
+    policy: str = "MlpPolicy"
+    n_envs: int = 2
+    vec_env: str = "dummy"
+    seed: int = 0
+    normalize: NormalizeSpec = field(default_factory=NormalizeSpec)
+    hyperparameters: dict = field(default_factory=dict)
+    policy_kwargs: dict = field(default_factory=dict)
+    eval: EvalSpec = field(default_factory=EvalSpec)
+    checkpoint_freq: int = 50_000
+    residual: ResidualSpec | None = None
+    device: str = "cpu"
+
+    def __post_init__(self) -> None:
+        if self.algo not in ALGOS:
+            raise ConfigError(f"algo={self.algo!r}; choose one of {ALGOS}")
+        if self.vec_env not in VEC_ENVS:
+            raise ConfigError(f"vec_env={self.vec_env!r}; choose one of {VEC_ENVS}")
+        for name in ("total_timesteps", "n_envs", "checkpoint_freq"):
+            if getattr(self, name) < 1:
+                raise ConfigError(f"{name}={getattr(self, name)} must be >= 1")
+        if self.eval.freq < 1 or self.eval.n_episodes < 1:
+            raise ConfigError("eval.freq and eval.n_episodes must be >= 1")
+        from stable_baselines3 import PPO, SAC
+
+        cls = {"PPO": PPO, "SAC": SAC}[self.algo]
+        allowed = set(inspect.signature(cls.__init__).parameters) - {"self", "policy", "env", "seed", "device",
+                                                                     "tensorboard_log", "policy_kwargs", "verbose",
+                                                                     "_init_setup_model"}
+        unknown = set(self.hyperparameters) - allowed
+        if unknown:
+            raise ConfigError(f"hyperparameters has unknown keys {sorted(unknown)} for {self.algo}; allowed "
+                              f"{sorted(allowed)}")
+
+    def to_dict(self) -> dict:
+        return dataclasses.asdict(self)
+
+
+def _check_type(path: str, value, tp):
+    origin = typing.get_origin(tp)
+    if origin in (typing.Union, types.UnionType):
+        args = typing.get_args(tp)
+        if value is None and type(None) in args:
+            return None
+        tp = next(a for a in args if a is not type(None))
+    if dataclasses.is_dataclass(tp):
+        return from_dict(tp, value, path)
+    expect = {int: (int,), float: (int, float), bool: (bool,), str: (str,), dict: (dict,)}.get(tp)
+    if expect is None:
+        return value
+    if isinstance(value, bool) and tp in (int, float):
+        raise ConfigError(f"{path} must be {tp.__name__}, got bool {value!r}")
+    if not isinstance(value, expect):
+        raise ConfigError(f"{path} must be {tp.__name__}, got {type(value).__name__} {value!r}")
+    return float(value) if tp is float else value
+
+
+def from_dict(cls, data, path: str = ""):
+    """Build dataclass ``cls`` from a mapping, rejecting unknown keys and wrong types."""
+    if not isinstance(data, dict):
+        raise ConfigError(f"{path or 'config'} must be a mapping, got {type(data).__name__}")
+    hints = typing.get_type_hints(cls)
+    fields = {f.name: f for f in dataclasses.fields(cls)}
+    unknown = set(data) - set(fields)
+    if unknown:
+        where = f" in {path}" if path else ""
+        raise ConfigError(f"unknown key(s) {sorted(unknown)}{where}; allowed {sorted(fields)}")
+    missing = [n for n, f in fields.items() if n not in data and f.default is dataclasses.MISSING
+               and f.default_factory is dataclasses.MISSING]
+    if missing:
+        raise ConfigError(f"missing key(s) {missing}" + (f" in {path}" if path else ""))
+    values = {k: _check_type(f"{path}.{k}" if path else k, v, hints[k]) for k, v in data.items()}
+    return cls(**values)
+
+
+def load_config(path: str | Path, overrides: dict | None = None) -> TrainConfig:
+    """Read a YAML training config (``overrides`` replace top-level keys)."""
+    path = Path(path)
+    try:
+        data = yaml.safe_load(path.read_text())
+    except FileNotFoundError:
+        raise ConfigError(f"config file {path} does not exist") from None
+    except yaml.YAMLError as e:
+        raise ConfigError(f"{path} is not valid YAML: {e}") from None
+    data = dict(data or {})
+    data.update(overrides or {})
+    return from_dict(TrainConfig, data)

@@ -1,0 +1,90 @@
+"""Saved agents as policies: a training run folder (or its ``model.zip``) -> ``factory(env) -> policy``.
+
+The policy normalizes observations with the run's saved VecNormalize statistics and acts
+deterministically. For a residual run it rebuilds the base policy on the evaluation env and returns the
+combined action, so a residual agent is evaluated on the plain env id like any other policy.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from agents.config import load_config
+from humanoid_push_envs.errors import ConfigError
+
+MODEL_FILE, VECNORM_FILE, CONFIG_FILE = "model.zip", "vecnormalize.pkl", "config.yaml"
+
+
+def run_dir_of(path: str | Path) -> Path:
+    p = Path(path)
+    if p.is_dir() and (p / MODEL_FILE).exists():
+        return p
+    if p.suffix == ".zip" and p.exists():
+        return p.parent
+    raise ConfigError(f"{path}: not a training run folder (with {MODEL_FILE}) nor a saved model .zip")
+
+
+class SB3Policy:
+    """A loaded SB3 model with its observation normalization; ``predict`` as in SB3."""
+
+    def __init__(self, model, obs_rms=None, clip_obs: float = 10.0, epsilon: float = 1e-8):
+        self.model, self.obs_rms, self.clip_obs, self.epsilon = model, obs_rms, clip_obs, epsilon
+
+    def normalize(self, obs: np.ndarray) -> np.ndarray:
+        if self.obs_rms is None:
+            return obs
+        return np.clip((obs - self.obs_rms.mean) / np.sqrt(self.obs_rms.var + self.epsilon), -self.clip_obs,
+                       self.clip_obs).astype(np.float32)
+
+    def predict(self, observation, state=None, episode_start=None, deterministic=True):
+        action, _ = self.model.predict(self.normalize(np.asarray(observation, dtype=np.float32)),
+                                       deterministic=deterministic)
+        return action, state
+
+
+class ResidualPolicy:
+    """base + scale · clip(agent residual) on the base env's observation (see agents.residual)."""
+
+    def __init__(self, base, agent: SB3Policy, scale: float, clip: float, base_in_obs: bool):
+        self.base, self.agent, self.scale, self.clip, self.base_in_obs = base, agent, scale, clip, base_in_obs
+
+    def reset(self):
+        if hasattr(self.base, "reset"):
+            self.base.reset()
+
+    def predict(self, observation, state=None, episode_start=None, deterministic=True):
+        obs = np.asarray(observation, dtype=np.float32)
+        b, _ = self.base.predict(obs, episode_start=episode_start) if hasattr(self.base, "predict") else \
+            (self.base(obs), None)
+        b = np.asarray(b, dtype=np.float64)
+        agent_obs = np.concatenate([obs, b]).astype(np.float32) if self.base_in_obs else obs
+        r, _ = self.agent.predict(agent_obs, deterministic=deterministic)
+        return b + self.scale * np.clip(r, -self.clip, self.clip), state
+
+
+def load_run(path: str | Path):
+    """``factory(env) -> policy`` for a run folder or model file."""
+    from stable_baselines3 import PPO, SAC
+
+    run = run_dir_of(path)
+    cfg = load_config(run / CONFIG_FILE)
+    model = {"PPO": PPO, "SAC": SAC}[cfg.algo].load(run / MODEL_FILE, device="cpu")
+    obs_rms = None
+    if (run / VECNORM_FILE).exists() and cfg.normalize.observations:
+        import pickle
+
+        with open(run / VECNORM_FILE, "rb") as f:
+            obs_rms = pickle.load(f).obs_rms
+    agent = SB3Policy(model, obs_rms, cfg.normalize.clip_obs)
+    if cfg.residual is None:
+        return lambda env: agent
+
+    def factory(env):
+        from humanoid_push_envs.evaluation.policies import policy_factory
+
+        r = cfg.residual
+        return ResidualPolicy(policy_factory(r.base_policy)(env), agent, r.scale, r.clip, r.base_in_obs)
+
+    return factory

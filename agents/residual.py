@@ -1,0 +1,99 @@
+"""Residual RL: the applied action is base_action + scale · clip(residual, ±clip).
+
+The base is any policy with the stable-baselines3 ``predict`` signature (the model-based reference policies,
+the joint-PD hold, the analytic LIPM controller), given as an object or as ``"module:attribute"`` resolved
+by the evaluation's policy rules. The env still clips the sum to its action bounds (and says so in
+``info["action_clipped"]``). Reachable from ``gym.make``::
+
+    gym.make("HumanoidPush/Residual-v0", env_id="HumanoidPush/Stand-v0",
+             base_policy="baselines.policies:pd_hold", residual_scale=0.2, action_mode="pd")
+"""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+
+from humanoid_push_envs.errors import ConfigError, check_range
+
+
+class ResidualActionWrapper(gym.Wrapper):
+    """Wrap ``env`` so that the agent outputs a residual on top of ``base_policy``.
+
+    Args:
+        env: the env the combined action is applied to.
+        base_policy: an object with SB3 ``predict``, a callable obs -> action, or ``"module:attribute"``.
+        scale: residual scale (action units per unit residual).
+        clip: the residual is clipped to ±clip before scaling.
+        base_in_obs: append the base action to the observation.
+    """
+
+    def __init__(self, env: gym.Env, base_policy, scale: float = 0.2, clip: float = 1.0, base_in_obs: bool = True):
+        super().__init__(env)
+        from humanoid_push_envs.evaluation.policies import policy_factory
+
+        self.base = policy_factory(base_policy)(env)
+        self.scale = check_range("residual_scale", scale, 0.0, 10.0)
+        self.clip = check_range("residual_clip", clip, 0.0, 10.0, lo_open=True)
+        if not isinstance(base_in_obs, bool):
+            raise ConfigError(f"base_in_obs must be True or False, got {base_in_obs!r}")
+        self.base_in_obs = base_in_obs
+        space = env.action_space
+        if not isinstance(space, gym.spaces.Box):
+            raise ConfigError("residual RL needs a Box action space")
+        self.action_space = gym.spaces.Box(-1.0, 1.0, space.shape, np.float32)
+        if base_in_obs:
+            o = env.observation_space
+            self.observation_space = gym.spaces.Box(np.concatenate([o.low, space.low]).astype(np.float32),
+                                                    np.concatenate([o.high, space.high]).astype(np.float32),
+                                                    dtype=np.float32)
+        self._base_action = np.zeros(space.shape)
+        self._state = None
+        self._first = True
+
+    def _base(self, obs) -> np.ndarray:
+        if hasattr(self.base, "predict"):
+            a, self._state = self.base.predict(obs, state=self._state, episode_start=np.array([self._first]),
+                                               deterministic=True)
+        else:
+            a = self.base(obs)
+        self._first = False
+        a = np.asarray(a, dtype=np.float64)
+        if a.shape != self.env.action_space.shape or not np.all(np.isfinite(a)):
+            raise ConfigError(f"base policy returned an invalid action {a!r}")
+        return a
+
+    def _obs(self, obs):
+        self._base_action = self._base(obs)
+        if self.base_in_obs:
+            return np.concatenate([obs, self._base_action]).astype(np.float32)
+        return obs
+
+    def reset(self, **kwargs):
+        self._state, self._first = None, True
+        if hasattr(self.base, "reset"):
+            self.base.reset()
+        obs, info = self.env.reset(**kwargs)
+        return self._obs(obs), info
+
+    def combine(self, residual) -> np.ndarray:
+        """base + scale · clip(residual, ±clip), for the current base action."""
+        r = np.clip(np.asarray(residual, dtype=np.float64), -self.clip, self.clip)
+        return self._base_action + self.scale * r
+
+    def step(self, residual):
+        applied = self.combine(residual)
+        base = self._base_action.copy()
+        obs, reward, terminated, truncated, info = self.env.step(applied)
+        info["base_action"], info["residual_action"], info["applied_action"] = base, np.asarray(residual), applied
+        return self._obs(obs), reward, terminated, truncated, info
+
+
+def make_residual_env(env_id: str = "HumanoidPush/Stand-v0", base_policy: str = "baselines.policies:pd_hold",
+                      residual_scale: float = 0.2, residual_clip: float = 1.0, base_in_obs: bool = True,
+                      **env_kwargs) -> ResidualActionWrapper:
+    """Factory behind ``HumanoidPush/Residual-v0``: ``gym.make(env_id, **env_kwargs)`` wrapped for residual RL."""
+    if not env_id.startswith("HumanoidPush/") or env_id == "HumanoidPush/Residual-v0":
+        raise ConfigError(f"env_id={env_id!r} must be a HumanoidPush env other than Residual-v0")
+    return ResidualActionWrapper(gym.make(env_id, **env_kwargs), base_policy, residual_scale, residual_clip,
+                                 base_in_obs)

@@ -1,0 +1,141 @@
+"""Train, resume and log stable-baselines3 agents on the HumanoidPush envs from a :class:`TrainConfig`.
+
+A run folder holds ``config.yaml``, ``model.zip``, ``vecnormalize.pkl`` (the normalization statistics,
+saved with the model), ``checkpoints/``, ``eval/evaluations.npz`` (the training curve), ``monitor/``
+episode logs, ``tb/`` TensorBoard logs, ``metrics.json`` (throughput) and ``training_curve.png``.
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+import yaml
+
+import humanoid_push_envs  # noqa: F401
+from agents.config import TrainConfig, load_config
+from agents.policy import CONFIG_FILE, MODEL_FILE, VECNORM_FILE
+from humanoid_push_envs.errors import ConfigError
+
+
+def _env_fn(cfg: TrainConfig, rank: int, monitor_dir: Path | None):
+    def make():
+        from stable_baselines3.common.monitor import Monitor
+
+        if cfg.residual is not None:
+            r = cfg.residual
+            env = gym.make("HumanoidPush/Residual-v0", env_id=cfg.env.id, base_policy=r.base_policy,
+                           residual_scale=r.scale, residual_clip=r.clip, base_in_obs=r.base_in_obs, **cfg.env.kwargs)
+        else:
+            env = gym.make(cfg.env.id, **cfg.env.kwargs)
+        return Monitor(env, str(monitor_dir / f"env{rank}") if monitor_dir else None)
+
+    return make
+
+
+def make_vec_env(cfg: TrainConfig, n_envs: int, seed: int, monitor_dir: Path | None):
+    from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
+
+    fns = [_env_fn(cfg, i, monitor_dir) for i in range(n_envs)]
+    venv = SubprocVecEnv(fns, start_method="spawn") if cfg.vec_env == "subproc" else DummyVecEnv(fns)
+    venv.seed(seed)
+    return venv
+
+
+def _model(cfg: TrainConfig, venv, tb_dir: Path):
+    from stable_baselines3 import PPO, SAC
+
+    cls = {"PPO": PPO, "SAC": SAC}[cfg.algo]
+    return cls(cfg.policy, venv, seed=cfg.seed, device=cfg.device, tensorboard_log=str(tb_dir),
+               policy_kwargs=cfg.policy_kwargs or None, verbose=0, **cfg.hyperparameters)
+
+
+def train(cfg: TrainConfig, out: str | Path, resume: bool = False, extra_timesteps: int | None = None,
+          progress_bar: bool = True) -> dict:
+    """Train (or, with ``resume``, continue) and save the run in ``out``; returns the metrics."""
+    from stable_baselines3 import PPO, SAC
+    from stable_baselines3.common.callbacks import CallbackList, CheckpointCallback, EvalCallback
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    out = Path(out)
+    if not resume and (out / MODEL_FILE).exists():
+        raise ConfigError(f"{out} already holds a trained model; use resume or another --out")
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "monitor").mkdir(exist_ok=True)
+    (out / CONFIG_FILE).write_text(yaml.safe_dump(cfg.to_dict(), sort_keys=False))
+    venv = make_vec_env(cfg, cfg.n_envs, cfg.seed, out / "monitor")
+    eval_env = make_vec_env(cfg, 1, cfg.eval.seed, None)
+    n = cfg.normalize
+    if n.observations or n.rewards:
+        if resume:
+            venv = VecNormalize.load(str(out / VECNORM_FILE), venv)
+        else:
+            venv = VecNormalize(venv, norm_obs=n.observations, norm_reward=n.rewards, clip_obs=n.clip_obs,
+                                gamma=cfg.hyperparameters.get("gamma", 0.99))
+        eval_env = VecNormalize(eval_env, norm_obs=n.observations, norm_reward=False, clip_obs=n.clip_obs,
+                                training=False)
+    if resume:
+        model = {"PPO": PPO, "SAC": SAC}[cfg.algo].load(out / MODEL_FILE, env=venv, device=cfg.device)
+        model.tensorboard_log = str(out / "tb")
+    else:
+        model = _model(cfg, venv, out / "tb")
+    steps = extra_timesteps if resume and extra_timesteps else cfg.total_timesteps
+    per_env = lambda k: max(1, k // cfg.n_envs)  # noqa: E731  callbacks count calls, one per n_envs steps
+    callbacks = CallbackList([
+        CheckpointCallback(per_env(cfg.checkpoint_freq), str(out / "checkpoints"), name_prefix="model",
+                           save_vecnormalize=True),
+        EvalCallback(eval_env, n_eval_episodes=cfg.eval.n_episodes, eval_freq=per_env(cfg.eval.freq),
+                     log_path=str(out / "eval"), best_model_save_path=str(out / "best"), deterministic=True,
+                     verbose=0),
+    ])
+    t0 = time.perf_counter()
+    start = model.num_timesteps
+    model.learn(steps, callback=callbacks, progress_bar=progress_bar, reset_num_timesteps=not resume,
+                tb_log_name=cfg.algo)
+    wall = time.perf_counter() - t0
+    model.save(out / MODEL_FILE)
+    if isinstance(venv, VecNormalize):
+        venv.save(str(out / VECNORM_FILE))
+    venv.close()
+    eval_env.close()
+    metrics = {"timesteps": int(model.num_timesteps), "steps_this_run": int(model.num_timesteps - start),
+               "wall_time_s": wall, "env_steps_per_s": (model.num_timesteps - start) / wall, "n_envs": cfg.n_envs}
+    prev = json.loads((out / "metrics.json").read_text()) if resume and (out / "metrics.json").exists() else {}
+    metrics["runs"] = prev.get("runs", []) + [dict(metrics)]
+    (out / "metrics.json").write_text(json.dumps(metrics, indent=2))
+    plot_training_curve(out)
+    return metrics
+
+
+def resume(run: str | Path, extra_timesteps: int, progress_bar: bool = True) -> dict:
+    run = Path(run)
+    return train(load_config(run / CONFIG_FILE), run, resume=True, extra_timesteps=extra_timesteps,
+                 progress_bar=progress_bar)
+
+
+def plot_training_curve(run: Path) -> Path | None:
+    """Evaluation return (mean ± std over the eval episodes) against timesteps, from eval/evaluations.npz."""
+    f = run / "eval" / "evaluations.npz"
+    if not f.exists():
+        return None
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    d = np.load(f)
+    t, r = d["timesteps"], d["results"]
+    fig, ax = plt.subplots(figsize=(6, 3.5))
+    ax.plot(t, r.mean(axis=1), "o-")
+    ax.fill_between(t, r.mean(axis=1) - r.std(axis=1), r.mean(axis=1) + r.std(axis=1), alpha=0.3)
+    ax.set_xlabel("timesteps")
+    ax.set_ylabel("evaluation return")
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    path = run / "training_curve.png"
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return path

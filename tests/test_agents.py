@@ -1,0 +1,132 @@
+"""RL agents: config validation, a tiny training run with save/load/evaluate, residual RL."""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+import pytest
+import yaml
+
+pytest.importorskip("stable_baselines3")
+
+from agents.cli import main as agents_main  # noqa: E402
+from agents.config import load_config  # noqa: E402
+from agents.residual import ResidualActionWrapper  # noqa: E402
+from agents.train import resume, train  # noqa: E402
+from humanoid_push_envs.errors import ConfigError  # noqa: E402
+from humanoid_push_envs.evaluation import PushScenario, evaluate  # noqa: E402
+
+TINY = {"algo": "PPO", "env": {"id": "HumanoidPush/LIPM-v0", "kwargs": {"action_mode": "target"}},
+        "total_timesteps": 256, "n_envs": 2, "hyperparameters": {"n_steps": 64, "batch_size": 64, "n_epochs": 1},
+        "policy_kwargs": {"net_arch": [16]}, "eval": {"freq": 128, "n_episodes": 1}, "checkpoint_freq": 128}
+
+
+def _write(tmp_path, data, name="c.yaml"):
+    path = tmp_path / name
+    path.write_text(yaml.safe_dump(data))
+    return path
+
+
+@pytest.mark.parametrize("patch,match", [
+    ({"algo": "DQN"}, "algo='DQN'"),
+    ({"learning_rate": 1e-3}, r"unknown key\(s\) \['learning_rate'\]"),
+    ({"eval": {"freq": "often"}}, r"eval.freq must be int, got str"),
+    ({"n_envs": 2.5}, "n_envs must be int"),
+    ({"hyperparameters": {"n_stepz": 8}}, r"hyperparameters has unknown keys \['n_stepz'\]"),
+    ({"normalize": {"observations": 1}}, "normalize.observations must be bool"),
+    ({"residual": {"scale": 0.1}}, r"missing key\(s\) \['base_policy'\] in residual"),
+])
+def test_config_errors_name_the_key(tmp_path, patch, match):
+    data = {**TINY, **patch}
+    with pytest.raises(ConfigError, match=match):
+        load_config(_write(tmp_path, data))
+
+
+def test_missing_and_invalid_files(tmp_path):
+    with pytest.raises(ConfigError, match="does not exist"):
+        load_config(tmp_path / "none.yaml")
+    (tmp_path / "bad.yaml").write_text("algo: [PPO\n")
+    with pytest.raises(ConfigError, match="not valid YAML"):
+        load_config(tmp_path / "bad.yaml")
+
+
+def test_shipped_configs_are_valid():
+    from pathlib import Path
+
+    configs = sorted(Path(__file__).parents[1].joinpath("configs", "agents").glob("*.yaml"))
+    assert len(configs) >= 3
+    for c in configs:
+        load_config(c)
+
+
+def test_tiny_training_save_load_evaluate_resume(tmp_path):
+    cfg = load_config(_write(tmp_path, TINY))
+    run = tmp_path / "run"
+    m = train(cfg, run, progress_bar=False)
+    assert m["timesteps"] >= 256 and m["env_steps_per_s"] > 0
+    for f in ("model.zip", "vecnormalize.pkl", "config.yaml", "metrics.json", "eval/evaluations.npz"):
+        assert (run / f).exists(), f
+    assert list((run / "checkpoints").glob("*.zip")) and list((run / "tb").iterdir())
+    with pytest.raises(ConfigError, match="already holds a trained model"):
+        train(cfg, run, progress_bar=False)
+    sc = PushScenario(env_id="HumanoidPush/LIPM-v0", env_kwargs={"action_mode": "target"}, settle_time=0.2)
+    kw = dict(impulses=[5.0, 30.0], directions=[0.0], seeds=[0, 1], bisect=False, workers=1)
+    r1 = evaluate(str(run), sc, **kw)
+    r2 = evaluate(str(run / "model.zip"), sc, **kw)
+    assert r1.records == r2.records  # deterministic for fixed seeds, by folder or by file
+    assert len(r1.records) == 4 and not r1.records[-1].success  # 30 N·s is beyond any ankle strategy
+    m2 = resume(run, 128, progress_bar=False)
+    assert m2["timesteps"] >= m["timesteps"] + 128 and len(m2["runs"]) == 2
+
+
+def test_cli_train_and_evaluate(tmp_path, capsys):
+    cfg = _write(tmp_path, TINY)
+    assert agents_main(["train", str(cfg), "--out", str(tmp_path / "r"), "--no-progress"]) == 0
+    assert "env steps/s with 2 envs" in capsys.readouterr().out
+    rc = agents_main(["evaluate", str(tmp_path / "r"), "--directions", "0", "--seeds", "0", "--no-bisect",
+                      "--impulses", "5", "--workers", "1", "--quiet", "--settle-time", "0.2"])
+    assert rc == 0 and "success rate by impulse" in capsys.readouterr().out
+    assert agents_main(["train", str(tmp_path / "nope.yaml"), "--out", str(tmp_path / "x")]) == 2
+
+
+class ConstantBase:
+    def __init__(self, value):
+        self.value = value
+
+    def predict(self, obs, state=None, episode_start=None, deterministic=True):
+        return np.full(2, self.value), state
+
+
+def test_residual_applies_exactly_base_plus_scaled_residual():
+    inner = gym.make("HumanoidPush/LIPM-v0", action_mode="target", push={"enabled": False})
+    env = ResidualActionWrapper(inner, ConstantBase(0.25), scale=0.5, clip=0.6, base_in_obs=True)
+    obs, _ = env.reset(seed=0)
+    assert obs.shape == (8,) and np.allclose(obs[6:], 0.25)
+    for residual in ([0.2, -0.4], [1.0, -1.0]):
+        r32 = np.array(residual, np.float32)
+        _, _, _, _, info = env.step(r32)
+        expected = 0.25 + 0.5 * np.clip(r32.astype(np.float64), -0.6, 0.6)
+        np.testing.assert_array_equal(info["applied_action"], expected)
+        np.testing.assert_array_equal(info["base_action"], [0.25, 0.25])
+    # Same trajectory as applying the sum directly to a plain env.
+    plain = gym.make("HumanoidPush/LIPM-v0", action_mode="target", push={"enabled": False})
+    plain.reset(seed=0)
+    env.reset(seed=0)
+    for residual in ([0.2, -0.4], [0.1, 0.3]):
+        r32 = np.array(residual, np.float32)
+        o1, *_ = env.step(r32)
+        o2, *_ = plain.step(0.25 + 0.5 * np.clip(r32.astype(np.float64), -0.6, 0.6))
+        np.testing.assert_array_equal(o1[:6], o2)
+
+
+def test_residual_env_through_gym_make_with_a_reference_policy():
+    env = gym.make("HumanoidPush/Residual-v0", env_id="HumanoidPush/Stand-v0", base_policy="baselines.policies:pd_hold",
+                   residual_scale=0.1, action_mode="torque", push={"enabled": False})
+    obs, _ = env.reset(seed=0)
+    assert obs.shape[0] == gym.make("HumanoidPush/Stand-v0").observation_space.shape[0] + 21
+    for _ in range(100):  # zero residual: the PD hold alone stands
+        obs, _, term, _, info = env.step(np.zeros(21, np.float32))
+        assert not term
+    np.testing.assert_allclose(info["applied_action"], info["base_action"])
+    with pytest.raises(ConfigError, match="env_id"):
+        gym.make("HumanoidPush/Residual-v0", env_id="CartPole-v1")
