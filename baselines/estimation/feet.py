@@ -1,0 +1,145 @@
+"""Feet state estimation extension (thesis 6.6): an EKF over the COM, both feet, their COPs, the load share α
+and an external force, in world coordinates, with α-dependent foot process noise (Fig. 6.14).
+
+State (Eq. 6.39): X = [x, y, ẋ, ẏ, x_L, y_L, x_cL, y_cL, x_R, y_R, x_cR, y_cR, α, f_x, f_y]; f is an
+acceleration (N/kg). Dynamics (6.37-6.38), Euler over T: ẍ = ω²(x − α(x_L + x_cL) − (1 − α)(x_R + x_cR)) + f_x.
+Measurements (6.40): feet relative to the COM from kinematics, the COP under each foot, α.
+
+Foot process noise (Fig. 6.14): q(w) = q_ground + (q_air − q_ground) · s(w) for the foot's own load share
+w (α for the left foot, 1 − α for the right), with s = 1 at w = 0 falling smoothly to 0 at w ≥ ``w_ground``:
+a loaded foot is nailed to the ground, an unloaded one may move freely.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from baselines.estimation.kalman import ExtendedKalmanFilter
+
+N = 15
+IX, IY, IVX, IVY, IXL, IYL, IXCL, IYCL, IXR, IYR, IXCR, IYCR, IA, IFX, IFY = range(N)
+
+
+def foot_noise_weight(w: float, w_ground: float = 0.3) -> float:
+    """s(w): 1 for an unloaded foot (w = 0), 0 once it carries ``w_ground`` of the weight (smoothstep)."""
+    z = min(1.0, max(0.0, w / w_ground))
+    return 1.0 - z * z * (3 - 2 * z)
+
+
+def make_feet_ekf(omega: float, dt: float, x0: np.ndarray, alpha_noise: bool = True, q_ground: float = 1e-10,
+                  q_air: float = 1e-3, q_const: float = 1e-6, meas_std: float = 1e-3) -> ExtendedKalmanFilter:
+    """The EKF of Eqs. (6.39)-(6.42); ``alpha_noise=False`` gives the constant-noise filter of Fig. 6.15."""
+    w2 = omega ** 2
+
+    def f(X):
+        x, y, vx, vy = X[IX], X[IY], X[IVX], X[IVY]
+        a = X[IA]
+        px = a * (X[IXL] + X[IXCL]) + (1 - a) * (X[IXR] + X[IXCR])
+        py = a * (X[IYL] + X[IYCL]) + (1 - a) * (X[IYR] + X[IYCR])
+        out = X.copy()
+        out[IX], out[IY] = x + dt * vx, y + dt * vy
+        out[IVX] = vx + dt * (w2 * (x - px) + X[IFX])
+        out[IVY] = vy + dt * (w2 * (y - py) + X[IFY])
+        return out
+
+    def F(X):
+        J = np.eye(N)
+        a = X[IA]
+        J[IX, IVX] = J[IY, IVY] = dt
+        for iv, ip, (l, cl, r, cr), fi in ((IVX, IX, (IXL, IXCL, IXR, IXCR), IFX),
+                                           (IVY, IY, (IYL, IYCL, IYR, IYCR), IFY)):
+            J[iv, ip] = dt * w2
+            J[iv, l] = J[iv, cl] = -dt * w2 * a
+            J[iv, r] = J[iv, cr] = -dt * w2 * (1 - a)
+            J[iv, IA] = -dt * w2 * ((X[l] + X[cl]) - (X[r] + X[cr]))
+            J[iv, fi] = dt
+        return J
+
+    base = np.full(N, 1e-8)
+    base[[IVX, IVY]] = 1e-6
+    base[[IXCL, IYCL, IXCR, IYCR]] = 1e-4
+    base[IA] = 1e-3
+    base[[IFX, IFY]] = 1e-6
+
+    def Q(X):
+        q = base.copy()
+        a = min(1.0, max(0.0, X[IA]))
+        if alpha_noise:
+            ql = q_ground + (q_air - q_ground) * foot_noise_weight(a)
+            qr = q_ground + (q_air - q_ground) * foot_noise_weight(1 - a)
+        else:
+            ql = qr = q_const
+        q[[IXL, IYL]] = ql
+        q[[IXR, IYR]] = qr
+        return np.diag(q)
+
+    C = np.zeros((9, N))
+    for row, (i, j) in enumerate(((IXL, IX), (IXCL, None), (IYL, IY), (IYCL, None), (IXR, IX), (IXCR, None),
+                                  (IYR, IY), (IYCR, None))):
+        C[row, i] = 1.0
+        if j is not None:
+            C[row, j] = -1.0
+    C[8, IA] = 1.0
+    R = np.diag([meas_std ** 2] * 8 + [1e-4])
+    return ExtendedKalmanFilter(f, F, Q, C, R, x0, np.eye(N) * 1e-6)
+
+
+def measure(X: np.ndarray) -> np.ndarray:
+    """The measurement vector of Eq. (6.40) for a true state."""
+    return np.array([X[IXL] - X[IX], X[IXCL], X[IYL] - X[IY], X[IYCL], X[IXR] - X[IX], X[IXCR], X[IYR] - X[IY],
+                     X[IYCR], X[IA]])
+
+
+def lipm_walk(omega: float, dt: float, n_steps: int = 12, step_length: float = 0.3, step_width: float = 0.2,
+              step_time: float = 0.5) -> np.ndarray:
+    """Ground truth of LIPM walking forward (states of :data:`N` layout, one row per dt).
+
+    Single support on one foot with the COP at its centre; at touchdown the load moves to the new foot
+    within one sample (α jumps between 1 and 0). Footholds follow the divergent-component (capture point)
+    law p⁺ = ξ_end − d, which is deadbeat for the steady gait; the swing foot moves on a straight line
+    to its next position during single support.
+    """
+    X = np.zeros(N)
+    X[IYL], X[IYR] = step_width / 2, -step_width / 2
+    X[IA] = 1.0  # start on the left foot
+    z = np.exp(omega * step_time)
+    X[IVX] = omega * step_length / (z - 1)  # the steady capture-point offset from the first stance foot
+    X[IY] = step_width / 2 * 0.2
+    rows = []
+    stance = 0  # 0 left, 1 right
+    for _ in range(n_steps):
+        sx, sy = (IXL, IYL) if stance == 0 else (IXR, IYR)
+        wx, wy = (IXR, IYR) if stance == 0 else (IXL, IYL)
+        # Next foothold from the end-of-step divergent component (DCM): p = ξ_end − b.
+        xi_x = X[IX] + X[IVX] / omega
+        xi_y = X[IY] + X[IVY] / omega
+        end_x = X[sx] + (xi_x - X[sx]) * z
+        end_y = X[sy] + (xi_y - X[sy]) * z
+        # The swing foot lands at p' = ξ_end − d with the steady offsets d_x = L/(z − 1) and
+        # d_y = ±W/(z + 1), pointing from the new foot towards the one after it.
+        toward_next = 1.0 if stance == 0 else -1.0  # the right foot lands now; the left one comes next
+        target = (end_x - step_length / (z - 1), end_y - toward_next * step_width / (z + 1))
+        start = (X[wx], X[wy])
+        n_ss = int(round(step_time / dt))
+        for k in range(n_ss):
+            s = (k + 1) / n_ss
+            X[wx] = start[0] + (target[0] - start[0]) * s
+            X[wy] = start[1] + (target[1] - start[1]) * s
+            X = _lipm_step(X, omega, dt)
+            rows.append(X.copy())
+        X[IA] = 0.0 if stance == 0 else 1.0
+        stance = 1 - stance
+    return np.array(rows)
+
+
+def _lipm_step(X, omega, dt):
+    a = X[IA]
+    px = a * (X[IXL] + X[IXCL]) + (1 - a) * (X[IXR] + X[IXCR])
+    py = a * (X[IYL] + X[IYCL]) + (1 - a) * (X[IYR] + X[IYCR])
+    X = X.copy()
+    ax, ay = omega ** 2 * (X[IX] - px), omega ** 2 * (X[IY] - py)
+    X[IX] += dt * X[IVX]
+    X[IY] += dt * X[IVY]
+    X[IVX] += dt * ax
+    X[IVY] += dt * ay
+    return X
