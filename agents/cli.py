@@ -53,7 +53,9 @@ def main(argv: list[str] | None = None) -> int:
 
             run = run_dir_of(args.run)
             cfg = load_config(run / CONFIG_FILE)
-            base = ["--policy", str(run), "--env", cfg.env.id, "--env-kwargs", json.dumps(cfg.env.kwargs)]
+            # Training-time push schedule and episode length are the protocol's to set.
+            kwargs = {k: v for k, v in cfg.env.kwargs.items() if k not in ("push", "episode_length_s")}
+            base = ["--policy", str(run), "--env", cfg.env.id, "--env-kwargs", json.dumps(kwargs)]
             return eval_main(base + rest)
     except ConfigError as err:
         print(f"hpe-agents: error: {err}", file=sys.stderr)

@@ -244,3 +244,43 @@ def test_model_body_names_unique_and_ctrl_limits(env):
     assert len(names) == len(set(names))
     assert env.model.nu == 21 and np.all(env.model.actuator_ctrllimited == 1)
     assert env.model.opt.integrator == mujoco.mjtIntegrator.mjINT_IMPLICITFAST
+
+
+def test_model_error_com_offset_hose_force_and_latency():
+    from humanoid_push_envs.model_error import ModelError
+
+    nominal = StandEnv(push={"enabled": False}, reset_noise_scale=0.0)
+    _, i0 = nominal.reset(seed=0)
+    off = StandEnv(push={"enabled": False}, reset_noise_scale=0.0, model_error={"com_offset": (0.02, -0.01, 0.0)})
+    _, i1 = off.reset(seed=0)
+    np.testing.assert_allclose(i1["com_pos"] - i0["com_pos"], [0.02, -0.01, 0.0], atol=1e-9)
+    assert i1["model_error"]["com_offset"] == (0.02, -0.01, 0.0)
+    # A constant hose force shows up as a steady horizontal ground reaction of the opposite sign.
+    hose = StandEnv(action_mode="pd", push={"enabled": False}, model_error={"hose_force": (10.0, 0.0, 0.0)})
+    hose.reset(seed=0)
+    fx = []
+    for k in range(2000):
+        _, _, term, _, info = hose.step(np.zeros(21))
+        assert not term
+        if k >= 1600:
+            fx.append(info["foot_force"][:, 0].sum())
+    assert np.mean(fx) == pytest.approx(-10.0, abs=0.5)
+    # Latency: the observation is the one of k steps ago.
+    k = 3
+    lag = StandEnv(push={"enabled": False}, model_error={"latency": k})
+    ref = StandEnv(push={"enabled": False})
+    o_lag, _ = lag.reset(seed=1)
+    o_ref, _ = ref.reset(seed=1)
+    refs, lags = [o_ref], [o_lag]
+    rng = np.random.default_rng(0)
+    for _ in range(6):
+        a = rng.uniform(-0.1, 0.1, 21)
+        lags.append(lag.step(a)[0])
+        refs.append(ref.step(a)[0])
+    for t in range(k, 7):
+        assert np.array_equal(lags[t], refs[t - k])
+    assert np.array_equal(lags[1], refs[0])
+    with pytest.raises(ConfigError, match="latency"):
+        ModelError(latency=-1)
+    with pytest.raises(ConfigError, match="com_offset"):
+        StandEnv(model_error={"com_offset": (0.5, 0, 0)})

@@ -4,6 +4,7 @@ env:
   id: HumanoidPush/LIPM-v0
   kwargs:
     action_mode: target
+    max_cop_rate: 100.0   # the COP follows its target within a step: the ankle limit is the capture-point bound
     push: {impulse_range: [2.0, 24.0], first_time: 0.3, interval_range: [1.5, 2.5]}
     reset_noise_scale: 0.01
 n_envs: 2

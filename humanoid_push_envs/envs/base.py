@@ -22,6 +22,7 @@ import numpy as np
 
 from humanoid_push_envs.actuators import make_actuator
 from humanoid_push_envs.errors import ActionError, ConfigError, PhysicsDivergedError, check_range
+from humanoid_push_envs.model_error import Latency, ModelError, apply_com_offset
 from humanoid_push_envs.models import describe, resolve_params
 from humanoid_push_envs.physics import RobotPhysics, cross
 from humanoid_push_envs.pushes import PushConfig, PushScheduler
@@ -47,6 +48,8 @@ class HumanoidPushEnv(gym.Env, metaclass=abc.ABCMeta):
         fall_height_fraction: a fall when the pelvis is below this fraction of its home height, in (0, 1).
         max_tilt: a fall when the torso tilts more than this from vertical (rad), in (0, π/2].
         reward_weights: overrides of the task's reward weights (unknown names rejected).
+        model_error: :class:`ModelError` or dict: COM offset of the simulated robot against the nominal model,
+            a constant hose force on the pelvis, observation latency (see :mod:`humanoid_push_envs.model_error`).
         render_mode: ``None``, ``"rgb_array"`` or ``"human"``; ``width``/``height`` in pixels.
     """
 
@@ -57,7 +60,7 @@ class HumanoidPushEnv(gym.Env, metaclass=abc.ABCMeta):
                  action_mode: str = "torque", actuator_options: dict | None = None, push: Any = None,
                  sensor_noise: Any = None, joint_velocity_sensing: bool = True, reset_noise_scale: float = 0.01,
                  fall_height_fraction: float = 0.6, max_tilt: float = 1.0, reward_weights: dict | None = None,
-                 render_mode: str | None = None, width: int = 640, height: int = 480):
+                 model_error: Any = None, render_mode: str | None = None, width: int = 640, height: int = 480):
         self._kwargs = {k: v for k, v in locals().items() if k not in ("self", "__class__")}
         self.params = resolve_params(model)
         self.desc = describe(self.params)
@@ -69,6 +72,7 @@ class HumanoidPushEnv(gym.Env, metaclass=abc.ABCMeta):
         self.n_substeps = n_sub
         self.push_config = PushConfig.from_value(push)
         self.sensor_noise = SensorNoise.from_value(sensor_noise)
+        self.model_error = ModelError.from_value(model_error)
         if not isinstance(joint_velocity_sensing, bool):
             raise ConfigError(f"joint_velocity_sensing must be True or False, got {joint_velocity_sensing!r}")
         self.reset_noise_scale = check_range("reset_noise_scale", reset_noise_scale, 0.0, 0.5)
@@ -109,6 +113,7 @@ class HumanoidPushEnv(gym.Env, metaclass=abc.ABCMeta):
     def _build_sim(self) -> None:
         self.model = self.desc.make_model()
         self.model.opt.timestep = self.control_dt / self.n_substeps
+        apply_com_offset(self.model, self.desc.total_mass, self.model_error.com_offset)
         self.data = mujoco.MjData(self.model)
         self.physics = RobotPhysics(self.model, self.data, self.desc)
         self._actuator = make_actuator(self._action_mode, self.desc, self._actuator_options)
@@ -127,6 +132,13 @@ class HumanoidPushEnv(gym.Env, metaclass=abc.ABCMeta):
         else:
             self._push_local = np.zeros(3)
         self._push = PushScheduler(cfg, self.desc.total_mass)
+        # The push body's wrench when no push acts: the hose force if the pushed body is the pelvis.
+        self._hose_body = self.model.body("pelvis").id
+        self._rest_wrench = np.zeros(6)
+        if self._push_body == self._hose_body:
+            self._rest_wrench[:3] = self.model_error.hose_force
+        self._latency = Latency(self.model_error.latency)
+        self._model_error_info = self.model_error.as_dict()
         self._xpos, self._xmat = self.data.xpos, self.data.xmat  # views, taken once (see RobotPhysics)
         self._home_pelvis_z = float(self.desc.home_qpos[2])
         self._renderer = None
@@ -158,13 +170,14 @@ class HumanoidPushEnv(gym.Env, metaclass=abc.ABCMeta):
             d.qvel[6:] = s * rng.standard_normal(m.nv - 6)
         self._push.reset()
         self._xfrc_set = False
+        d.xfrc_applied[self._hose_body, :3] = self.model_error.hose_force
         self._actuator.reset(m, d, rng)
         self._task_reset(rng, options)
         mujoco.mj_forward(m, d)
         self._diverged = False
-        obs = self._observe()
+        obs = self._latency.reset(self._observe())
         info = self._info(self._privileged(), None, {})
-        return obs, info
+        return obs.copy(), info
 
     def step(self, action):
         if self._diverged:
@@ -187,11 +200,11 @@ class HumanoidPushEnv(gym.Env, metaclass=abc.ABCMeta):
             else:
                 force = None
             if force is not None:
-                d.xfrc_applied[body, :3] = force
+                d.xfrc_applied[body, :3] = self._rest_wrench[:3] + force
                 d.xfrc_applied[body, 3:] = cross(self._push_point() - d.xipos[body], force)
                 self._xfrc_set = True
             elif self._xfrc_set:
-                d.xfrc_applied[body] = 0.0
+                d.xfrc_applied[body] = self._rest_wrench
                 self._xfrc_set = False
             if per_substep:
                 act.apply(m, d)
@@ -203,6 +216,8 @@ class HumanoidPushEnv(gym.Env, metaclass=abc.ABCMeta):
         if d.time < t_end:
             return self._diverged_step()
         obs = self._observe()
+        if self._latency.steps:
+            obs = self._latency.push(obs).copy()
         ctx = self._privileged()
         terms = self._reward_terms(ctx, a)
         reason = self._fall_reason(ctx)
@@ -262,6 +277,7 @@ class HumanoidPushEnv(gym.Env, metaclass=abc.ABCMeta):
         ctx["push"] = self._push.state(force, self._push_point())
         ctx["reward_terms"] = terms
         ctx["actuator"] = self._actuator.info()
+        ctx["model_error"] = dict(self._model_error_info)
         ctx["physics_diverged"] = False
         return ctx
 

@@ -1,0 +1,80 @@
+"""Modeling-error options of the MuJoCo envs (thesis 6.2.2, 6.5): what the controller's model gets wrong.
+
+* ``com_offset`` (m, world frame at the home pose): the simulated robot's COM lies this far from the
+  nominal model's (the one Pinocchio and the estimators use). Realised by moving the torso's COM by
+  offset · M / m_torso, so that the whole-body COM moves by exactly ``offset`` (D1).
+* ``hose_force`` (N, world frame): a constant, unmeasured force on the pelvis, like the hydraulic hoses (D2).
+* ``latency`` (control steps): the observation is delayed by this many steps (the first ones repeat the
+  reset observation).
+
+All are deterministic; sensor noise (seeded) is the env's ``sensor_noise``. The values are reported in
+``info["model_error"]``.
+"""
+
+from __future__ import annotations
+
+from collections import deque
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from humanoid_push_envs.errors import ConfigError, config_from_value
+
+
+def _vec3(name: str, value) -> tuple[float, float, float]:
+    v = tuple(float(x) for x in value)
+    if len(v) != 3 or not all(np.isfinite(v)):
+        raise ConfigError(f"model_error.{name}={value!r} must be three finite numbers")
+    return v  # type: ignore[return-value]
+
+
+@dataclass(frozen=True)
+class ModelError:
+    com_offset: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    hose_force: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    latency: int = 0
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "com_offset", _vec3("com_offset", self.com_offset))
+        object.__setattr__(self, "hose_force", _vec3("hose_force", self.hose_force))
+        if np.linalg.norm(self.com_offset) > 0.2:
+            raise ConfigError(f"model_error.com_offset={self.com_offset} is out of range; allowed |offset| <= 0.2 m")
+        if np.linalg.norm(self.hose_force) > 500:
+            raise ConfigError(f"model_error.hose_force={self.hose_force} is out of range; allowed |force| <= 500 N")
+        if int(self.latency) != self.latency or not 0 <= self.latency <= 100:
+            raise ConfigError(f"model_error.latency={self.latency!r} must be an integer in [0, 100] (steps)")
+
+    @classmethod
+    def from_value(cls, value) -> "ModelError":
+        return config_from_value(cls, value, "model_error")
+
+    def as_dict(self) -> dict:
+        """Immutable values (tuples), safe to share between info dicts."""
+        return {"com_offset": self.com_offset, "hose_force": self.hose_force, "latency": int(self.latency)}
+
+
+def apply_com_offset(model: mujoco.MjModel, total_mass: float, offset) -> None:
+    """Shift the torso's COM so that the whole-body COM moves by ``offset`` (torso frame = world at home)."""
+    if not np.any(offset):
+        return
+    torso = model.body("torso").id
+    model.body_ipos[torso] += np.asarray(offset) * total_mass / model.body_mass[torso]
+
+
+class Latency:
+    """A FIFO that returns the observation of ``steps`` control steps ago."""
+
+    def __init__(self, steps: int):
+        self.steps = steps
+        self._q: deque = deque(maxlen=steps + 1)
+
+    def reset(self, obs: np.ndarray) -> np.ndarray:
+        self._q.clear()
+        for _ in range(self.steps + 1):
+            self._q.append(obs)
+        return obs
+
+    def push(self, obs: np.ndarray) -> np.ndarray:
+        self._q.append(obs)
+        return self._q[0]
