@@ -1,0 +1,121 @@
+"""COM state estimation from the humanoid's own sensors (thesis 6.5.1): forward kinematics of joint angles
+and IMU orientation for the COM (Eqs. 6.29-6.32), foot force/torque sensors for the COP (Eq. 6.33), and one
+Kalman filter F_{i|j} per horizontal axis.
+
+Frame: the *support frame* has its origin at the mid-point of the two sole centres (from kinematics,
+whether or not a foot is loaded) and world-aligned axes (the IMU gives the orientation). Standing, it is
+fixed to the ground; the thesis references the left foot instead (Eq. 6.32), which differs only by a
+constant. (A walking estimator needs the feet EKF of 6.6 instead, :mod:`baselines.estimation.feet`.) The filters take u = 0 (the COP as a random walk, its rate unmeasured).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from baselines.estimation.kalman import KalmanFilter
+from baselines.estimation.models import build_model
+from baselines.wbc.robot_model import RobotModel
+
+GRAVITY = 9.81
+
+
+@dataclass
+class EstimatedState:
+    """Estimate in the support frame (m, m/s); ``disturbance`` is the filter's u_x (m/s²) or Δx (m) per axis."""
+
+    com_pos: np.ndarray  # (2,) horizontal, from the filter
+    com_vel: np.ndarray  # (2,)
+    cop: np.ndarray  # (2,)
+    com_height: float  # from kinematics (m above the soles)
+    disturbance: dict
+    measured_com: np.ndarray  # (2,) raw kinematic COM
+    measured_cop: np.ndarray  # (2,) raw COP from the F/T sensors
+    support_origin: np.ndarray  # (3,) in the pelvis-origin frame
+
+
+class StateEstimator:
+    """One interface for the reference policies: ``reset(obs)``, then ``update(obs) -> EstimatedState``.
+
+    Args:
+        env: a HumanoidPush MuJoCo env (for its layout, model description and control period).
+        process, sensors: the filter F_{sensors|process} of Table 6.1 (default F_{12|2}, the thesis's choice
+            on the robot, 6.7).
+    """
+
+    def __init__(self, env, process: str = "A2", sensors: str = "S12", **model_kwargs):
+        u = env.unwrapped
+        self.layout, self.desc, self.dt = u.obs_layout, u.desc, u.control_dt
+        self.robot = RobotModel(self.desc)
+        self.process, self.sensors = process, sensors
+        self._model_kwargs = model_kwargs
+        self._foot_mass = float(self.robot.model.inertias[self.robot.model.frames[self.robot.ankle[0]].parentJoint].mass)
+        self._filters: list[KalmanFilter] = []
+
+    # --- measurements -----------------------------------------------------------------------------
+    def _measure(self, obs: np.ndarray):
+        L = self.layout
+        q = self.robot.q_from_sensors(obs[L["joint_pos"]], obs[L["imu_quat"]])
+        k = self.robot.kinematics(q)
+        cops, fz, fx = [], [], []
+        for i, side in enumerate(("ft_l", "ft_r")):
+            w = obs[L[side]].astype(float)
+            R = k["ankle_rot"][i]
+            # Ground reaction on the foot in the foot frame (the sensor reads shin-on-foot; foot mass neglected
+            # except for its weight): f = -f_s + m_f g, n = -n_s about the ankle.
+            g_foot = R.T @ np.array([0.0, 0.0, self._foot_mass * GRAVITY])
+            f, n = -w[:3] + g_foot, -w[3:]
+            h = self.desc.segments.ankle_height
+            if f[2] > 1e-6:
+                p_local = np.array([(-n[1] - h * f[0]) / f[2], (n[0] - h * f[1]) / f[2], -h])
+            else:
+                p_local = np.array([0.0, 0.0, -h])
+            cops.append(k["ankle_pos"][i] + R @ p_local)
+            fw = R @ f
+            fz.append(max(fw[2], 0.0))
+            fx.append(fw[:2])
+        fz = np.array(fz)
+        origin = k["soles"].mean(axis=0)
+        total = fz.sum()
+        cop = (np.array(cops)[:, :2] * fz[:, None]).sum(axis=0) / total if total > 1e-6 else origin[:2]
+        force = np.sum(fx, axis=0)  # total horizontal ground force (N), world-aligned
+        return k["com"] - origin, cop - origin[:2], force, origin
+
+    # --- filter ------------------------------------------------------------------------------------
+    def reset(self, obs: np.ndarray) -> EstimatedState:
+        com, cop, force, origin = self._measure(obs)
+        omega = np.sqrt(GRAVITY / max(com[2], 0.1))
+        self._filters = []
+        for axis in (0, 1):
+            m = build_model(self.process, self.sensors, dt=self.dt, omega=omega, mass=self.desc.total_mass,
+                            **self._model_kwargs)
+            x0 = np.zeros(m.A.shape[0])
+            x0[0], x0[2] = com[axis], cop[axis]
+            self._filters.append(KalmanFilter(m, x0=x0, P0=1e-4))
+        return self._state(com, cop, origin)
+
+    def update(self, obs: np.ndarray) -> EstimatedState:
+        if not self._filters:
+            return self.reset(obs)
+        com, cop, force, origin = self._measure(obs)
+        for axis, kf in enumerate(self._filters):
+            y = {"S1": com[axis], "S2": cop[axis], "S3": force[axis]}
+            kf.step(0.0, [y[s] for s in kf.model.sensors])
+        return self._state(com, cop, origin)
+
+    def _state(self, com, cop, origin) -> EstimatedState:
+        f = self._filters
+        dist = {}
+        for name in ("ux", "dx"):
+            if name in f[0].model.state_names:
+                dist[name] = np.array([kf.get(name) for kf in f])
+        return EstimatedState(com_pos=np.array([kf.x[0] for kf in f]), com_vel=np.array([kf.x[1] for kf in f]),
+                              cop=np.array([kf.x[2] for kf in f]), com_height=float(com[2]), disturbance=dist,
+                              measured_com=com[:2].copy(), measured_cop=cop.copy(), support_origin=origin)
+
+
+def truth_in_support_frame(info: dict) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Privileged COM position, velocity and COP in the same support frame (origin between the soles)."""
+    origin = info["foot_pos"].mean(axis=0)
+    return info["com_pos"][:2] - origin[:2], info["com_vel"][:2], info["cop"] - origin[:2]
