@@ -284,3 +284,17 @@ def test_model_error_com_offset_hose_force_and_latency():
         ModelError(latency=-1)
     with pytest.raises(ConfigError, match="com_offset"):
         StandEnv(model_error={"com_offset": (0.5, 0, 0)})
+
+
+def test_stand_reward_never_makes_falling_pay():
+    """Every non-terminal step's reward is positive with the default weights, even far off balance."""
+    env = StandEnv(action_mode="pd", push={"first_time": 0.2, "impulse_range": (60.0, 60.0), "direction_deg": 0.0})
+    env.reset(seed=0)
+    rewards = []
+    for _ in range(2000):
+        _, r, term, _, info = env.step(np.zeros(21))
+        if term:
+            break
+        rewards.append(r)
+    assert term and min(rewards) > 0.3
+    assert info["reward_terms"]["capture_point"] < 0.1  # off balance before the fall

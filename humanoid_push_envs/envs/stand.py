@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from humanoid_push_envs.envs.base import HumanoidPushEnv
@@ -13,14 +15,20 @@ class StandEnv(HumanoidPushEnv):
     Reward per control step, ``sum(info["reward_terms"].values())``:
 
     * ``alive``: ``w_alive`` (1.0) while standing;
-    * ``upright``: ``-w_upright · tilt²`` (tilt of the torso from vertical, rad);
-    * ``capture_point``: ``-w_capture_point · |ξ - c|²``, ξ the capture point and c the mid-point of the soles (m);
-    * ``com_velocity``: ``-w_com_velocity · |ẋ_com,xy|²`` (m/s);
-    * ``effort``: ``-w_effort · mean(a²)`` of the normalized action.
+    * ``capture_point``: ``w_capture_point · exp(-(|ξ - c| / 0.05 m)²)`` (0.5), ξ the capture point and c the
+      mid-point of the soles: a bounded bonus for balance;
+    * ``upright``: ``-w_upright · tilt²`` (0.5; torso tilt from vertical, rad, below ``max_tilt`` = 1 rad);
+    * ``com_velocity``: ``-w_com_velocity · min(|ẋ_com,xy|², 1)`` (0.1; m/s);
+    * ``effort``: ``-w_effort · mean(a²)`` (0.01) of the normalized action.
+
+    With the default weights every step that does not end in a fall earns at least 1 - 0.5 - 0.1 - 0.01 > 0.3,
+    so ending the episode early never pays (a quadratic capture-point penalty would reward falling after a
+    large push).
     """
 
-    DEFAULT_REWARD_WEIGHTS = {"alive": 1.0, "upright": 1.0, "capture_point": 10.0, "com_velocity": 1.0,
+    DEFAULT_REWARD_WEIGHTS = {"alive": 1.0, "capture_point": 0.5, "upright": 0.5, "com_velocity": 0.1,
                               "effort": 0.01}
+    CAPTURE_POINT_SCALE = 0.05  # m
 
     def _reward_terms(self, ctx: dict, action: np.ndarray) -> dict[str, float]:
         w = self.reward_weights
@@ -31,7 +39,7 @@ class StandEnv(HumanoidPushEnv):
         return {
             "alive": w["alive"],
             "upright": -w["upright"] * ctx["torso_tilt"] ** 2,
-            "capture_point": -w["capture_point"] * (ex * ex + ey * ey),
-            "com_velocity": -w["com_velocity"] * (vx * vx + vy * vy),
+            "capture_point": w["capture_point"] * math.exp(-(ex * ex + ey * ey) / self.CAPTURE_POINT_SCALE ** 2),
+            "com_velocity": -w["com_velocity"] * min(vx * vx + vy * vy, 1.0),
             "effort": -w["effort"] * float(action @ action) / action.shape[0],
         }
