@@ -7,8 +7,8 @@
 * ``latency`` (control steps): the observation is delayed by this many steps (the first ones repeat the
   reset observation).
 
-All are deterministic; sensor noise (seeded) is the env's ``sensor_noise``. The values are reported in
-``info["model_error"]``.
+All are deterministic; sensor noise (seeded) is the env's ``sensor_noise``. The values, with the sensor
+noise standard deviations, are reported in ``info["model_error"]``.
 """
 
 from __future__ import annotations

@@ -255,6 +255,7 @@ def test_model_error_com_offset_hose_force_and_latency():
     _, i1 = off.reset(seed=0)
     np.testing.assert_allclose(i1["com_pos"] - i0["com_pos"], [0.02, -0.01, 0.0], atol=1e-9)
     assert i1["model_error"]["com_offset"] == (0.02, -0.01, 0.0)
+    assert i1["model_error"]["sensor_noise"]["joint_pos"] == 0.0 and i1["model_error"]["latency"] == 0
     # A constant hose force shows up as a steady horizontal ground reaction of the opposite sign.
     hose = StandEnv(action_mode="pd", push={"enabled": False}, model_error={"hose_force": (10.0, 0.0, 0.0)})
     hose.reset(seed=0)

@@ -13,6 +13,7 @@ as ``mj_step``, with the position and velocity quantities left up to date for th
 from __future__ import annotations
 
 import abc
+import dataclasses
 import math
 from typing import Any
 
@@ -138,7 +139,7 @@ class HumanoidPushEnv(gym.Env, metaclass=abc.ABCMeta):
         if self._push_body == self._hose_body:
             self._rest_wrench[:3] = self.model_error.hose_force
         self._latency = Latency(self.model_error.latency)
-        self._model_error_info = self.model_error.as_dict()
+        self._model_error_info = {**self.model_error.as_dict(), "sensor_noise": dataclasses.asdict(self.sensor_noise)}
         self._xpos, self._xmat = self.data.xpos, self.data.xmat  # views, taken once (see RobotPhysics)
         self._home_pelvis_z = float(self.desc.home_qpos[2])
         self._renderer = None
@@ -277,7 +278,7 @@ class HumanoidPushEnv(gym.Env, metaclass=abc.ABCMeta):
         ctx["push"] = self._push.state(force, self._push_point())
         ctx["reward_terms"] = terms
         ctx["actuator"] = self._actuator.info()
-        ctx["model_error"] = dict(self._model_error_info)
+        ctx["model_error"] = {**self._model_error_info, "sensor_noise": dict(self._model_error_info["sensor_noise"])}
         ctx["physics_diverged"] = False
         return ctx
 
