@@ -66,8 +66,11 @@ class ResidualPolicy:
 
 def load_run(path: str | Path):
     """``factory(env) -> policy`` for a run folder or model file."""
+    import torch
     from stable_baselines3 import PPO, SAC
 
+    # Inference of a small MLP: one thread; evaluation workers run side by side on the cores.
+    torch.set_num_threads(1)
     run = run_dir_of(path)
     cfg = load_config(run / CONFIG_FILE)
     model = {"PPO": PPO, "SAC": SAC}[cfg.algo].load(run / MODEL_FILE, device="cpu")
