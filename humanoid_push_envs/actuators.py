@@ -85,6 +85,7 @@ class PDActuator:
     def __init__(self, desc: HumanoidDescription, kp=None, kd=None, pd_action_scale: float | np.ndarray = 0.5):
         n = len(desc.joint_names)
         self._limits = desc.torque_limits.copy()
+        self._neg_limits = -self._limits
         self.kp = self._vector("kp", kp, self._limits / 0.15, n)
         self.kd = self._vector("kd", kd, self.kp / 25.0, n)
         self.scale = self._vector("pd_action_scale", pd_action_scale, None, n)
@@ -106,12 +107,12 @@ class PDActuator:
         self.q_des[:] = self._home
 
     def set_action(self, action: np.ndarray) -> None:
-        np.clip(self._home + action * self.scale, self._lo, self._hi, out=self.q_des)
+        # minimum/maximum rather than np.clip: several times faster on 21 numbers.
+        np.minimum(np.maximum(self._home + action * self.scale, self._lo), self._hi, out=self.q_des)
 
     def apply(self, model, data) -> None:
         tau = self.kp * (self.q_des - data.qpos[7:]) - self.kd * data.qvel[6:]
-        np.clip(tau, -self._limits, self._limits, out=tau)
-        data.ctrl[:] = tau
+        data.ctrl[:] = np.minimum(np.maximum(tau, self._neg_limits), self._limits)
 
     def info(self) -> dict:
         return {"q_des": self.q_des.copy()}

@@ -157,9 +157,10 @@ class RobotPhysics:
         omega = math.sqrt(self.gravity / max(z, 0.05))
         vx, vy, _ = com_vel.tolist()
         return {"com_pos": com, "com_vel": com_vel, "cop": np.array(cop),
-                "capture_point": np.array([x + vx / omega, y + vy / omega]),
-                "foot_pos": np.array(soles), "foot_quat": self._xquat[self.feet], "foot_contact": np.array(contact),
-                "foot_force": np.array(forces), "foot_cop": np.array(foot_cop), "torso_tilt": self.torso_tilt()}
+                "capture_point": np.array((x + vx / omega, y + vy / omega)),
+                "foot_pos": self._site[self.soles], "foot_quat": self._xquat[self.feet],
+                "foot_contact": np.array(contact), "foot_force": self._cfrc[self.feet, 3:],
+                "foot_cop": np.array(foot_cop), "torso_tilt": self.torso_tilt()}
 
     def fall_contact(self) -> bool:
         """True when a non-foot geom touches the floor."""

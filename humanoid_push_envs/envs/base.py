@@ -278,7 +278,8 @@ class HumanoidPushEnv(gym.Env, metaclass=abc.ABCMeta):
         ctx["push"] = self._push.state(force, self._push_point())
         ctx["reward_terms"] = terms
         ctx["actuator"] = self._actuator.info()
-        ctx["model_error"] = {**self._model_error_info, "sensor_noise": dict(self._model_error_info["sensor_noise"])}
+        me = self._model_error_info  # fresh containers each step: an info never aliases another
+        ctx["model_error"] = {**me, "sensor_noise": dict(me["sensor_noise"])}
         ctx["physics_diverged"] = False
         return ctx
 
