@@ -120,7 +120,7 @@ def main() -> None:
         for case in CASES:
             rounds[case["name"]].append(measure(case, args.steps, args.seed))
     rows = []
-    print(f"| case | env steps/s | raw steps/s | env/raw | real-time x | control dt (s) x substeps |")
+    print("| case | env steps/s | raw steps/s | env/raw | real-time x | control dt (s) x substeps |")
     print("|---|---|---|---|---|---|")
     for case in CASES:
         rs = rounds[case["name"]]

@@ -70,3 +70,13 @@ def config_from_value(cls, value, name: str):
             raise ConfigError(f"{name} has unknown fields {sorted(unknown)}; allowed {sorted(names)}")
         return cls(**value)
     raise ConfigError(f"{name} must be a {cls.__name__} or dict, got {type(value).__name__}")
+
+
+def merge_weights(defaults: dict, overrides: dict | None, name: str = "reward_weights") -> dict[str, float]:
+    """``defaults`` updated by ``overrides``; an unknown term or a non-finite weight raises :class:`ConfigError`."""
+    weights = dict(defaults)
+    for k, v in (overrides or {}).items():
+        if k not in weights:
+            raise ConfigError(f"{name} has unknown term {k!r}; terms are {sorted(weights)}")
+        weights[k] = check_range(f"{name}[{k!r}]", v, -1e6, 1e6)
+    return weights

@@ -52,7 +52,7 @@ def main(argv: list[str] | None = None) -> int:
     print(f"Maximum recoverable forward push from rest: m = {p.mass:g} kg, z0 = {p.com_height:g} m, "
           f"δ+ = {p.foot_front:g} m, τ_max = {p.tau_max:g} N·m, I = {p.flywheel_inertia:g} kg·m², "
           f"θ_max = {p.theta_max:g} rad")
-    print(f"| strategy | source | Δv (m/s) | J (N·s) | Table 4.1 model (N·s) |")
+    print("| strategy | source | Δv (m/s) | J (N·s) | Table 4.1 model (N·s) |")
     print("|---|---|---|---|---|")
     for r in rows:
         ref = "" if r["table_4_1"] is None else f"{r['table_4_1']:g}"

@@ -80,7 +80,6 @@ def bang_bang_half_period(p: SimpleModelParams, xi0: float, target: float) -> fl
     if e0 <= et or a == 0:
         return 0.0
     # (e0 - a) z^2 + 2 a z - a - et = 0, root in [1, z_max]
-    z_max = math.exp(p.omega * t_max(p))
     qa, qb, qc = e0 - a, 2 * a, -a - et
     if abs(qa) < 1e-15:
         z = -qc / qb

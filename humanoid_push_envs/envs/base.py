@@ -22,7 +22,7 @@ import mujoco
 import numpy as np
 
 from humanoid_push_envs.actuators import make_actuator
-from humanoid_push_envs.errors import ActionError, ConfigError, PhysicsDivergedError, check_range
+from humanoid_push_envs.errors import ActionError, ConfigError, PhysicsDivergedError, check_range, merge_weights
 from humanoid_push_envs.model_error import Latency, ModelError, apply_com_offset
 from humanoid_push_envs.models import describe, resolve_params
 from humanoid_push_envs.physics import RobotPhysics, cross
@@ -80,12 +80,7 @@ class HumanoidPushEnv(gym.Env, metaclass=abc.ABCMeta):
         self.fall_height_fraction = check_range("fall_height_fraction", fall_height_fraction, 0.0, 1.0,
                                                 lo_open=True, hi_open=True)
         self.max_tilt = check_range("max_tilt", max_tilt, 0.0, math.pi / 2, lo_open=True)
-        weights = dict(self.DEFAULT_REWARD_WEIGHTS)
-        for k, v in (reward_weights or {}).items():
-            if k not in weights:
-                raise ConfigError(f"reward_weights has unknown term {k!r}; terms are {sorted(weights)}")
-            weights[k] = check_range(f"reward_weights[{k!r}]", v, -1e6, 1e6)
-        self.reward_weights = weights
+        self.reward_weights = merge_weights(self.DEFAULT_REWARD_WEIGHTS, reward_weights)
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ConfigError(f"render_mode={render_mode!r}; choose None or one of {self.metadata['render_modes']}")
         self.render_mode = render_mode

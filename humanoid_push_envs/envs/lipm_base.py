@@ -18,7 +18,7 @@ import numpy as np
 
 from baselines.simple_models.lipm import StateSpace
 from baselines.simple_models.params import SimpleModelParams, resolve
-from humanoid_push_envs.errors import ActionError, ConfigError, check_choice, check_range
+from humanoid_push_envs.errors import ActionError, ConfigError, check_choice, check_range, merge_weights
 from humanoid_push_envs.pushes import PushConfig, PushScheduler
 from humanoid_push_envs.sensors import ObservationLayout
 
@@ -59,12 +59,7 @@ class SimpleModelPushEnv(gym.Env, metaclass=abc.ABCMeta):
         if self.push_config.body != "torso" or self.push_config.point is not None:
             raise ConfigError("push.body and push.point do not apply to a point-mass model; leave them unset")
         self.reset_noise_scale = check_range("reset_noise_scale", reset_noise_scale, 0.0, 0.05)
-        weights = dict(self.DEFAULT_REWARD_WEIGHTS)
-        for k, v in (reward_weights or {}).items():
-            if k not in weights:
-                raise ConfigError(f"reward_weights has unknown term {k!r}; terms are {sorted(weights)}")
-            weights[k] = check_range(f"reward_weights[{k!r}]", v, -1e6, 1e6)
-        self.reward_weights = weights
+        self.reward_weights = merge_weights(self.DEFAULT_REWARD_WEIGHTS, reward_weights)
         self.omega = self.params.omega
         self._push = PushScheduler(self.push_config, self.params.mass)
         self.push_history = self._push.history
