@@ -171,3 +171,24 @@ def test_simple_env_validation():
         env.step(np.array([np.nan, 0.0]))
     _, _, _, _, info = env.step(np.array([3.0, 0.0]))
     assert info["action_clipped"]
+
+
+def test_flywheel_env_matches_the_exact_discretization():
+    """The reused LIPM step with −τ/(m z0) equals the exact ZOH of Eqs. (3.10)-(3.12) with the push input."""
+    from baselines.simple_models.lipm import lipm_flywheel
+    from humanoid_push_envs.envs.lipm_base import with_external_acceleration
+
+    env = LIPMFlywheelEnv(action_mode="rate", max_cop_rate=1.0, push={"enabled": False})
+    env.reset(seed=0, options={"state": (0.01, -0.02, 0.1, 0.05)})
+    d = with_external_acceleration(lipm_flywheel(p)).discretize(env.control_dt)
+    X = np.array([[0.01, 0.1, 0.0, 0.0, 0.0], [-0.02, 0.05, 0.0, 0.0, 0.0]])
+    a = np.array([0.3, -0.2, 0.5, -0.1], np.float32)
+    for _ in range(20):
+        obs, *_ = env.step(a)
+        for i in (0, 1):
+            X[i] = d.A @ X[i] + d.B @ np.array([float(a[i]) * 1.0, float(a[2 + i]) * p.tau_max, 0.0])
+    lay = env.obs_layout
+    np.testing.assert_allclose(obs[lay["com_pos"]], X[:, 0], atol=1e-6)
+    np.testing.assert_allclose(obs[lay["com_vel"]], X[:, 1], atol=1e-6)
+    np.testing.assert_allclose(obs[lay["theta"]], X[:, 3], atol=1e-6)
+    np.testing.assert_allclose(obs[lay["theta_rate"]], X[:, 4], atol=1e-5)

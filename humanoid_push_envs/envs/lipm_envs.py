@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 
 from baselines.simple_models.controllers import flywheel_limit_clip
-from baselines.simple_models.lipm import lipm, lipm_flywheel
+from baselines.simple_models.lipm import lipm
 from baselines.simple_models.regions import cmp_margin
 from humanoid_push_envs.envs.lipm_base import SimpleModelPushEnv, with_external_acceleration
 from humanoid_push_envs.errors import check_range
@@ -92,13 +92,14 @@ class LIPMFlywheelEnv(LIPMEnv):
     COM dynamics). Observation adds ``theta`` (rad) and ``theta_rate`` (rad/s). A fall when the capture point
     leaves the support widened by the CMP margin (Eq. 3.26, corrected; see
     :mod:`baselines.simple_models.regions`), the most the flywheel can add from rest: late, never early.
+
+    Integration: with τ held over a step, Eq. (3.10) is the LIPM with an extra constant acceleration
+    −τ/(m z0), so LIPM-v0's exact step is reused; the flywheel integrates exactly (θ̈ = τ/I constant).
     """
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
-        d = with_external_acceleration(lipm_flywheel(self.params)).discretize(self.control_dt)
-        self._A5, self._B5 = d.A, d.B
-        self._X = np.zeros((2, 5))  # per axis: x, ẋ, x_c, θ, θ̇
+        self._fw = [0.0] * 4  # θ_x, θ_y, θ̇_x, θ̇_y
         self._margin = cmp_margin(self.params)
 
     def _obs_groups(self):
@@ -109,28 +110,22 @@ class LIPMFlywheelEnv(LIPMEnv):
 
     def _reset_state(self, rng, options) -> None:
         super()._reset_state(rng, options)
-        s = self._s
-        self._X = np.array([[s[0], s[1], s[2], 0.0, 0.0], [s[3], s[4], s[5], 0.0, 0.0]])
+        self._fw = [0.0] * 4
 
     def _advance(self, a, accel) -> None:
-        p, X = self.params, self._X
-        for i in (0, 1):
-            lo, hi = self._lim[i]
-            u = self._cop_rate(a, X[i, 2], lo, hi, i)
-            X[i] = self._A5 @ X[i] + self._B5 @ np.array([u, a[2 + i] * p.tau_max, accel[i]])
-            X[i, 2] = min(hi, max(lo, X[i, 2]))
-            X[i, 3], X[i, 4] = flywheel_limit_clip(p, X[i, 3], X[i, 4])
+        p, dt, fw = self.params, self.control_dt, self._fw
+        tx, ty = a[2] * p.tau_max, a[3] * p.tau_max
+        k = 1.0 / (p.mass * p.com_height)
+        super()._advance(a, (accel[0] - k * tx, accel[1] - k * ty))
+        out = []
+        for i, tau in ((0, tx), (1, ty)):
+            acc = tau / p.flywheel_inertia
+            th, thd = fw[i] + fw[2 + i] * dt + 0.5 * acc * dt * dt, fw[2 + i] + acc * dt
+            out.append(flywheel_limit_clip(p, th, thd))
+        self._fw = [out[0][0], out[1][0], out[0][1], out[1][1]]
 
     def _observation(self):
-        X = self._X
-        return [X[0, 0], X[1, 0], X[0, 1], X[1, 1], X[0, 2], X[1, 2], X[0, 3], X[1, 3], X[0, 4], X[1, 4]]
-
-    def _com(self):
-        X = self._X
-        return float(X[0, 0]), float(X[1, 0]), float(X[0, 1]), float(X[1, 1])
-
-    def _cop(self):
-        return float(self._X[0, 2]), float(self._X[1, 2])
+        return super()._observation() + self._fw
 
     def _fall_reason(self, xi):
         (xlo, xhi), (ylo, yhi) = self._lim
