@@ -57,6 +57,22 @@ def main() -> None:
     for env_id in IDS:
         r = rows[env_id]
         print(f"| {env_id} | {statistics.median(r['unwrapped']):,.0f} | {statistics.median(r['gym.make']):,.0f} |")
+    for n in (64, 1024):
+        rates = [batched_rate(n, args.steps, kwargs) for _ in range(args.repeats)]
+        print(f"| LIPMVectorEnv, {n} envs (env steps/s) | {statistics.median(rates):,.0f} | — |")
+
+
+def batched_rate(n: int, steps: int, kwargs: dict) -> float:
+    from humanoid_push_envs.envs import LIPMVectorEnv
+
+    env = LIPMVectorEnv(num_envs=n, **kwargs)
+    env.reset(seed=0)
+    a = np.zeros((n, 2), np.float32)
+    calls = max(10, steps // n)
+    t0 = time.perf_counter()
+    for _ in range(calls):
+        env.step(a)
+    return calls * n / (time.perf_counter() - t0)
 
 
 if __name__ == "__main__":
