@@ -6,6 +6,9 @@ Built in:
 * ``"pd"``: action in [-1, 1]^n, joint target q_des = q_home + a ⊙ pd_action_scale (rad, clipped to the joint
   range); τ = clip(Kp (q_des - q) - Kd q̇, ±τ_max), recomputed at every physics step (a joint servo faster than
   the policy).
+* ``"hydraulic"``: action = the offboard valve command of each joint's hydraulic actuator
+  (:mod:`humanoid_push_envs.hydraulics`, registered on first use); drive it with torques through
+  :mod:`humanoid_push_envs.adapter`.
 
 Extension point: :func:`register_action_mode` adds a mode (the hydraulic valve model registers
 ``"hydraulic"`` this way). A mode is a class with the :class:`ActuatorModel` interface.
@@ -121,7 +124,7 @@ class PDActuator:
 ActuatorFactory = Callable[..., ActuatorModel]
 _REGISTRY: dict[str, ActuatorFactory] = {"torque": TorqueActuator, "pd": PDActuator}
 #: Modes that later releases deliver; asking for one before it is registered gives a clear error.
-PLANNED_MODES = {"hydraulic": "the hydraulic valve model (thesis 7.4-7.5) is not part of this release"}
+PLANNED_MODES: dict[str, str] = {}
 
 
 def register_action_mode(name: str, factory: ActuatorFactory, *, overwrite: bool = False) -> None:
@@ -136,6 +139,10 @@ def action_modes() -> tuple[str, ...]:
 
 
 def make_actuator(name: str, desc: HumanoidDescription, options: dict | None) -> ActuatorModel:
+    if name == "hydraulic":
+        from humanoid_push_envs.hydraulics import register
+
+        register()
     if name not in _REGISTRY:
         why = f" ({PLANNED_MODES[name]})" if name in PLANNED_MODES else ""
         raise ConfigError(f"action_mode={name!r} is not available{why}; choose one of {list(_REGISTRY)}")

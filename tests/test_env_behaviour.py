@@ -54,7 +54,7 @@ def test_out_of_range_actions_are_clipped(env):
     ({"control_dt": 0.0}, r"control_dt=0.0 is out of range; allowed \[0.0001, 0.1\]"),
     ({"physics_dt": 0.001}, "whole multiple of physics_dt"),
     ({"action_mode": "velocity"}, r"action_mode='velocity' is not available; choose one of"),
-    ({"action_mode": "hydraulic"}, r"hydraulic valve model"),
+    ({"action_mode": "hydraulic", "actuator_options": {"params": {"bandwidth": -1}}}, r"hydraulic.bandwidth"),
     ({"sensor_noise": {"lidar": 1.0}}, "unknown fields"),
     ({"sensor_noise": {"imu_gyro": -1.0}}, r"sensor_noise.imu_gyro=-1.0 is out of range"),
     ({"reset_noise_scale": 2.0}, r"reset_noise_scale=2.0 is out of range; allowed \[0, 0.5\]"),
@@ -207,6 +207,8 @@ def test_pd_mode_holds_home_pose_and_tracks_targets():
     assert e.data.qpos[7 + i] == pytest.approx(e.desc.home_qpos[7 + i] - 0.5, abs=0.02)
     assert "q_des" in info["actuator"]
     assert set(action_modes()) >= {"torque", "pd"}
+    StandEnv(action_mode="hydraulic")
+    assert "hydraulic" in action_modes()
 
 
 def test_walk_command_is_sampled_observed_and_settable():

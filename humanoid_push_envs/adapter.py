@@ -1,0 +1,133 @@
+"""The action adapter: desired joint torques -> hydraulic valve commands (thesis Eqs. 7.15-7.17, 7.19).
+
+For every joint, from the measured angle θ, speed θ̇ and load u (the joint load sensor, u = τ_meas / r(θ)):
+
+* desired torque with low-gain PD (7.17): τ_des = τ_ff + K_p,τ (θ_des − θ) + K_d,τ (θ̇_des − θ̇) (optional);
+* desired load with the slow bias integrator (7.16): u_des = Φ(τ_des + K_τ ∫ (τ_des − Φ⁻¹(u)) dt);
+* feedforward valve command (7.15, 7.19): v_ff = K_u u_des + K_v Ψ(θ̇) − K_p (θ_des − θ) + K_d θ̇, which cancels
+  the robot's local PD of (7.18) and, through K_v Ψ(θ̇), the load lost to piston motion.
+
+:class:`HydraulicAdapter` is standalone and emits a :class:`ValveCommand` record (what a robot interface would
+send); :class:`HydraulicActionWrapper` lets any torque-space policy drive a ``action_mode="hydraulic"`` env.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import gymnasium as gym
+import numpy as np
+
+from humanoid_push_envs.errors import ActionError, ConfigError, check_range
+from humanoid_push_envs.hydraulics import HydraulicParams, ValveModel
+
+
+@dataclass
+class ValveCommand:
+    """One offboard command. ``valve`` is normalized (valve units, limits ±1); ``clipped`` flags joints whose
+    computed command exceeded the limits and was clipped; ``timestamp`` in s; ``joint_names`` the order."""
+
+    timestamp: float
+    valve: np.ndarray
+    clipped: np.ndarray
+    desired_torque: np.ndarray  # N·m
+    desired_load: np.ndarray  # N
+    joint_names: tuple[str, ...]
+    units: str = "valve command, normalized to the valve's full opening (limits -1 .. 1)"
+    limits: tuple[float, float] = (-1.0, 1.0)
+
+
+class HydraulicAdapter:
+    """Torques to valve commands for one robot (same :class:`HydraulicParams` as the simulated valves).
+
+    Args:
+        desc: the humanoid description (torque limits, joint ranges, home pose = θ_des of the local loop).
+        params: hydraulic parameters (must match the robot's).
+        integrator_gain: K_τ (1/s) of the bias integrator (7.16); 0 disables it.
+        velocity_compensation: include K_v Ψ(θ̇) (7.15).
+        dt: command period (s), for the integrator.
+    """
+
+    def __init__(self, desc, params=None, integrator_gain: float = 5.0, velocity_compensation: bool = True,
+                 dt: float = 0.0025):
+        from humanoid_push_envs.errors import config_from_value
+
+        self.params = config_from_value(HydraulicParams, params, "params")
+        self.model = ValveModel(desc.torque_limits, desc.joint_ranges, desc.home_qpos[7:], self.params)
+        self.joint_names = tuple(desc.joint_names)
+        self.k_tau = check_range("integrator_gain", integrator_gain, 0.0, 1e3)
+        self.velocity_compensation = bool(velocity_compensation)
+        self.dt = check_range("dt", dt, 1e-5, 1.0)
+        self.integral = np.zeros(len(self.joint_names))
+        self.t = 0.0
+
+    def reset(self) -> None:
+        self.integral[:] = 0.0
+        self.t = 0.0
+
+    def command(self, tau_des, theta, theta_dot, tau_measured) -> ValveCommand:
+        """The valve command for desired torques (N·m) given measured angles, speeds and joint torques."""
+        tau_des = np.asarray(tau_des, dtype=float)
+        for name, arr in (("tau_des", tau_des), ("theta", theta), ("theta_dot", theta_dot),
+                          ("tau_measured", tau_measured)):
+            a = np.asarray(arr)
+            if a.shape != (len(self.joint_names),):
+                raise ActionError(f"{name} has shape {a.shape}; expected ({len(self.joint_names)},)")
+            if not np.all(np.isfinite(a)):
+                raise ActionError(f"{name} contains NaN or inf")
+        m = self.model
+        r = m.arm(theta)
+        self.integral += self.k_tau * (tau_des - tau_measured) * self.dt  # Φ⁻¹(u) is the measured torque
+        u_des = (tau_des + self.integral) / r  # Eq. (7.16)
+        v = m.K_u * u_des - m.kp * (m.theta_des - theta) + m.kd * theta_dot  # Eq. (7.19)
+        if self.velocity_compensation:
+            v = v + m.K_v * r * theta_dot
+        clipped = np.abs(v) > 1.0
+        self.t += self.dt
+        return ValveCommand(timestamp=self.t, valve=np.clip(v, -1.0, 1.0), clipped=clipped, desired_torque=tau_des,
+                            desired_load=u_des, joint_names=self.joint_names)
+
+
+class HydraulicActionWrapper(gym.ActionWrapper):
+    """Drive a ``action_mode="hydraulic"`` HumanoidPush env with torque-mode actions (a ∈ [-1, 1]^n, τ = a τ_max).
+
+    The adapter reads the latest observation (joint angles, speeds, loads); joint velocity sensing must be on.
+    ``info["valve_command"]`` holds the last :class:`ValveCommand`.
+    """
+
+    def __init__(self, env: gym.Env, **adapter_options):
+        super().__init__(env)
+        u = env.unwrapped
+        if getattr(u, "_action_mode", None) != "hydraulic":
+            raise ConfigError("HydraulicActionWrapper needs an env made with action_mode='hydraulic'")
+        if "joint_vel" not in u.obs_layout:
+            raise ConfigError("HydraulicActionWrapper needs joint_velocity_sensing=True")
+        params = getattr(u._actuator, "params", None)
+        self.adapter = HydraulicAdapter(u.desc, params, dt=u.control_dt, **adapter_options)
+        self.limits = u.desc.torque_limits
+        self.layout = u.obs_layout
+        self.action_space = gym.spaces.Box(-1.0, 1.0, env.action_space.shape, np.float32)
+        self._obs = None
+        self.last_command: ValveCommand | None = None
+
+    def reset(self, **kwargs):
+        obs, info = self.env.reset(**kwargs)
+        self.adapter.reset()
+        self._obs = obs
+        return obs, info
+
+    def action(self, action):
+        a = np.asarray(action, dtype=np.float64)
+        if a.shape != self.action_space.shape or not np.all(np.isfinite(a)):
+            raise ActionError(f"torque action must be {self.action_space.shape} finite values")
+        o, L = self._obs, self.layout
+        cmd = self.adapter.command(np.clip(a, -1, 1) * self.limits, o[L["joint_pos"]], o[L["joint_vel"]],
+                                   o[L["joint_torque"]])
+        self.last_command = cmd
+        return cmd.valve
+
+    def step(self, action):
+        obs, r, term, trunc, info = self.env.step(self.action(action))
+        self._obs = obs
+        info["valve_command"] = self.last_command
+        return obs, r, term, trunc, info
