@@ -102,6 +102,8 @@ CASES = [
     {"name": "Stand-v0 torque, random actions", "id": "HumanoidPush/Stand-v0", "actions": "random"},
     {"name": "Stand-v0 pd, zero actions", "id": "HumanoidPush/Stand-v0", "actions": "zero",
      "kwargs": {"action_mode": "pd"}},
+    {"name": "Stand-v0 hydraulic, zero valve commands", "id": "HumanoidPush/Stand-v0", "actions": "zero",
+     "kwargs": {"action_mode": "hydraulic"}},
     {"name": "Walk-v0 torque, random actions", "id": "HumanoidPush/Walk-v0", "actions": "random"},
     {"name": "Gymnasium Humanoid-v5, zero actions", "id": "Humanoid-v5", "actions": "zero"},
     {"name": "Gymnasium Humanoid-v5, random actions", "id": "Humanoid-v5", "actions": "random"},
