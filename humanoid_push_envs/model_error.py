@@ -6,6 +6,9 @@
 * ``hose_force`` (N, world frame): a constant, unmeasured force on the pelvis, like the hydraulic hoses (D2).
 * ``latency`` (control steps): the observation is delayed by this many steps (the first ones repeat the
   reset observation).
+* ``sensor_offsets``: constant biases added to sensor channels, the calibration problem of thesis 7.6
+  (observed = true + offset): ``joint_pos`` (n, rad, potentiometer zero offsets), ``joint_torque`` (n, N·m),
+  ``ft_l``/``ft_r`` (6, N and N·m).
 
 All are deterministic; sensor noise (seeded) is the env's ``sensor_noise``. The values, with the sensor
 noise standard deviations, are reported in ``info["model_error"]``.
@@ -14,12 +17,15 @@ noise standard deviations, are reported in ``info["model_error"]``.
 from __future__ import annotations
 
 from collections import deque
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import mujoco
 import numpy as np
 
 from humanoid_push_envs.errors import ConfigError, config_from_value
+
+
+OFFSET_CHANNELS = ("joint_pos", "joint_torque", "ft_l", "ft_r")
 
 
 def _vec3(name: str, value) -> tuple[float, float, float]:
@@ -34,6 +40,7 @@ class ModelError:
     com_offset: tuple[float, float, float] = (0.0, 0.0, 0.0)
     hose_force: tuple[float, float, float] = (0.0, 0.0, 0.0)
     latency: int = 0
+    sensor_offsets: dict = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "com_offset", _vec3("com_offset", self.com_offset))
@@ -44,6 +51,17 @@ class ModelError:
             raise ConfigError(f"model_error.hose_force={self.hose_force} is out of range; allowed |force| <= 500 N")
         if int(self.latency) != self.latency or not 0 <= self.latency <= 100:
             raise ConfigError(f"model_error.latency={self.latency!r} must be an integer in [0, 100] (steps)")
+        unknown = set(self.sensor_offsets) - set(OFFSET_CHANNELS)
+        if unknown:
+            raise ConfigError(f"model_error.sensor_offsets has unknown channels {sorted(unknown)}; allowed "
+                              f"{list(OFFSET_CHANNELS)}")
+        clean = {}
+        for k, v in self.sensor_offsets.items():
+            arr = np.asarray(v, dtype=float).ravel()
+            if not np.all(np.isfinite(arr)):
+                raise ConfigError(f"model_error.sensor_offsets[{k!r}] must be finite")
+            clean[k] = tuple(arr.tolist())
+        object.__setattr__(self, "sensor_offsets", clean)
 
     @classmethod
     def from_value(cls, value) -> "ModelError":
@@ -51,7 +69,21 @@ class ModelError:
 
     def as_dict(self) -> dict:
         """Immutable values (tuples), safe to share between info dicts."""
-        return {"com_offset": self.com_offset, "hose_force": self.hose_force, "latency": int(self.latency)}
+        return {"com_offset": self.com_offset, "hose_force": self.hose_force, "latency": int(self.latency),
+                "sensor_offsets": dict(self.sensor_offsets)}
+
+    def offset_vector(self, layout) -> np.ndarray | None:
+        """The offsets laid out like the observation (``None`` without offsets); lengths are checked."""
+        if not self.sensor_offsets:
+            return None
+        out = np.zeros(layout.size)
+        for k, v in self.sensor_offsets.items():
+            s = layout[k]
+            if len(v) != s.stop - s.start:
+                raise ConfigError(f"model_error.sensor_offsets[{k!r}] has {len(v)} values; expected "
+                                  f"{s.stop - s.start}")
+            out[s] = v
+        return out
 
 
 def apply_com_offset(model: mujoco.MjModel, total_mass: float, offset) -> None:

@@ -120,10 +120,14 @@ class SensorReader:
             std[s.start + 3:s.stop] = noise.ft_torque
         self._std = std if std.any() else None
         self._quat = layout["imu_quat"]
+        self.layout = layout
+        self.offset: np.ndarray | None = None  # constant sensor biases (set by the env's model_error)
 
     def read(self, sensordata: np.ndarray, rng: np.random.Generator, out: np.ndarray) -> None:
         """Write the (noisy) sensor channels into ``out[:size]`` (float32, a fresh array owned by the caller)."""
         vals = sensordata.take(self.index)
+        if self.offset is not None:
+            vals += self.offset
         if self._std is not None:
             vals += self._std * rng.standard_normal(vals.shape[0])
             q = vals[self._quat]

@@ -115,6 +115,7 @@ class HumanoidPushEnv(gym.Env, metaclass=abc.ABCMeta):
         self._actuator = make_actuator(self._action_mode, self.desc, self._actuator_options)
         self._sensors = SensorReader(self.desc.sensor_slices, len(self.desc.joint_names),
                                      self._kwargs["joint_velocity_sensing"], self.sensor_noise)
+        self._sensors.offset = self.model_error.offset_vector(self._sensors.layout)
         cfg = self.push_config
         try:
             self._push_body = self.model.body(cfg.body).id
@@ -274,7 +275,8 @@ class HumanoidPushEnv(gym.Env, metaclass=abc.ABCMeta):
         ctx["reward_terms"] = terms
         ctx["actuator"] = self._actuator.info()
         me = self._model_error_info  # fresh containers each step: an info never aliases another
-        ctx["model_error"] = {**me, "sensor_noise": dict(me["sensor_noise"])}
+        ctx["model_error"] = {**me, "sensor_noise": dict(me["sensor_noise"]),
+                              "sensor_offsets": dict(me["sensor_offsets"])}
         ctx["physics_diverged"] = False
         return ctx
 
