@@ -46,6 +46,12 @@ class RobotModel:
         self.data = self.model.createData()
         self.sole = [self.model.getFrameId(f"{s}_sole") for s in SIDES]
         self.ankle = [self.model.getFrameId(f"{s}_foot") for s in SIDES]
+        self.ft = [self.model.getFrameId(f"{s}_ft") for s in SIDES]
+        self.pelvis = self.model.getFrameId("pelvis")
+        foot_joint = self.model.frames[self.ankle[0]].parentJoint
+        self.foot_mass = float(self.model.inertias[foot_joint].mass)
+        # Foot COM in the F/T site frame (the site is at the foot body's origin).
+        self.foot_com = np.array(self.model.inertias[foot_joint].lever)
         self.total_mass = float(pin.computeTotalMass(self.model))
 
     def q_from_sensors(self, joint_pos: np.ndarray, imu_quat_wxyz: np.ndarray) -> np.ndarray:
