@@ -3,7 +3,7 @@
 The joint is a free inertia J (kg·m²) with viscous friction, driven by :class:`ValveModel` (5 kHz valve steps
 inside 1.25 ms physics steps) and commanded by :class:`HydraulicAdapter` at 400 Hz — the env's timing.
 
-    python -m humanoid_push_envs.hydraulic_rig      # step response and 10 Hz phase lag, with/without K_v Ψ(θ̇)
+    python -m humanoid_push_envs.hydraulic_rig      # per joint: step response and 10 Hz lag, with/without K_v Ψ(θ̇)
 """
 
 from __future__ import annotations
@@ -78,15 +78,34 @@ def bias_error(bias: float = 0.05, duration: float = 1.0, integrator_gain: float
     return float(abs(r["tau"][-1] - 50.0) / 50.0)
 
 
+def joint_rigs(model: str = "thesis72") -> list[tuple[str, float, float]]:
+    """(joint, τ_max, inertia) per joint of one side and the torso: the inertia is the joint's diagonal entry of
+    the mass matrix at the home pose (the rest of the body locked)."""
+    import pinocchio as pin
+
+    from baselines.wbc.robot_model import RobotModel, mujoco_to_pin_q
+    from humanoid_push_envs.models import describe, resolve_params
+
+    desc = describe(resolve_params(model))
+    robot = RobotModel(desc)
+    M = pin.crba(robot.model, robot.data, mujoco_to_pin_q(desc.home_qpos))
+    return [(n, float(desc.torque_limits[i]), float(M[6 + i, 6 + i])) for i, n in enumerate(desc.joint_names)
+            if not n.startswith("r_")]
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.parse_args(argv)
-    print("| velocity compensation | 90 % rise, 50 N·m step (ms) | phase lag at 10 Hz (deg) | gain at 10 Hz |")
-    print("|---|---|---|---|")
-    for comp in (True, False):
-        lag, gain = phase_lag(velocity_compensation=comp)
-        print(f"| {'on' if comp else 'off'} | {1e3 * rise_time(velocity_compensation=comp):.1f} | {lag:.1f} | "
-              f"{gain:.2f} |")
+    ap.add_argument("--model", default="thesis72")
+    args = ap.parse_args(argv)
+    print("| joint | τ_max (N·m) | inertia (kg·m²) | 90 % rise of a 0.25 τ_max step, K_v on / off (ms) | "
+          "10 Hz lag on / off (deg) | 10 Hz gain on / off |")
+    print("|---|---|---|---|---|---|")
+    for name, tau_max, inertia in joint_rigs(args.model):
+        kw = dict(tau_max=tau_max, inertia=inertia)
+        rise = [1e3 * rise_time(0.25 * tau_max, velocity_compensation=c, **kw) for c in (True, False)]
+        lag = [phase_lag(10.0, 0.15 * tau_max, velocity_compensation=c, **kw) for c in (True, False)]
+        print(f"| {name} | {tau_max:g} | {inertia:.3f} | {rise[0]:.1f} / {rise[1]:.1f} | {lag[0][0]:.1f} / "
+              f"{lag[1][0]:.1f} | {lag[0][1]:.2f} / {lag[1][1]:.2f} |")
     print(f"valve bias 0.05: steady error after 1 s {100 * bias_error():.2f} % with the integrator, "
           f"{100 * bias_error(integrator_gain=0.0):.2f} % without")
     return 0
