@@ -29,7 +29,8 @@ VALVE_RATE = 5000.0  # Hz, the robot's local loop
 
 @dataclass(frozen=True)
 class HydraulicParams:
-    """Actuator constants shared by all joints, scaled per joint by its torque limit τ_max.
+    """Actuator constants, scaled per joint by its torque limit τ_max. Every field is a scalar (all joints)
+    or a sequence with one value per joint (actuated order).
 
     Attributes:
         moment_arm: r0 (m).
@@ -41,26 +42,35 @@ class HydraulicParams:
         valve_bias: b, per joint (sequence) or for all (scalar), valve units.
     """
 
-    moment_arm: float = 0.05
-    arm_variation: float = 0.2
-    load_rate: float = 100.0
-    stiffness: float = 20.0
-    bandwidth: float = 40.0
-    kp: float = 0.02
-    kd: float = 0.002
+    moment_arm: float | tuple = 0.05
+    arm_variation: float | tuple = 0.2
+    load_rate: float | tuple = 100.0
+    stiffness: float | tuple = 20.0
+    bandwidth: float | tuple = 40.0
+    kp: float | tuple = 0.02
+    kd: float | tuple = 0.002
     valve_bias: float | tuple = 0.0
 
+    RANGES = {"moment_arm": (0.0, 1.0, True), "arm_variation": (0.0, 0.9, False), "load_rate": (0.0, 1e5, True),
+              "stiffness": (0.0, 1e4, False), "bandwidth": (0.1, 1000.0, False), "kp": (0.0, 10.0, False),
+              "kd": (0.0, 10.0, False), "valve_bias": (-0.5, 0.5, False)}
+
     def __post_init__(self) -> None:
-        check_range("hydraulic.moment_arm", self.moment_arm, 0.0, 1.0, lo_open=True)
-        check_range("hydraulic.arm_variation", self.arm_variation, 0.0, 0.9)
-        check_range("hydraulic.load_rate", self.load_rate, 0.0, 1e5, lo_open=True)
-        check_range("hydraulic.stiffness", self.stiffness, 0.0, 1e4)
-        check_range("hydraulic.bandwidth", self.bandwidth, 0.1, 1000.0)
-        check_range("hydraulic.kp", self.kp, 0.0, 10.0)
-        check_range("hydraulic.kd", self.kd, 0.0, 10.0)
-        b = np.atleast_1d(np.asarray(self.valve_bias, dtype=float))
-        if not np.all(np.isfinite(b)) or np.any(np.abs(b) > 0.5):
-            raise ConfigError(f"hydraulic.valve_bias={self.valve_bias!r} must be finite, |b| <= 0.5")
+        for name, (lo, hi, lo_open) in self.RANGES.items():
+            value = getattr(self, name)
+            for v in np.atleast_1d(np.asarray(value, dtype=float)):
+                check_range(f"hydraulic.{name}", v, lo, hi, lo_open=lo_open)
+            if np.ndim(value):
+                object.__setattr__(self, name, tuple(float(v) for v in value))
+
+    def per_joint(self, name: str, n: int) -> np.ndarray:
+        """Field ``name`` as an (n,) array (a scalar broadcast; a sequence must have n values)."""
+        v = np.asarray(getattr(self, name), dtype=float)
+        if v.ndim == 0:
+            return np.full(n, float(v))
+        if v.shape != (n,):
+            raise ConfigError(f"hydraulic.{name} has {v.size} values; expected 1 or {n} (one per joint)")
+        return v.copy()
 
 
 class ValveModel:
@@ -71,25 +81,22 @@ class ValveModel:
         n = torque_limits.shape[0]
         p = params
         self.p = p
-        self.r0 = p.moment_arm
+        self.r0 = p.per_joint("moment_arm", n)
+        self.kappa = p.per_joint("arm_variation", n)
         self.mid = joint_ranges.mean(axis=1)
-        self.u_max = torque_limits / p.moment_arm  # N
-        self.G = p.load_rate * self.u_max  # N/s per valve unit
-        self.K_h = p.stiffness * torque_limits / p.moment_arm ** 2  # N/m
-        self.K_u = 2 * math.pi * p.bandwidth / self.G  # valve units per N
+        self.u_max = torque_limits / self.r0  # N
+        self.G = p.per_joint("load_rate", n) * self.u_max  # N/s per valve unit
+        self.K_h = p.per_joint("stiffness", n) * torque_limits / self.r0 ** 2  # N/m
+        self.K_u = 2 * math.pi * p.per_joint("bandwidth", n) / self.G  # valve units per N
         self.K_v = self.K_h / self.G  # valve units per m/s: cancels the piston-speed coupling (Eq. 7.15)
-        self.kp, self.kd = p.kp, p.kd
-        bias = np.broadcast_to(np.asarray(p.valve_bias, dtype=float), (n,)) if np.ndim(p.valve_bias) == 0 \
-            else np.asarray(p.valve_bias, dtype=float)
-        if bias.shape != (n,):
-            raise ConfigError(f"hydraulic.valve_bias must be a scalar or have {n} entries")
-        self.bias = bias.copy()
+        self.kp, self.kd = p.per_joint("kp", n), p.per_joint("kd", n)
+        self.bias = p.per_joint("valve_bias", n)
         self.theta_des = home.copy()
         self.u = np.zeros(n)
 
     def arm(self, theta: np.ndarray) -> np.ndarray:
         """Moment arm r(θ) (m)."""
-        return self.r0 * (1.0 + self.p.arm_variation * np.cos(theta - self.mid))
+        return self.r0 * (1.0 + self.kappa * np.cos(theta - self.mid))
 
     def integrate(self, v_ff: np.ndarray, theta: np.ndarray, theta_dot: np.ndarray, dt: float) -> np.ndarray:
         """Advance the loads over ``dt`` at ≥ 5 kHz with θ, θ̇ held; returns the joint torques r(θ) u (N·m)."""

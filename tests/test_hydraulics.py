@@ -71,3 +71,17 @@ def test_hydraulic_env_passes_the_checkers_and_stands_through_the_adapter():
     assert "load" in info["actuator"]
     with pytest.raises(ConfigError, match="action_mode='hydraulic'"):
         HydraulicActionWrapper(gym.make("HumanoidPush/Stand-v0"))
+
+
+def test_parameters_per_joint():
+    n = 21
+    arms = tuple(0.04 + 0.001 * i for i in range(n))
+    env = gym.make("HumanoidPush/Stand-v0", action_mode="hydraulic",
+                   actuator_options={"params": {"moment_arm": arms, "valve_bias": 0.01}})
+    vm = env.unwrapped._actuator.valve
+    np.testing.assert_allclose(vm.r0, arms)
+    np.testing.assert_allclose(vm.bias, 0.01)
+    with pytest.raises(ConfigError, match="expected 1 or 21"):
+        gym.make("HumanoidPush/Stand-v0", action_mode="hydraulic", actuator_options={"params": {"kp": (0.1, 0.2)}})
+    with pytest.raises(ConfigError, match="hydraulic.moment_arm"):
+        HydraulicParams(moment_arm=(0.05, -1.0))
