@@ -130,3 +130,13 @@ def test_residual_env_through_gym_make_with_a_reference_policy():
     np.testing.assert_allclose(info["applied_action"], info["base_action"])
     with pytest.raises(ConfigError, match="env_id"):
         gym.make("HumanoidPush/Residual-v0", env_id="CartPole-v1")
+
+
+def test_tiny_sac_run(tmp_path):
+    data = {**TINY, "algo": "SAC", "hyperparameters": {"learning_starts": 64, "batch_size": 32, "buffer_size": 1000}}
+    cfg = load_config(_write(tmp_path, data))
+    m = train(cfg, tmp_path / "sac", progress_bar=False)
+    assert m["timesteps"] >= 256 and (tmp_path / "sac" / "model.zip").exists()
+    sc = PushScenario(env_id="HumanoidPush/LIPM-v0", env_kwargs={"action_mode": "target"}, settle_time=0.2)
+    r = evaluate(str(tmp_path / "sac"), sc, impulses=[5.0], directions=[0.0], seeds=[0], bisect=False, workers=1)
+    assert len(r.records) == 1

@@ -18,6 +18,7 @@ import gymnasium as gym
 import numpy as np
 
 import humanoid_push_envs  # noqa: F401
+from baselines.estimation.models import PROCESS_NOISE_DX_SLOW
 from baselines.estimation.robot import StateEstimator, truth_in_support_frame
 from baselines.pd_hold import JointPDHoldPolicy
 
@@ -37,7 +38,10 @@ def compare(seconds: float = 10.0, seed: int = 0, com_offset=(0.02, 0.0, 0.0), h
                    sensor_noise=SENSOR_NOISE)
     policy = JointPDHoldPolicy.from_env(env)
     obs, info = env.reset(seed=seed)
-    ests = {f"F{s[1:]}|{p[1:]}": StateEstimator(env, p, s) for p, s in ESTIMATORS}
+    # The dual estimator takes the lower COM-offset covariance of Fig. 6.1 (the offset changes slowly, 6.5.2).
+    ests = {f"F{s[1:]}|{p[1:]}": StateEstimator(env, p, s, **({"process_noise": {"dx": PROCESS_NOISE_DX_SLOW}}
+                                                              if p == "A12" else {}))
+            for p, s in ESTIMATORS}
     for e in ests.values():
         e.reset(obs)
     dt = env.unwrapped.control_dt
