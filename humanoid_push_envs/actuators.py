@@ -7,11 +7,10 @@ Built in:
   range); τ = clip(Kp (q_des - q) - Kd q̇, ±τ_max), recomputed at every physics step (a joint servo faster than
   the policy).
 * ``"hydraulic"``: action = the offboard valve command of each joint's hydraulic actuator
-  (:mod:`humanoid_push_envs.hydraulics`, registered on first use); drive it with torques through
-  :mod:`humanoid_push_envs.adapter`.
+  (:mod:`humanoid_push_envs.hydraulics`); drive it with torques through :mod:`humanoid_push_envs.adapter`.
 
-Extension point: :func:`register_action_mode` adds a mode (the hydraulic valve model registers
-``"hydraulic"`` this way). A mode is a class with the :class:`ActuatorModel` interface.
+Extension point: :func:`register_action_mode` adds a mode: a factory ``(desc, **actuator_options)`` returning
+an object with the :class:`ActuatorModel` interface.
 """
 
 from __future__ import annotations
@@ -121,10 +120,15 @@ class PDActuator:
         return {"q_des": self.q_des.copy()}
 
 
+def _hydraulic(desc: HumanoidDescription, **options) -> ActuatorModel:
+    """``"hydraulic"``, imported on first use (its module builds on this one)."""
+    from humanoid_push_envs.hydraulics import HydraulicActuator
+
+    return HydraulicActuator(desc, **options)
+
+
 ActuatorFactory = Callable[..., ActuatorModel]
-_REGISTRY: dict[str, ActuatorFactory] = {"torque": TorqueActuator, "pd": PDActuator}
-#: Modes that later releases deliver; asking for one before it is registered gives a clear error.
-PLANNED_MODES: dict[str, str] = {}
+_REGISTRY: dict[str, ActuatorFactory] = {"torque": TorqueActuator, "pd": PDActuator, "hydraulic": _hydraulic}
 
 
 def register_action_mode(name: str, factory: ActuatorFactory, *, overwrite: bool = False) -> None:
@@ -139,13 +143,8 @@ def action_modes() -> tuple[str, ...]:
 
 
 def make_actuator(name: str, desc: HumanoidDescription, options: dict | None) -> ActuatorModel:
-    if name == "hydraulic":
-        from humanoid_push_envs.hydraulics import register
-
-        register()
     if name not in _REGISTRY:
-        why = f" ({PLANNED_MODES[name]})" if name in PLANNED_MODES else ""
-        raise ConfigError(f"action_mode={name!r} is not available{why}; choose one of {list(_REGISTRY)}")
+        raise ConfigError(f"action_mode={name!r} is not available; choose one of {list(_REGISTRY)}")
     try:
         return _REGISTRY[name](desc, **(options or {}))
     except TypeError as e:

@@ -146,11 +146,3 @@ class HydraulicActuator:
 
     def info(self) -> dict:
         return {"load": self.valve.u.copy(), "v_ff": self._v_ff.copy()}
-
-
-def register() -> None:
-    """Register ``action_mode="hydraulic"`` (idempotent)."""
-    from humanoid_push_envs.actuators import action_modes, register_action_mode
-
-    if "hydraulic" not in action_modes():
-        register_action_mode("hydraulic", HydraulicActuator)
