@@ -58,9 +58,7 @@ class AdaptedPolicy:
 
     def predict(self, observation, state=None, episode_start=None, deterministic=True):
         a, state = self.policy.predict(observation, state, episode_start, deterministic)
-        o, L = np.asarray(observation, dtype=float), self.layout
-        cmd = self.adapter.command(np.clip(a, -1, 1) * self.limits, o[L["joint_pos"]], o[L["joint_vel"]],
-                                   o[L["joint_torque"]])
+        cmd = self.adapter.command_from_observation(np.clip(a, -1, 1) * self.limits, observation, self.layout)
         return cmd.valve.astype(np.float32), state
 
 

@@ -88,6 +88,14 @@ class HydraulicAdapter:
                             desired_load=u_des, joint_names=self.joint_names)
 
 
+    def command_from_observation(self, tau_des, observation, layout) -> ValveCommand:
+        """:meth:`command` with θ, θ̇ and the joint loads read from a HumanoidPush observation."""
+        o = np.asarray(observation, dtype=float)
+        if "joint_vel" not in layout:
+            raise ConfigError("the adapter needs joint velocities: make the env with joint_velocity_sensing=True")
+        return self.command(tau_des, o[layout["joint_pos"]], o[layout["joint_vel"]], o[layout["joint_torque"]])
+
+
 class HydraulicActionWrapper(gym.ActionWrapper):
     """Drive a ``action_mode="hydraulic"`` HumanoidPush env with torque-mode actions (a ∈ [-1, 1]^n, τ = a τ_max).
 
@@ -120,9 +128,7 @@ class HydraulicActionWrapper(gym.ActionWrapper):
         a = np.asarray(action, dtype=np.float64)
         if a.shape != self.action_space.shape or not np.all(np.isfinite(a)):
             raise ActionError(f"torque action must be {self.action_space.shape} finite values")
-        o, L = self._obs, self.layout
-        cmd = self.adapter.command(np.clip(a, -1, 1) * self.limits, o[L["joint_pos"]], o[L["joint_vel"]],
-                                   o[L["joint_torque"]])
+        cmd = self.adapter.command_from_observation(np.clip(a, -1, 1) * self.limits, self._obs, self.layout)
         self.last_command = cmd
         return cmd.valve
 
