@@ -80,7 +80,10 @@ class QPProblem:
         gap_u = np.where(np.isfinite(self.u), self.u - Ax, np.inf)
         gap_l = np.where(np.isfinite(self.l), Ax - self.l, np.inf)
         y_pos, y_neg = np.maximum(y, 0.0), np.maximum(-y, 0.0)
-        comp = max(float(np.max(np.minimum(y_pos * gap_u, 1e300))), float(np.max(np.minimum(y_neg * gap_l, 1e300))))
+        # a zero multiplier on a missing bound contributes nothing (avoid 0 · inf = nan)
+        comp_u = np.where(y_pos > 0, y_pos * np.minimum(gap_u, 1e300), 0.0)
+        comp_l = np.where(y_neg > 0, y_neg * np.minimum(gap_l, 1e300), 0.0)
+        comp = max(float(np.max(comp_u)), float(np.max(comp_l)))
         return float(max(stat, prim, comp / scale))
 
 

@@ -1,0 +1,7 @@
+"""Push Recovery Model Predictive Control (thesis ch. 4): PR-MPC, Multi-Strategy and Perturbed PR-MPC."""
+
+from baselines.mpc.config import PRMPCConfig
+from baselines.mpc.controller import PRMPC, lipm_state
+from baselines.mpc.plan import MPCPlan, PlanStatus
+
+__all__ = ["MPCPlan", "PRMPC", "PRMPCConfig", "PlanStatus", "lipm_state"]

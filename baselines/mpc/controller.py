@@ -1,0 +1,166 @@
+"""Push Recovery Model Predictive Control (thesis 4.3) with its real-time structure (4.3.4).
+
+    mpc = PRMPC(PRMPCConfig(n_steps=2))
+    plan = mpc.plan(lipm_state(com, com_vel, cop), left=(0, .125), right=(0, -.125), elapsed=0.0)
+    plan.cop_at(t), plan.com_at(t), plan.footsteps, plan.touchdown_times, plan.status
+
+``elapsed`` is the time since the start of the manoeuvre (the start of the shift phase); together with the
+fixed timings it says how many footsteps are left and where the phase boundaries fall. Each distinct
+discretized phase gets one :class:`~baselines.mpc.phase_qp.PhaseQP` (H factorized once, X_t-factored f and
+bounds, a warm-started persistent DAQP model), built on first use or by :meth:`PRMPC.precompute`.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from baselines.mpc.config import PRMPCConfig
+from baselines.mpc.phase_qp import PhaseQP
+from baselines.mpc.plan import MPCPlan, PlanStatus
+from baselines.mpc.prediction import predict
+from baselines.mpc.timeline import PhaseKey, build_timeline, first_interval, locate
+from baselines.qp.problem import QPProblem, QPStatus
+from baselines.simple_models.lipm import StateSpace, lipm
+from baselines.simple_models.params import THESIS72, SimpleModelParams
+from humanoid_push_envs.errors import ConfigError
+
+
+def lipm_state(com, com_vel, cop) -> np.ndarray:
+    """Per-axis LIPM states [[x, ẋ, x_c], [y, ẏ, y_c]] from 2-vectors (m, m/s, m)."""
+    return np.column_stack([np.asarray(com, float)[:2], np.asarray(com_vel, float)[:2], np.asarray(cop, float)[:2]])
+
+
+class PRMPC:
+    """PR-MPC on a continuous linear single-axis model (default: the LIPM of Eq. 3.5 for ``params``)."""
+
+    def __init__(self, cfg: PRMPCConfig | None = None, model: StateSpace | None = None,
+                 params: SimpleModelParams = THESIS72, b_err: np.ndarray | None = None):
+        self.cfg = cfg or PRMPCConfig()
+        self.model = model if model is not None else lipm(params)
+        self.b_err = b_err
+        self.pred = predict(self.model, self.cfg.dt, self.cfg.horizon_steps, b_err)
+        self._preds = {round(self.cfg.dt / self.cfg.phase_resolution): self.pred}
+        self._cache: dict[tuple[PhaseKey, str], PhaseQP] = {}
+        self.last_plan: MPCPlan | None = None
+        self.last_result = None
+        self.last_timing: dict[str, float] = {}
+        self._zero_w = np.zeros((self.cfg.horizon_steps, 2))
+        self._vd = np.asarray(self.cfg.desired_velocity, dtype=float)
+
+    # -- the precomputed phases -------------------------------------------------------------------
+    def phase_qp(self, elapsed: float) -> tuple[PhaseQP, str]:
+        key, swing = locate(self.cfg, elapsed)
+        entry = self._cache.get((key, swing))
+        if entry is None:
+            delta = first_interval(self.cfg, key)
+            kb = round(delta / self.cfg.phase_resolution)
+            if kb not in self._preds:
+                self._preds[kb] = predict(self.model, self.cfg.dt, self.cfg.horizon_steps, self.b_err, delta)
+            entry = PhaseQP(self.cfg, self._preds[kb], build_timeline(self.cfg, key, swing))
+            self._cache[(key, swing)] = entry
+        return entry, swing
+
+    def precompute(self) -> int:
+        """Build every phase of the manoeuvre at ``phase_resolution``; returns how many."""
+        t, end = 0.0, self.cfg.shift_time + self.cfg.n_steps * self.cfg.step_time
+        while t <= end + 1e-12:
+            self.phase_qp(t)
+            t += self.cfg.phase_resolution
+        return len(self._cache)
+
+    def _theta(self, pq: PhaseQP, X, left, right, swing, disturbance, alpha):
+        X = np.asarray(X, dtype=float)
+        if X.shape != (2, self.pred.n):
+            raise ConfigError(f"state X must have shape (2, {self.pred.n}) (per axis {self.model.state_names}), "
+                              f"got {X.shape}")
+        left, right = np.asarray(left, float)[:2], np.asarray(right, float)[:2]
+        N = self.cfg.horizon_steps
+        if disturbance is None:
+            w = self._zero_w
+        else:
+            w = alpha * np.asarray(disturbance, dtype=float)
+            if w.shape != (N, 2):
+                raise ConfigError(f"disturbance must be a ({N}, 2) array of accelerations (m/s²), got {w.shape}")
+        a, b = (left, right) if swing == "left" else (right, left)
+        theta = pq.lay.pack(X, w, a, b, self._vd)
+        if not np.isfinite(theta).all():
+            bad = [n for n, v in (("X", X), ("left", left), ("right", right), ("disturbance", w))
+                   if not np.isfinite(v).all()]
+            raise ConfigError(f"PR-MPC input {', '.join(bad)} contains NaN or inf")
+        return theta, w
+
+    def qp(self, X, left, right, elapsed: float = 0.0, disturbance=None, alpha: float = 1.0) -> QPProblem:
+        """The QP for this state, as a :class:`QPProblem` (H, f, A, l, u), for inspection."""
+        pq, swing = self.phase_qp(elapsed)
+        theta, _ = self._theta(pq, X, left, right, swing, disturbance, alpha)
+        return pq.problem(theta)
+
+    # -- solving ----------------------------------------------------------------------------------
+    def plan(self, X, left, right, elapsed: float = 0.0, disturbance=None, alpha: float = 1.0) -> MPCPlan:
+        """Solve PR-MPC from per-axis model state X (2 × n), the feet centres and the manoeuvre time.
+
+        ``disturbance`` (N × 2, m/s², scaled by α) is the known perturbation trajectory of Eq. (4.41).
+        Never returns NaN; a failed QP gives a softened, previous or hold plan (see :class:`PlanStatus`).
+        """
+        t0 = time.perf_counter()
+        pq, swing = self.phase_qp(elapsed)
+        theta, w = self._theta(pq, X, left, right, swing, disturbance, alpha)
+        f, lo, hi = pq.data(theta)
+        res = pq.solver.solve(f, lo, hi)
+        t_qp = time.perf_counter()
+        self.last_result = res
+        status = PlanStatus.OPTIMAL
+        z = res.x
+        if not res.ok:
+            z, status = self._soften(pq, f, lo, hi)
+        if z is None:
+            plan = self._fallback(np.asarray(X, float), left, right, elapsed, res.status)
+        else:
+            plan = self._make_plan(pq, z, theta, f, np.asarray(X, float), elapsed, swing, status, res.status)
+        plan.solve_time = time.perf_counter() - t0
+        #: seconds: phase lookup + QP update + solve ("reopt"), and the whole call ("plan")
+        self.last_timing = {"reopt": t_qp - t0, "plan": plan.solve_time}
+        if plan.status is not PlanStatus.HOLD:
+            self.last_plan = plan
+        return plan
+
+    def _soften(self, pq: PhaseQP, f, lo, hi):
+        """Retry with every inequality soft (DAQP sense 8: violations cost a large quadratic penalty)."""
+        import daqp
+
+        eq = lo == hi
+        sense = np.where(eq, 5, 8).astype(np.int32)
+        x, _, flag, _ = daqp.solve(pq.H, f, pq.solver.A, np.minimum(hi, 1e30), np.maximum(lo, -1e30), sense,
+                                   rho_soft=1e-8)
+        x = np.asarray(x, dtype=float)
+        if flag > 0 and np.all(np.isfinite(x)):
+            return x, PlanStatus.SOFTENED
+        return None, None
+
+    def _fallback(self, X, left, right, elapsed, qp_status: QPStatus) -> MPCPlan:
+        prev = self.last_plan
+        if prev is not None and prev.t[0] <= elapsed <= prev.t[-1]:
+            return prev.shifted(elapsed)
+        N, dt = self.cfg.horizon_steps, self.cfg.dt
+        lo = np.minimum(left, right) - [self.cfg.foot_half_length, self.cfg.foot_half_width]
+        hi = np.maximum(left, right) + [self.cfg.foot_half_length, self.cfg.foot_half_width]
+        cop = np.clip(X[:, self.pred.iz], lo, hi)
+        rep = lambda v: np.repeat(np.asarray(v, float)[None], N + 1, axis=0)  # noqa: E731
+        return MPCPlan(elapsed + dt * np.arange(N + 1), rep(X[:, self.pred.ic]), rep(X[:, self.pred.iv]),
+                       rep(np.zeros(2)), rep(cop), np.zeros((N, 2)), np.zeros((0, 2)), (), np.zeros(0),
+                       PlanStatus.HOLD, qp_status.value, float("inf"))
+
+    def _make_plan(self, pq: PhaseQP, z, theta, f, X, elapsed, swing, status, qp_status) -> MPCPlan:
+        pred, N, nu, K = pq.pred, self.cfg.horizon_steps, self.pred.nu, pq.tl.K
+        out = pq.readout(z, theta)  # (2, 4, N)
+        acc0 = X @ pred.accel_X + pred.accel_w * theta[pq.lay.w[0].start::N][:2]
+        first = np.stack([X[:, pred.ic], X[:, pred.iv], X[:, pred.iz], acc0], axis=1)  # (2, 4)
+        knots = np.concatenate([first[:, :, None], out], axis=2).transpose(1, 2, 0)  # (4, N + 1, 2)
+        rates = np.column_stack([z[0:N * nu:nu], z[pq.nza:pq.nza + N * nu:nu]])
+        steps = np.column_stack([z[N * nu:pq.nza], z[pq.nza + N * nu:]]) if K else np.zeros((0, 2))
+        other = {"left": "right", "right": "left"}
+        feet = tuple(swing if i % 2 == 0 else other[swing] for i in range(K))
+        return MPCPlan(elapsed + pq.pred.knot_times, knots[0], knots[1], knots[3], knots[2], rates,
+                       steps, feet, elapsed + pq.tl.touchdowns, status, qp_status.value, pq.cost(z, theta, f))

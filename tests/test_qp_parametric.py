@@ -1,0 +1,55 @@
+"""ParametricQP: a fixed H/A re-solved with new f and bounds equals a one-shot solve, for both backends."""
+
+import numpy as np
+import pytest
+
+from baselines.qp import QPStatus, solve_qp
+from baselines.qp.parametric import ParametricQP
+from humanoid_push_envs.errors import ConfigError
+
+
+def _data(seed):
+    rng = np.random.default_rng(seed)
+    L = rng.normal(size=(12, 12))
+    H = L @ L.T + 0.1 * np.eye(12)
+    A = rng.normal(size=(10, 12))
+    return rng, H, A
+
+
+@pytest.mark.parametrize("backend", ["daqp", "osqp"])
+def test_resolves_match_one_shot(backend):
+    rng, H, A = _data(0)
+    qp = ParametricQP(H, A, backend=backend)
+    for _ in range(5):
+        f = rng.normal(size=12)
+        lo, hi = -rng.uniform(0.1, 1, 10), rng.uniform(0.1, 1, 10)
+        r = qp.solve(f, lo, hi)
+        ref = solve_qp(H, f, A, lo, hi, backend="daqp")
+        assert r.status is QPStatus.SOLVED
+        np.testing.assert_allclose(r.x, ref.x, atol=1e-7)
+        assert r.problem.kkt_residual(r.x, r.y) <= 1e-6
+    A2 = A + 0.1
+    qp.update_A(A2)
+    f = rng.normal(size=12)
+    np.testing.assert_allclose(qp.solve(f, -np.ones(10), np.ones(10)).x,
+                               solve_qp(H, f, A2, -np.ones(10), np.ones(10)).x, atol=1e-7)
+
+
+def test_infeasible_is_reported_and_the_next_solve_recovers():
+    _, H, A = _data(1)
+    qp = ParametricQP(H, np.vstack([A[:1], A[:1]]))
+    bad = qp.solve(np.zeros(12), np.array([1.0, -np.inf]), np.array([np.inf, -1.0]))  # a·x ≥ 1 and a·x ≤ −1
+    assert bad.status is QPStatus.PRIMAL_INFEASIBLE and np.all(np.isfinite(bad.x))
+    good = qp.solve(np.ones(12), np.array([-1.0, -1.0]), np.array([1.0, 1.0]))
+    assert good.status is QPStatus.SOLVED
+
+
+def test_bad_data_is_rejected():
+    _, H, A = _data(2)
+    qp = ParametricQP(H, A)
+    with pytest.raises(ConfigError, match="f"):
+        qp.solve(np.full(12, np.nan), -np.ones(10), np.ones(10))
+    with pytest.raises(ConfigError, match="shape"):
+        qp.update_A(np.zeros((3, 12)))
+    with pytest.raises(ConfigError, match="backend"):
+        ParametricQP(H, A, backend="cvx")
