@@ -1,0 +1,151 @@
+"""COM inverse dynamics: contact wrenches from a desired COM acceleration and momentum rate (thesis 5.2).
+
+    K F = u,  K = [D1; D2] (Eq. 5.1-5.2),  u = (m C̈_des + F_g + ΣF_task,  Ḣ_des + Σ(P − C) × F_task + M_task)
+
+F stacks one wrench per foot in contact: (force, moment about the sole centre), world-aligned (N, N·m).
+Double support solves the QP (5.3)-(5.5): min FᵀWF s.t. KF = u, COP inside each foot (5.6-5.7), the
+linearized friction cone (5.9-5.10) and a minimum normal force. When that QP is infeasible, the constrained
+least squares (5.11)-(5.12) — min ‖KF − u‖² + FᵀWF s.t. the same inequalities — always returns a wrench
+(the desired accelerations are then not met). Single support is a direct solve of the 6 × 6 system; if the
+result leaves the foot or the cone, the same constrained least squares is used.
+"""
+
+from __future__ import annotations
+
+import enum
+from dataclasses import dataclass
+
+import numpy as np
+
+from baselines.qp import QPStatus, make_solver
+from baselines.qp.problem import QPProblem
+from humanoid_push_envs.errors import ConfigError, check_range
+
+GRAVITY = 9.81
+
+
+def skew(p: np.ndarray) -> np.ndarray:
+    return np.array([[0, -p[2], p[1]], [p[2], 0, -p[0]], [-p[1], p[0], 0]])
+
+
+class ContactSolve(enum.Enum):
+    QP = "qp"  # (5.3)-(5.5) solved: K F = u exactly
+    DIRECT = "direct"  # single support, 6 × 6 solve inside the constraints
+    LEAST_SQUARES = "least_squares"  # (5.11)-(5.12): the request was infeasible; closest feasible wrench
+    FAILED = "failed"  # no solver succeeded: the gravity-only distribution is returned
+
+
+@dataclass(frozen=True)
+class ContactForceConfig:
+    """Attributes:
+        foot_half_length, foot_half_width: COP limits d± of Eqs. (5.6)-(5.7) about the sole centre (m).
+        friction: μ of Eq. (5.8); the pyramid uses μ/√2 (5.9-5.10).
+        min_normal_force: smallest F_z per foot in contact (N).
+        weights: W = diag over (f_x, f_y, f_z, m_x, m_y, m_z) of each foot (5.3).
+        lsq_residual_weight: weight of ‖KF − u‖² against FᵀWF in (5.11).
+    """
+
+    foot_half_length: float = 0.1
+    foot_half_width: float = 0.05
+    friction: float = 0.8
+    min_normal_force: float = 5.0
+    weights: tuple[float, ...] = (1e-3, 1e-3, 1e-4, 1e-2, 1e-2, 1e-2)
+    lsq_residual_weight: float = 1.0
+
+    def __post_init__(self) -> None:
+        check_range("foot_half_length", self.foot_half_length, 0.0, 1.0, lo_open=True)
+        check_range("foot_half_width", self.foot_half_width, 0.0, 1.0, lo_open=True)
+        check_range("friction", self.friction, 0.0, 5.0, lo_open=True)
+        check_range("min_normal_force", self.min_normal_force, 0.0, 1e4)
+        if len(self.weights) != 6 or min(self.weights) <= 0:
+            raise ConfigError("weights must be 6 positive values (f_x, f_y, f_z, m_x, m_y, m_z)")
+        check_range("lsq_residual_weight", self.lsq_residual_weight, 0.0, 1e9, lo_open=True)
+
+
+@dataclass
+class ContactForces:
+    F: np.ndarray  # (n_feet, 6) wrenches, world-aligned, about each sole centre
+    solve: ContactSolve
+    residual: float  # ‖KF − u‖∞ (N or N·m)
+    qp_status: QPStatus | None
+
+
+class ContactForceSolver:
+    """Distribute a desired total wrench on the COM over the feet in contact."""
+
+    def __init__(self, cfg: ContactForceConfig | None = None, backend: str = "daqp"):
+        self.cfg = cfg or ContactForceConfig()
+        self._solver = make_solver(backend)
+        self._lsq = make_solver(backend)
+
+    @staticmethod
+    def matrix(foot_pos: np.ndarray, com: np.ndarray) -> np.ndarray:
+        """K of Eq. (5.2) for feet at ``foot_pos`` (n × 3): rows ΣF and Σ(P − C) × F + M."""
+        n = len(foot_pos)
+        K = np.zeros((6, 6 * n))
+        for i, p in enumerate(foot_pos):
+            K[:3, 6 * i:6 * i + 3] = np.eye(3)
+            K[3:, 6 * i:6 * i + 3] = skew(np.asarray(p) - com)
+            K[3:, 6 * i + 3:6 * i + 6] = np.eye(3)
+        return K
+
+    def inequalities(self, foot_rot: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """B, c with B F ≤ c: COP (5.6-5.7), friction (5.9-5.10), F_z ≥ f_min and a torsional friction bound
+        |m_z| ≤ μ min(d_x, d_y) F_z (not in the thesis; without it the QP may trade an unbounded yaw moment
+        against the tilt of a foot), in each foot's *yaw* frame (the contact is flat on the ground)."""
+        c = self.cfg
+        mu = c.friction / np.sqrt(2.0)
+        lx, ly = c.foot_half_length, c.foot_half_width
+        # rows on the local wrench (f, m): each ≤ 0 except the last (−f_z ≤ −f_min)
+        local = np.array([
+            [0, 0, -ly, 1, 0, 0], [0, 0, -ly, -1, 0, 0],  # −d_y ≤ m_x / f_z ≤ d_y
+            [0, 0, -lx, 0, -1, 0], [0, 0, -lx, 0, 1, 0],  # −d_x ≤ −m_y / f_z ≤ d_x
+            [1, 0, -mu, 0, 0, 0], [-1, 0, -mu, 0, 0, 0], [0, 1, -mu, 0, 0, 0], [0, -1, -mu, 0, 0, 0],
+            [0, 0, -mu * min(lx, ly), 0, 0, 1], [0, 0, -mu * min(lx, ly), 0, 0, -1],
+            [0, 0, -1, 0, 0, 0]], dtype=float)
+        n, k = len(foot_rot), local.shape[0]
+        B = np.zeros((k * n, 6 * n))
+        for i, R in enumerate(foot_rot):  # local wrench = blockdiag(Rzᵀ, Rzᵀ) world wrench
+            yaw = np.arctan2(R[1, 0], R[0, 0])
+            cz, sz = np.cos(yaw), np.sin(yaw)
+            Rz = np.array([[cz, -sz, 0], [sz, cz, 0], [0, 0, 1]])
+            T = np.zeros((6, 6))
+            T[:3, :3] = T[3:, 3:] = Rz.T
+            B[k * i:k * i + k, 6 * i:6 * i + 6] = local @ T
+        cvec = np.tile(np.r_[np.zeros(k - 1), -c.min_normal_force], n)
+        return B, cvec
+
+    def solve(self, u: np.ndarray, foot_pos: np.ndarray, foot_rot: np.ndarray, com: np.ndarray) -> ContactForces:
+        """Wrenches (n_feet × 6) for the desired total ``u`` = (force, moment about the COM) of Eq. (5.1)."""
+        u = np.asarray(u, dtype=float)
+        if u.shape != (6,) or not np.all(np.isfinite(u)):
+            raise ConfigError(f"desired COM wrench u must be 6 finite values, got {u}")
+        n = len(foot_pos)
+        if n not in (1, 2):
+            raise ConfigError(f"contact force solve needs 1 or 2 feet in contact, got {n}")
+        K = self.matrix(foot_pos, com)
+        B, c = self.inequalities(foot_rot)
+        W = np.diag(np.tile(self.cfg.weights, n))
+        if n == 1:
+            F = np.linalg.solve(K, u)
+            if np.all(B @ F <= c + 1e-9):
+                return ContactForces(F.reshape(1, 6), ContactSolve.DIRECT, 0.0, None)
+        else:
+            p = QPProblem(2 * W, np.zeros(6 * n), np.vstack([K, B]), np.r_[u, np.full(len(c), -np.inf)], np.r_[u, c])
+            res = self._solver.solve(p)
+            if res.ok:
+                return ContactForces(res.x.reshape(n, 6), ContactSolve.QP, float(np.abs(K @ res.x - u).max()),
+                                     res.status)
+        return self._least_squares(K, u, B, c, W, n)
+
+    def _least_squares(self, K, u, B, c, W, n) -> ContactForces:
+        """Eqs. (5.11)-(5.12)."""
+        r = self.cfg.lsq_residual_weight
+        p = QPProblem(2 * (r * K.T @ K + W), -2 * r * K.T @ u, B, np.full(len(c), -np.inf), c)
+        res = self._lsq.solve(p)
+        if res.ok:
+            return ContactForces(res.x.reshape(n, 6), ContactSolve.LEAST_SQUARES, float(np.abs(K @ res.x - u).max()),
+                                 res.status)
+        F = np.zeros((n, 6))  # last resort: support the weight evenly, no moments (inside every constraint)
+        F[:, 2] = max(u[2], self.cfg.min_normal_force * n) / n
+        return ContactForces(F, ContactSolve.FAILED, float(np.abs(K @ F.ravel() - u).max()), res.status)

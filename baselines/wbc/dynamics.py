@@ -1,0 +1,125 @@
+"""Whole-body dynamics for control (thesis 5.3), from Pinocchio on the same generated MJCF as the simulator.
+
+Frames and units: world frame z up; generalized velocity v = Pinocchio's (free-flyer linear and angular
+velocity in the *pelvis* frame, then the 21 joint speeds, rad/s). Foot Jacobians are 6 × nv at the sole
+centre in LOCAL_WORLD_ALIGNED: rows (ṗ of the sole centre in the world, ω in the world). Their drift J̇v is
+the *classical* acceleration of the sole centre (Pinocchio's getFrameClassicalAcceleration with q̈ = 0) —
+the LOCAL spatial drift would differ by ω × v. Contact wrenches are (force, moment about the sole centre),
+world-aligned, so the generalized contact force is Jᵀ F (Eq. 5.15).
+
+``N(q, v)`` is Pinocchio's non-linear effects plus the joints' viscous damping (MuJoCo applies −d q̇);
+``M(q)`` includes the rotor armature, as MuJoCo's does.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from baselines.wbc.robot_model import SIDES, RobotModel, mujoco_to_pin_q
+from humanoid_push_envs.errors import check_range
+from humanoid_push_envs.models import HumanoidDescription
+
+LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+
+
+@dataclass(frozen=True)
+class ModelMismatch:
+    """Errors of the controller's model against the simulated robot (robustness studies).
+
+    Attributes:
+        mass_scale_std: relative standard deviation of every link mass (inertia scaled with it).
+        com_offset_std: standard deviation of every link's COM offset (m).
+        seed: seed of the generator that draws the errors.
+    """
+
+    mass_scale_std: float = 0.0
+    com_offset_std: float = 0.0
+    seed: int = 0
+
+    def __post_init__(self) -> None:
+        check_range("mass_scale_std", self.mass_scale_std, 0.0, 0.5)
+        check_range("com_offset_std", self.com_offset_std, 0.0, 0.2)
+
+    def apply(self, model: pin.Model) -> None:
+        rng = np.random.default_rng(self.seed)
+        for j in range(1, model.njoints):
+            I = model.inertias[j]
+            s = max(0.05, 1.0 + self.mass_scale_std * rng.standard_normal())
+            lever = np.array(I.lever) + self.com_offset_std * rng.standard_normal(3)
+            model.inertias[j] = pin.Inertia(I.mass * s, lever, np.array(I.inertia) * s)
+
+
+def mujoco_velocity_to_pin(qpos: np.ndarray, qvel: np.ndarray) -> np.ndarray:
+    """MuJoCo qvel (free joint: linear in the world, angular in the body) -> Pinocchio v (both in the body)."""
+    w, x, y, z = qpos[3:7]
+    R = pin.Quaternion(w, x, y, z).normalized().toRotationMatrix()
+    v = np.asarray(qvel, dtype=float).copy()
+    v[:3] = R.T @ qvel[:3]
+    return v
+
+
+class RobotDynamics:
+    """M, N, foot Jacobians and drifts, COM and its Jacobian, centroidal momentum at one (q, v).
+
+    Call :meth:`update` (Pinocchio q, v) or :meth:`update_mujoco` (qpos, qvel) once per control tick; the
+    quantities are then attributes (``M``, ``N``, ``J_feet``, ``Jdv_feet``, ``com``, ``com_vel``, ``J_com``,
+    ``h`` = centroidal momentum (linear, angular about the COM), ``Ag``, ``foot_pos``, ``foot_rot``).
+    """
+
+    def __init__(self, desc: HumanoidDescription, mismatch: ModelMismatch | None = None):
+        self.robot = RobotModel(desc)
+        self.model = self.robot.model
+        if mismatch is not None:
+            mismatch.apply(self.model)
+        self.data = self.model.createData()
+        self.mass = float(pin.computeTotalMass(self.model))
+        self.nv, self.nj = self.model.nv, self.model.nv - 6
+        self.damping = np.array(self.model.damping)
+        self.S = np.vstack([np.zeros((6, self.nj)), np.eye(self.nj)])  # Eq. (5.13): τ acts on the joints
+        self.sole = self.robot.sole
+        self.torso = self.model.getFrameId("torso")
+        self.hands = [self.model.getFrameId(f"{s}_forearm") for s in SIDES]
+
+    def update_mujoco(self, qpos: np.ndarray, qvel: np.ndarray) -> "RobotDynamics":
+        return self.update(mujoco_to_pin_q(qpos), mujoco_velocity_to_pin(qpos, qvel))
+
+    def update(self, q: np.ndarray, v: np.ndarray) -> "RobotDynamics":
+        m, d = self.model, self.data
+        self.q, self.v = np.asarray(q, float), np.asarray(v, float)
+        pin.forwardKinematics(m, d, self.q, self.v, np.zeros(self.nv))
+        pin.computeJointJacobians(m, d, self.q)
+        pin.updateFramePlacements(m, d)
+        M = pin.crba(m, d, self.q)
+        self.M = np.triu(M) + np.triu(M, 1).T
+        self.N = pin.nonLinearEffects(m, d, self.q, self.v) + self.damping * self.v
+        self.J_feet = [pin.getFrameJacobian(m, d, f, LWA) for f in self.sole]
+        self.Jdv_feet = [np.concatenate([pin.getFrameClassicalAcceleration(m, d, f, LWA).linear,
+                                         pin.getFrameClassicalAcceleration(m, d, f, LWA).angular])
+                         for f in self.sole]
+        self.foot_pos = np.array([d.oMf[f].translation for f in self.sole])
+        self.foot_rot = np.array([d.oMf[f].rotation for f in self.sole])
+        self.com = pin.centerOfMass(m, d, self.q, self.v, np.zeros(self.nv)).copy()
+        self.com_vel = d.vcom[0].copy()
+        self.com_drift = d.acom[0].copy()  # J̇_com v
+        self.J_com = pin.jacobianCenterOfMass(m, d, self.q, False).copy()
+        self.Ag = pin.computeCentroidalMap(m, d, self.q).copy()
+        self.h = np.array(pin.computeCentroidalMomentum(m, d, self.q, self.v).vector)
+        return self
+
+    def frame_jacobian(self, frame: int) -> np.ndarray:
+        """6 × nv Jacobian of a frame origin, LOCAL_WORLD_ALIGNED (after :meth:`update`)."""
+        return pin.getFrameJacobian(self.model, self.data, frame, LWA)
+
+    def frame_drift(self, frame: int) -> np.ndarray:
+        """Classical J̇v of a frame origin (linear, angular), world-aligned."""
+        a = pin.getFrameClassicalAcceleration(self.model, self.data, frame, LWA)
+        return np.concatenate([a.linear, a.angular])
+
+    def frame_pose(self, frame: int) -> pin.SE3:
+        return self.data.oMf[frame]
+
+    def frame_velocity(self, frame: int) -> np.ndarray:
+        return np.array(pin.getFrameVelocity(self.model, self.data, frame, LWA).vector)

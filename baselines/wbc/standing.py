@@ -1,0 +1,192 @@
+"""The standing push-recovery reference policy (thesis 5.6.1-5.6.2, Fig. 5.1, and 7.3 for the hip strategy).
+
+    COM state → COM feedback → COM wrench → contact wrenches → DBFC(-VMC) torques + joint PD bias → action
+
+* COM feedback: capture-point feedback (default) — COP_des = ξ + k_ξ (ξ − ξ_des), C̈_des = ω² (C − COP_des)
+  — or the COM PD of Eq. (5.23), C̈_des = K_p (C_des − C) − K_d Ċ (the printed sign is a slip: as printed
+  it is unstable). Height: PD to the initial COM height. ξ_des is the centre of the feet, shifted by the
+  COP integral of Eq. (5.31) when ``cop_ki`` > 0.
+* ``strategy="ankle"``: Ḣ_des = −K_H H (the dissipating form of 5.7), contact QP (5.3-5.12), torso posture
+  task (5.25-5.27), DBFC (5.18-5.19).
+* ``strategy="hip"``: the weighted-objective inverse dynamics of Eqs. (7.10)-(7.12): the COP objective
+  holds the COP at COP_des clipped into the support while the COM objective asks for the full capture-point
+  acceleration; with the low angular-momentum weight the optimizer makes the difference with the upper body
+  (Fig. 5.16). Table 7.1's weights, except that the COM x/y weights are not zero (with zero weights nothing
+  asks for more than the ankle strategy's force; see README).
+
+``predict`` has the stable-baselines3 signature and returns a ``"torque"``-mode action (τ / τ_max).
+``last`` holds the diagnostics of the latest tick (desired and solved wrenches, solver statuses, timings).
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from baselines.wbc.contact_forces import GRAVITY, ContactForceConfig, ContactForceSolver
+from baselines.wbc.dbfc import DBFC, CopIntegral, task_com_wrench, torso_posture
+from baselines.wbc.dynamics import ModelMismatch, RobotDynamics
+from baselines.wbc.state import PrivilegedState, SensorState
+from baselines.wbc.weighted_id import WeightedIDConfig, WeightedInverseDynamics
+from humanoid_push_envs.errors import ConfigError, check_choice, check_range
+
+HIP_WEIGHTS = {"COM": (1e-2, 1e-2, 1e-2), "ANG": 1e-4, "HIP": 1e-3, "TOR": 1e-4, "COP": 1e-2}
+
+
+@dataclass
+class StandingConfig:
+    strategy: str = "ankle"
+    feedback: str = "capture_point"
+    k_xi: float = 1.5  # capture-point feedback gain (1/1)
+    com_kp: float = 40.0  # Eq. (5.23) gains (1/s², 1/s)
+    com_kd: float = 12.0
+    height_kp: float = 100.0
+    height_kd: float = 20.0
+    momentum_damping: float = 0.0  # K_H of Ḣ_des = −K_H H (1/s)
+    torso_kp: float = 150.0  # Eq. (5.25) (N·m/rad, N·m·s/rad); hip strategy: torso acceleration gains
+    torso_kd: float = 150.0
+    joint_kp_scale: float = 0.1  # Eq. (5.24): K_qp = scale · τ_max / 0.15 rad
+    joint_kd_ratio: float = 0.1  # K_qd = ratio · K_qp (s)
+    cop_ki: float = 0.0  # Eq. (5.31) K_i, and T_0
+    cop_t0: float = 700.0
+    state: str = "privileged"
+    mismatch: ModelMismatch | None = None
+    contact: ContactForceConfig = field(default_factory=ContactForceConfig)
+    hip_weights: dict = field(default_factory=lambda: dict(HIP_WEIGHTS))
+
+    def __post_init__(self) -> None:
+        check_choice("strategy", self.strategy, ("ankle", "hip"))
+        check_choice("feedback", self.feedback, ("capture_point", "com_pd"))
+        check_choice("state", self.state, ("privileged", "estimated"))
+        for name in ("k_xi", "com_kp", "com_kd", "height_kp", "height_kd", "momentum_damping", "torso_kp",
+                     "torso_kd", "joint_kp_scale", "joint_kd_ratio", "cop_ki"):
+            check_range(name, getattr(self, name), 0.0, 1e5)
+        check_range("cop_t0", self.cop_t0, 0.0, 1e6, lo_open=True)
+
+
+class StandingBalancePolicy:
+    """Model-based standing balance. Build with :meth:`from_env` (it needs the env's model and layout)."""
+
+    def __init__(self, env, cfg: StandingConfig | None = None):
+        self.cfg = cfg = cfg or StandingConfig()
+        u = env.unwrapped
+        if getattr(u, "_action_mode", "torque") != "torque":
+            raise ConfigError("StandingBalancePolicy outputs torque-mode actions; make the env with "
+                              "action_mode='torque' (or wrap it with AdaptedPolicy for 'hydraulic')")
+        self.desc, self.dt = u.desc, u.control_dt
+        self.limits = np.asarray(u.desc.torque_limits, float)
+        self.home = np.asarray(u.desc.home_qpos[7:], float)
+        self.kq = cfg.joint_kp_scale * self.limits / 0.15
+        self.dyn = RobotDynamics(u.desc, cfg.mismatch)
+        self.contacts = ContactForceSolver(cfg.contact)
+        self.dbfc = DBFC(self.dyn)
+        self.wid = WeightedInverseDynamics(self.dyn, self.limits, WeightedIDConfig(
+            weights=cfg.hip_weights, contact=cfg.contact)) if cfg.strategy == "hip" else None
+        self.source = PrivilegedState(env) if cfg.state == "privileged" else SensorState(env)
+        self.cop_integral = CopIntegral(cfg.cop_ki, cfg.cop_t0)
+        self.last: dict = {}
+        self._height: float | None = None
+        self._started = False
+
+    @classmethod
+    def from_env(cls, env, **kwargs) -> "StandingBalancePolicy":
+        return cls(env, StandingConfig(**kwargs))
+
+    def reset(self) -> None:
+        self._height = None
+        self._started = False
+        self.cop_integral.reset()
+
+    # -- one control tick ---------------------------------------------------------------------------
+    def com_feedback(self, com, com_vel, feet_center, height) -> tuple[np.ndarray, np.ndarray]:
+        """(C̈_des (3,), COP_des (2,)) in the world frame."""
+        c = self.cfg
+        omega = np.sqrt(GRAVITY / max(height, 0.2))
+        target = feet_center + self.cop_integral.integral * (c.cop_ki / c.cop_t0)
+        if c.feedback == "capture_point":
+            xi = com[:2] + com_vel[:2] / omega
+            cop = xi + c.k_xi * (xi - target)
+            acc_xy = omega ** 2 * (com[:2] - cop)
+        else:
+            acc_xy = c.com_kp * (target - com[:2]) - c.com_kd * com_vel[:2]
+            cop = com[:2] - acc_xy / omega ** 2
+        az = c.height_kp * (self._height - com[2]) - c.height_kd * com_vel[2]
+        return np.r_[acc_xy, az], cop
+
+    def predict(self, observation, state=None, episode_start=None, deterministic: bool = True):
+        obs = np.asarray(observation, dtype=float)
+        if obs.ndim != 1:
+            raise ConfigError("StandingBalancePolicy controls one env; pass a single observation")
+        t0 = time.perf_counter()
+        if (episode_start is not None and np.any(episode_start)) or not self._started:
+            self.reset()
+            self.source.reset(obs)
+            self._started = True
+        st = self.source.read(obs, self.dyn)
+        d = self.dyn.update(st.q, st.v)
+        t_model = time.perf_counter()
+        ground = d.foot_pos[:, 2].mean()
+        if self._height is None:
+            self._height = d.com[2]
+        com, com_vel = d.com.copy(), d.com_vel.copy()
+        if st.com is not None:
+            com[:2], com_vel[:2] = st.com, st.com_vel
+        feet_center = d.foot_pos[:, :2].mean(axis=0)
+        acc, cop_des = self.com_feedback(com, com_vel, feet_center, com[2] - ground)
+        hdot = -self.cfg.momentum_damping * d.h[3:]
+        diag = {"com": com, "com_vel": com_vel, "com_acc_des": acc, "cop_des": cop_des}
+        if self.cfg.strategy == "ankle":
+            tasks = [torso_posture(d, kp=self.cfg.torso_kp, kd=self.cfg.torso_kd)] if self.cfg.torso_kp else []
+            u = np.r_[d.mass * acc + [0, 0, d.mass * GRAVITY], hdot] + task_com_wrench(d, tasks)
+            cf = self.contacts.solve(u, d.foot_pos, d.foot_rot, d.com)
+            t_qp = time.perf_counter()
+            tau, _ = self.dbfc.solve([0, 1], cf.F, tasks)
+            diag.update(wrench_des=u, contact_forces=cf.F, contact_solve=cf.solve.value, residual=cf.residual)
+        else:
+            lo = d.foot_pos[:, :2].min(axis=0) - [self.cfg.contact.foot_half_length, self.cfg.contact.foot_half_width]
+            hi = d.foot_pos[:, :2].max(axis=0) + [self.cfg.contact.foot_half_length, self.cfg.contact.foot_half_width]
+            R = d.frame_pose(d.torso).rotation
+            tilt = np.cross(R[:, 2], [0.0, 0.0, 1.0])  # small-angle rotation vector to upright
+            torso_acc = self.cfg.torso_kp / 10 * tilt - self.cfg.torso_kd / 10 * d.frame_velocity(d.torso)[3:]
+            res = self.wid.solve(acc, hdot, np.clip(cop_des, lo, hi), torso_acc)
+            t_qp = time.perf_counter()
+            tau = res.tau
+            diag.update(contact_forces=res.F, contact_solve=res.status, wid_ok=res.ok)
+        q, qd = st.q[7:], st.v[6:]
+        tau = tau + self.kq * (self.home - q) - self.cfg.joint_kd_ratio * self.kq * qd  # Eq. (5.24)
+        if not np.all(np.isfinite(tau)):
+            tau = self.kq * (self.home - q)  # never NaN: fall back to the joint bias alone
+            diag["nan_fallback"] = True
+        tau = np.clip(tau, -self.limits, self.limits)
+        if self.cfg.cop_ki:
+            self.cop_integral.update(feet_center, self._measured_cop(d, diag), self.dt)
+        t_end = time.perf_counter()
+        diag.update(tau=tau, timing={"model": t_model - t0, "qp": t_qp - t_model, "torque": t_end - t_qp,
+                                     "total": t_end - t0})
+        self.last = diag
+        return (tau / self.limits).astype(np.float32), state
+
+    @staticmethod
+    def _measured_cop(d: RobotDynamics, diag: dict) -> np.ndarray:
+        F = diag["contact_forces"]
+        fz = max(F[:, 2].sum(), 1e-6)
+        return np.array([(d.foot_pos[:, 0] * F[:, 2] - F[:, 4]).sum(), (d.foot_pos[:, 1] * F[:, 2] + F[:, 3]).sum()]) / fz
+
+    __call__ = lambda self, obs: self.predict(obs)[0]  # noqa: E731
+
+
+def ankle(env) -> StandingBalancePolicy:
+    """DBFC-VMC standing balance, ankle strategy (privileged COM state)."""
+    return StandingBalancePolicy(env, StandingConfig(strategy="ankle"))
+
+
+def hip(env) -> StandingBalancePolicy:
+    """Weighted-objective inverse dynamics, hip strategy (privileged COM state)."""
+    return StandingBalancePolicy(env, StandingConfig(strategy="hip"))
+
+
+def ankle_estimated(env) -> StandingBalancePolicy:
+    """Ankle strategy with the COM state from the robot's sensors (StateEstimator, F_{12|2})."""
+    return StandingBalancePolicy(env, StandingConfig(strategy="ankle", state="estimated"))
