@@ -20,13 +20,6 @@ from humanoid_push_envs.errors import ConfigError
 _BIG = 1e30  # DAQP's "no bound"
 
 
-def _problem_unchecked(H, f, A, l, u) -> QPProblem:
-    """A QPProblem without re-validation (the caller validated the parts)."""
-    p = object.__new__(QPProblem)
-    p.H, p.f, p.A, p.l, p.u = H, f, A, l, u
-    return p
-
-
 class ParametricQP:
     """min ½xᵀHx + fᵀx s.t. l ≤ Ax ≤ u with H (and the shape of A) fixed; ``solve(f, l, u)`` per call.
 
@@ -83,7 +76,7 @@ class ParametricQP:
         if np.isnan(l).any() or np.isnan(u).any():  # ±inf allowed (no bound)
             raise ConfigError("QP bounds l, u contain NaN")
         if self.backend == "osqp":
-            return self._osqp.solve(_problem_unchecked(self.H, f, self.A, np.asarray(l, float), np.asarray(u, float)))
+            return self._osqp.solve(QPProblem.trusted(self.H, f, self.A, np.asarray(l, float), np.asarray(u, float)))
         bu = np.minimum(u, _BIG)
         bl = np.maximum(l, -_BIG)
         t0 = time.perf_counter()
@@ -99,7 +92,7 @@ class ParametricQP:
         if status is not QPStatus.SOLVED or not np.all(np.isfinite(x)):
             return self._failed(f, l, u, status if status is not QPStatus.SOLVED else QPStatus.NUMERICAL_ERROR,
                                 elapsed)
-        p = _problem_unchecked(self.H, f, self.A, l, u)
+        p = QPProblem.trusted(self.H, f, self.A, l, u)
         return QPResult(x=x, y=np.asarray(info["lam"], dtype=float)[:self.m], status=status,
                         objective=float(fval), iterations=int(info["iterations"]), solve_time=elapsed,
                         backend="daqp", problem=p)
@@ -112,6 +105,6 @@ class ParametricQP:
         settings = self._model.settings
         self._model = daqp.Model()
         self._model.settings = settings
-        p = _problem_unchecked(self.H, f, self.A, l, u)
+        p = QPProblem.trusted(self.H, f, self.A, l, u)
         return QPResult(x=np.zeros(self.n), y=np.zeros(self.m), status=status, objective=p.objective(np.zeros(self.n)),
                         iterations=0, solve_time=elapsed, backend="daqp", problem=p)

@@ -54,6 +54,14 @@ class QPProblem:
             rows = np.flatnonzero(self.l > self.u)[:5].tolist()
             raise ConfigError(f"QP has l > u in rows {rows}")
 
+    @classmethod
+    def trusted(cls, H, f, A, l, u) -> "QPProblem":
+        """Build without validation, for internal callers whose data are finite and consistent by construction
+        (the per-tick QPs of the controllers; validation costs more than a small solve)."""
+        p = object.__new__(cls)
+        p.H, p.f, p.A, p.l, p.u = H, f, A, l, u
+        return p
+
     @property
     def n(self) -> int:
         return self.f.shape[0]

@@ -77,6 +77,19 @@ class ContactForceSolver:
         self.cfg = cfg or ContactForceConfig()
         self._solver = make_solver(backend)
         self._lsq = make_solver(backend)
+        c = self.cfg
+        mu = c.friction / np.sqrt(2.0)
+        lx, ly = c.foot_half_length, c.foot_half_width
+        # rows on the local wrench (f, m), each ≤ 0 except the last (−f_z ≤ −f_min)
+        self._local = np.array([
+            [0, 0, -ly, 1, 0, 0], [0, 0, -ly, -1, 0, 0],  # −d_y ≤ m_x / f_z ≤ d_y
+            [0, 0, -lx, 0, -1, 0], [0, 0, -lx, 0, 1, 0],  # −d_x ≤ −m_y / f_z ≤ d_x
+            [1, 0, -mu, 0, 0, 0], [-1, 0, -mu, 0, 0, 0], [0, 1, -mu, 0, 0, 0], [0, -1, -mu, 0, 0, 0],
+            [0, 0, -mu * min(lx, ly), 0, 0, 1], [0, 0, -mu * min(lx, ly), 0, 0, -1],
+            [0, 0, -1, 0, 0, 0]], dtype=float)
+        k = self._local.shape[0]
+        self._c = np.tile(np.concatenate([np.zeros(k - 1), [-c.min_normal_force]]), 2)
+        self._W = {n: np.diag(np.tile(c.weights, n)) for n in (1, 2)}
 
     @staticmethod
     def matrix(foot_pos: np.ndarray, com: np.ndarray) -> np.ndarray:
@@ -93,27 +106,15 @@ class ContactForceSolver:
         """B, c with B F ≤ c: COP (5.6-5.7), friction (5.9-5.10), F_z ≥ f_min and a torsional friction bound
         |m_z| ≤ μ min(d_x, d_y) F_z (not in the thesis; without it the QP may trade an unbounded yaw moment
         against the tilt of a foot), in each foot's *yaw* frame (the contact is flat on the ground)."""
-        c = self.cfg
-        mu = c.friction / np.sqrt(2.0)
-        lx, ly = c.foot_half_length, c.foot_half_width
-        # rows on the local wrench (f, m): each ≤ 0 except the last (−f_z ≤ −f_min)
-        local = np.array([
-            [0, 0, -ly, 1, 0, 0], [0, 0, -ly, -1, 0, 0],  # −d_y ≤ m_x / f_z ≤ d_y
-            [0, 0, -lx, 0, -1, 0], [0, 0, -lx, 0, 1, 0],  # −d_x ≤ −m_y / f_z ≤ d_x
-            [1, 0, -mu, 0, 0, 0], [-1, 0, -mu, 0, 0, 0], [0, 1, -mu, 0, 0, 0], [0, -1, -mu, 0, 0, 0],
-            [0, 0, -mu * min(lx, ly), 0, 0, 1], [0, 0, -mu * min(lx, ly), 0, 0, -1],
-            [0, 0, -1, 0, 0, 0]], dtype=float)
-        n, k = len(foot_rot), local.shape[0]
+        n, k = len(foot_rot), self._local.shape[0]
         B = np.zeros((k * n, 6 * n))
         for i, R in enumerate(foot_rot):  # local wrench = blockdiag(Rzᵀ, Rzᵀ) world wrench
-            yaw = np.arctan2(R[1, 0], R[0, 0])
-            cz, sz = np.cos(yaw), np.sin(yaw)
-            Rz = np.array([[cz, -sz, 0], [sz, cz, 0], [0, 0, 1]])
-            T = np.zeros((6, 6))
-            T[:3, :3] = T[3:, 3:] = Rz.T
-            B[k * i:k * i + k, 6 * i:6 * i + 6] = local @ T
-        cvec = np.tile(np.r_[np.zeros(k - 1), -c.min_normal_force], n)
-        return B, cvec
+            h = np.hypot(R[0, 0], R[1, 0])
+            cz, sz = (R[0, 0] / h, R[1, 0] / h) if h > 1e-12 else (1.0, 0.0)
+            RzT = np.array([[cz, sz, 0.0], [-sz, cz, 0.0], [0.0, 0.0, 1.0]])
+            B[k * i:k * i + k, 6 * i:6 * i + 3] = self._local[:, :3] @ RzT
+            B[k * i:k * i + k, 6 * i + 3:6 * i + 6] = self._local[:, 3:] @ RzT
+        return B, self._c[:k * n]
 
     def solve(self, u: np.ndarray, foot_pos: np.ndarray, foot_rot: np.ndarray, com: np.ndarray) -> ContactForces:
         """Wrenches (n_feet × 6) for the desired total ``u`` = (force, moment about the COM) of Eq. (5.1)."""
@@ -125,13 +126,14 @@ class ContactForceSolver:
             raise ConfigError(f"contact force solve needs 1 or 2 feet in contact, got {n}")
         K = self.matrix(foot_pos, com)
         B, c = self.inequalities(foot_rot)
-        W = np.diag(np.tile(self.cfg.weights, n))
+        W = self._W[n]
         if n == 1:
             F = np.linalg.solve(K, u)
             if np.all(B @ F <= c + 1e-9):
                 return ContactForces(F.reshape(1, 6), ContactSolve.DIRECT, 0.0, None)
         else:
-            p = QPProblem(2 * W, np.zeros(6 * n), np.vstack([K, B]), np.r_[u, np.full(len(c), -np.inf)], np.r_[u, c])
+            p = QPProblem.trusted(2 * W, np.zeros(6 * n), np.vstack([K, B]),
+                                  np.concatenate([u, np.full(len(c), -np.inf)]), np.concatenate([u, c]))
             res = self._solver.solve(p)
             if res.ok:
                 return ContactForces(res.x.reshape(n, 6), ContactSolve.QP, float(np.abs(K @ res.x - u).max()),
@@ -141,7 +143,7 @@ class ContactForceSolver:
     def _least_squares(self, K, u, B, c, W, n) -> ContactForces:
         """Eqs. (5.11)-(5.12)."""
         r = self.cfg.lsq_residual_weight
-        p = QPProblem(2 * (r * K.T @ K + W), -2 * r * K.T @ u, B, np.full(len(c), -np.inf), c)
+        p = QPProblem.trusted(2 * (r * K.T @ K + W), -2 * r * K.T @ u, B, np.full(len(c), -np.inf), c)
         res = self._lsq.solve(p)
         if res.ok:
             return ContactForces(res.x.reshape(n, 6), ContactSolve.LEAST_SQUARES, float(np.abs(K @ res.x - u).max()),

@@ -106,7 +106,7 @@ class DBFC:
         self.dyn = dyn
         check_range("regularization", regularization[0], 0.0, 1.0)
         check_range("regularization", regularization[1], 0.0, 1.0)
-        self.Wdiag = np.r_[np.full(dyn.nv, regularization[0]), np.full(dyn.nj, regularization[1])]
+        self.Wdiag = np.concatenate([np.full(dyn.nv, regularization[0]), np.full(dyn.nj, regularization[1])])
 
     def solve(self, contacts: list[int], F: np.ndarray, tasks: list[TaskWrench] = (),
               swing: tuple[int, np.ndarray] | None = None) -> tuple[np.ndarray, np.ndarray]:
@@ -124,7 +124,7 @@ class DBFC:
         for J, Fi in zip(Jc, F):
             rhs_dyn += J.T @ Fi
         for t in tasks:
-            rhs_dyn += t.jacobian(d).T @ np.r_[t.force, t.moment]
+            rhs_dyn += t.jacobian(d).T @ np.concatenate([t.force, t.moment])
         rows = [np.hstack([d.M, -d.S])]
         rhs = [rhs_dyn]
         for i in contacts:

@@ -82,6 +82,7 @@ class RobotDynamics:
         self.sole = self.robot.sole
         self.torso = self.model.getFrameId("torso")
         self.hands = [self.model.getFrameId(f"{s}_forearm") for s in SIDES]
+        self._zero = np.zeros(self.nv)
 
     def update_mujoco(self, qpos: np.ndarray, qvel: np.ndarray) -> "RobotDynamics":
         return self.update(mujoco_to_pin_q(qpos), mujoco_velocity_to_pin(qpos, qvel))
@@ -89,24 +90,24 @@ class RobotDynamics:
     def update(self, q: np.ndarray, v: np.ndarray) -> "RobotDynamics":
         m, d = self.model, self.data
         self.q, self.v = np.asarray(q, float), np.asarray(v, float)
-        pin.forwardKinematics(m, d, self.q, self.v, np.zeros(self.nv))
-        pin.computeJointJacobians(m, d, self.q)
+        # one pass for M, nle, the joint Jacobians, COM, its velocity and Jacobian, Ag and h
+        pin.computeAllTerms(m, d, self.q, self.v)
+        self.M = np.triu(d.M) + np.triu(d.M, 1).T
+        self.N = d.nle + self.damping * self.v
+        self.com, self.com_vel = d.com[0].copy(), d.vcom[0].copy()
+        self.J_com, self.Ag, self.h = d.Jcom.copy(), d.Ag.copy(), np.array(d.hg.vector)
+        # drifts: kinematics with q̈ = 0
+        pin.forwardKinematics(m, d, self.q, self.v, self._zero)
         pin.updateFramePlacements(m, d)
-        M = pin.crba(m, d, self.q)
-        self.M = np.triu(M) + np.triu(M, 1).T
-        self.N = pin.nonLinearEffects(m, d, self.q, self.v) + self.damping * self.v
-        self.J_feet = [pin.getFrameJacobian(m, d, f, LWA) for f in self.sole]
-        self.Jdv_feet = [np.concatenate([pin.getFrameClassicalAcceleration(m, d, f, LWA).linear,
-                                         pin.getFrameClassicalAcceleration(m, d, f, LWA).angular])
-                         for f in self.sole]
+        pin.centerOfMass(m, d, pin.KinematicLevel.ACCELERATION, False)
+        self.com_drift = d.acom[0].copy()  # J̇_com v
+        self.J_feet, self.Jdv_feet = [], []
+        for f in self.sole:
+            self.J_feet.append(pin.getFrameJacobian(m, d, f, LWA))
+            a = pin.getFrameClassicalAcceleration(m, d, f, LWA)
+            self.Jdv_feet.append(np.concatenate([a.linear, a.angular]))
         self.foot_pos = np.array([d.oMf[f].translation for f in self.sole])
         self.foot_rot = np.array([d.oMf[f].rotation for f in self.sole])
-        self.com = pin.centerOfMass(m, d, self.q, self.v, np.zeros(self.nv)).copy()
-        self.com_vel = d.vcom[0].copy()
-        self.com_drift = d.acom[0].copy()  # J̇_com v
-        self.J_com = pin.jacobianCenterOfMass(m, d, self.q, False).copy()
-        self.Ag = pin.computeCentroidalMap(m, d, self.q).copy()
-        self.h = np.array(pin.computeCentroidalMomentum(m, d, self.q, self.v).vector)
         return self
 
     def frame_jacobian(self, frame: int) -> np.ndarray:

@@ -127,7 +127,7 @@ class InverseKinematics:
         f = -2 * A.T @ (W ** 2 * b)
         lo = (self.q_min - self.q[7:]) / dt  # Eq. (7.8) on the joint rows
         hi = (self.q_max - self.q[7:]) / dt
-        res = self._solver.solve(QPProblem(H, f, sel, np.minimum(lo, 0.0), np.maximum(hi, 0.0)))
+        res = self._solver.solve(QPProblem.trusted(H, f, sel, np.minimum(lo, 0.0), np.maximum(hi, 0.0)))
         if not res.ok:
             raise QPSolveError(res)
         self.v = res.x

@@ -126,7 +126,7 @@ class StandingBalancePolicy:
             acc_xy = c.com_kp * (target - com[:2]) - c.com_kd * com_vel[:2]
             cop = com[:2] - acc_xy / omega ** 2
         az = c.height_kp * (self._height - com[2]) - c.height_kd * com_vel[2]
-        return np.r_[acc_xy, az], cop
+        return np.array([acc_xy[0], acc_xy[1], az]), cop
 
     def predict(self, observation, state=None, episode_start=None, deterministic: bool = True):
         obs = np.asarray(observation, dtype=float)
@@ -157,7 +157,7 @@ class StandingBalancePolicy:
         if use_dbfc:
             kp = self.cfg.torso_kp * (self._hip_posture_scale if self.cfg.strategy == "hip" else 1.0)
             tasks = [torso_posture(d, kp=kp, kd=self.cfg.torso_kd)] if kp else []
-            u = np.r_[d.mass * acc + [0, 0, d.mass * GRAVITY], hdot] + task_com_wrench(d, tasks)
+            u = np.concatenate([d.mass * acc + [0, 0, d.mass * GRAVITY], hdot]) + task_com_wrench(d, tasks)
             cf = self.contacts.solve(u, d.foot_pos, d.foot_rot, d.com)
             t_qp = time.perf_counter()
             tau, _ = self.dbfc.solve([0, 1], cf.F, tasks)
@@ -211,7 +211,7 @@ class StandingBalancePolicy:
         acc_xy = omega2 * (com[:2] - feet_center - delta) - tau / (d.mass * z0)
         az = self.cfg.height_kp * (self._height - com[2]) - self.cfg.height_kd * com_vel[2]
         torso_acc = np.array([-tau[1] / inertia, tau[0] / inertia, -self.cfg.torso_kd / 10 * w[2]])
-        return np.r_[acc_xy, az], np.array([-tau[1], tau[0], 0.0]), feet_center + delta, torso_acc
+        return np.array([acc_xy[0], acc_xy[1], az]), np.array([-tau[1], tau[0], 0.0]), feet_center + delta, torso_acc
 
     def _hip_reactive(self, d: RobotDynamics, com, com_vel, feet_center):
         """CMP capture-point feedback with an angular-momentum budget.
@@ -244,7 +244,7 @@ class StandingBalancePolicy:
         acc_xy = GRAVITY / max(z0, 0.2) * (com[:2] - cop) - tau / (d.mass * z0)
         az = c.height_kp * (self._height - com[2]) - c.height_kd * com_vel[2]
         torso_acc = np.array([-tau[1], tau[0], 0.0]) / fw["inertia_eff"] - 0.1 * c.torso_kd * np.array([0.0, 0.0, w[2]])
-        return np.r_[acc_xy, az], np.array([-tau[1], tau[0], 0.0]), cop, torso_acc
+        return np.array([acc_xy[0], acc_xy[1], az]), np.array([-tau[1], tau[0], 0.0]), cop, torso_acc
 
     @staticmethod
     def _tilt_limits(theta, theta_dot, fw, t_c: float = 0.05):

@@ -118,7 +118,7 @@ class WeightedInverseDynamics:
                 cons.append(Aeq)
                 lo.append(bb)
                 hi.append(bb)
-        res = self._solver.solve(QPProblem(H, f, np.vstack(cons), np.concatenate(lo), np.concatenate(hi)))
+        res = self._solver.solve(QPProblem.trusted(H, f, np.vstack(cons), np.concatenate(lo), np.concatenate(hi)))
         if res.ok:
             out = WeightedIDResult(res.x[it], res.x[iq], res.x[iF].reshape(2, 6), res.status.value, True)
             self._last = out
