@@ -1,4 +1,6 @@
-"""The hip strategy's momentum plan: the LIPM + flywheel MPC of thesis 3.2.3 / Eqs. (3.27)-(3.28), per axis.
+"""The hip strategy's momentum plans, feeding the weighted-objective inverse dynamics of Eq. (7.10).
+
+``plan="flywheel"`` (default): the LIPM + flywheel MPC of thesis 3.2.3 / Eqs. (3.27)-(3.28), per axis.
 
 The upper body is the flywheel: θ is the torso's pitch (sagittal) or roll (lateral) from vertical, θ̇ its rate.
 The MPC returns the COP δ and the flywheel torque τ under |δ| ≤ support, |τ| ≤ τ_max, |θ| ≤ θ_max; they map
@@ -9,6 +11,10 @@ to the whole-body objectives of Eq. (7.10) as
     θ̈_des = τ / I                          (the torso carries the momentum)
 
 Re-planned every ``plan_every`` control ticks (zero-order hold in between) to bound the cost per tick.
+
+``plan="capture_point"``: the literal reading of 7.3 — capture-point feedback asks for its full C̈ (the CMP
+may leave the feet), the COP objective holds the COP at that point clipped into the support, Ḣ_des = −K_H H
+at low weight, the torso row returns the torso upright. It recovers less (see README).
 """
 
 from __future__ import annotations
@@ -17,7 +23,8 @@ import numpy as np
 
 from baselines.simple_models.controllers import FlywheelMPC
 from baselines.simple_models.params import SimpleModelParams
-from humanoid_push_envs.errors import check_range
+from baselines.wbc.contact_forces import GRAVITY
+from humanoid_push_envs.errors import check_choice, check_range
 
 
 class HipPlanner:
@@ -53,3 +60,57 @@ class HipPlanner:
     @property
     def statuses(self) -> list[str]:
         return [m.last_status.value for m in self.mpc]
+
+
+class HipStrategy:
+    """Objectives (C̈_des, Ḣ_des, COP_des, torso ω̇_des) of Eq. (7.10) for the hip strategy, world frame.
+
+    Args:
+        policy_cfg: the :class:`~baselines.wbc.standing.StandingConfig` (gains, contact limits, ``hip_plan``,
+            ``flywheel`` kwargs of :class:`HipPlanner`).
+        feedback: the policy's capture-point feedback, ``(com, com_vel, target, height) -> (C̈_des, COP_des)``.
+    """
+
+    def __init__(self, policy_cfg, feedback):
+        self.cfg = policy_cfg
+        self.plan_kind = check_choice("hip_plan", policy_cfg.hip_plan, ("flywheel", "capture_point"))
+        self.feedback = feedback
+        self.planner: HipPlanner | None = None
+
+    def reset(self) -> None:
+        if self.planner is not None:
+            self.planner.reset()
+
+    @property
+    def statuses(self) -> list[str] | None:
+        return None if self.planner is None else self.planner.statuses
+
+    @staticmethod
+    def _tilt(d) -> tuple[np.ndarray, np.ndarray]:
+        """Torso tilt toward +x and +y (rad) and the torso's angular velocity (world, rad/s)."""
+        R = d.frame_pose(d.torso).rotation
+        return np.array([np.arctan2(R[0, 2], R[2, 2]), np.arctan2(R[1, 2], R[2, 2])]), d.frame_velocity(d.torso)[3:]
+
+    def objectives(self, d, com, com_vel, feet_center, height_ref: float):
+        c = self.cfg
+        z0 = com[2] - d.foot_pos[:, 2].mean()
+        az = c.height_kp * (height_ref - com[2]) - c.height_kd * com_vel[2]
+        theta, w = self._tilt(d)
+        if self.plan_kind == "capture_point":
+            acc, cmp = self.feedback(com, com_vel, feet_center, z0)
+            lo = d.foot_pos[:, :2].min(axis=0) - [c.contact.foot_half_length, c.contact.foot_half_width]
+            hi = d.foot_pos[:, :2].max(axis=0) + [c.contact.foot_half_length, c.contact.foot_half_width]
+            tilt = np.cross(d.frame_pose(d.torso).rotation[:, 2], [0.0, 0.0, 1.0])
+            torso_acc = c.torso_kp / 10 * tilt - c.torso_kd / 10 * w
+            return acc, -c.momentum_damping * d.h[3:], np.clip(cmp, lo, hi), torso_acc
+        if self.planner is None:
+            half_y = 0.5 * abs(d.foot_pos[0, 1] - d.foot_pos[1, 1]) + c.contact.foot_half_width
+            hl = c.contact.foot_half_length
+            self.planner = HipPlanner(d.mass, z0, ((-hl, hl), (-half_y, half_y)), **c.flywheel)
+        inertia = self.planner.params[0].flywheel_inertia
+        rate = np.array([d.h[4], -d.h[3]]) / inertia  # the flywheel's rate: centroidal momentum / I
+        delta, tau = self.planner.plan(com[:2] - feet_center, com_vel[:2], theta, rate)
+        acc_xy = GRAVITY / max(z0, 0.2) * (com[:2] - feet_center - delta) - tau / (d.mass * z0)
+        torso_acc = np.array([-tau[1] / inertia, tau[0] / inertia, -c.torso_kd / 10 * w[2]])
+        return (np.array([acc_xy[0], acc_xy[1], az]), np.array([-tau[1], tau[0], 0.0]), feet_center + delta,
+                torso_acc)

@@ -8,11 +8,11 @@
   COP integral of Eq. (5.31) when ``cop_ki`` > 0.
 * ``strategy="ankle"``: Ḣ_des = −K_H H (the dissipating form of 5.7), contact QP (5.3-5.12), torso posture
   task (5.25-5.27), DBFC (5.18-5.19).
-* ``strategy="hip"``: the weighted-objective inverse dynamics of Eqs. (7.10)-(7.12): the COP objective
-  holds the COP at COP_des clipped into the support while the COM objective asks for the full capture-point
-  acceleration; with the low angular-momentum weight the optimizer makes the difference with the upper body
-  (Fig. 5.16). Table 7.1's weights, except that the COM x/y weights are not zero (with zero weights nothing
-  asks for more than the ankle strategy's force; see README).
+* ``strategy="hip"``: the weighted-objective inverse dynamics of Eqs. (7.10)-(7.12), fed by the momentum
+  plan of :mod:`baselines.wbc.hip` — by default the LIPM + flywheel MPC (3.27-3.28, Table 4.1's τ_max = 40
+  N·m, I = 4 kg·m², θ_max = 0.5 rad) whose COP, CMP shift and flywheel torque become the COP, COM and
+  angular-momentum objectives (Fig. 5.16). Table 7.1's weights, except that the COM x/y weights are not zero:
+  with zero weights nothing asks for more horizontal force than the ankle strategy's (see README).
 
 ``predict`` has the stable-baselines3 signature and returns a ``"torque"``-mode action (τ / τ_max).
 ``last`` holds the diagnostics of the latest tick (desired and solved wrenches, solver statuses, timings).
@@ -28,7 +28,7 @@ import numpy as np
 from baselines.wbc.contact_forces import GRAVITY, ContactForceConfig, ContactForceSolver
 from baselines.wbc.dbfc import DBFC, CopIntegral, task_com_wrench, torso_posture
 from baselines.wbc.dynamics import ModelMismatch, RobotDynamics
-from baselines.wbc.hip import HipPlanner
+from baselines.wbc.hip import HipStrategy
 from baselines.wbc.state import PrivilegedState, SensorState
 from baselines.wbc.weighted_id import WeightedIDConfig, WeightedInverseDynamics
 from humanoid_push_envs.errors import ConfigError, check_choice, check_range
@@ -56,18 +56,14 @@ class StandingConfig:
     mismatch: ModelMismatch | None = None
     contact: ContactForceConfig = field(default_factory=ContactForceConfig)
     hip_weights: dict = field(default_factory=lambda: dict(HIP_WEIGHTS))
-    hip_plan: str = "flywheel"  # "flywheel" (3.27-3.28 MPC), "capture_point" or "reactive" (CMP beyond the feet)
-    hip_solver: str = "weighted_id"  # Eq. (7.10), or "dbfc" (the contact QP + Eq. 5.18 with Ḣ_des ≠ 0)
-    flywheel_angle: str = "torso"  # the flywheel angle θ: the torso's tilt, or "centroidal" (∫ H/I dt)
+    hip_plan: str = "flywheel"  # baselines.wbc.hip: "flywheel" (3.27-3.28 MPC) or "capture_point"
     flywheel: dict = field(default_factory=dict)  # HipPlanner kwargs: inertia, tau_max, theta_max, horizon, ...
 
     def __post_init__(self) -> None:
         check_choice("strategy", self.strategy, ("ankle", "hip"))
         check_choice("feedback", self.feedback, ("capture_point", "com_pd"))
         check_choice("state", self.state, ("privileged", "estimated"))
-        check_choice("hip_plan", self.hip_plan, ("flywheel", "capture_point", "reactive"))
-        check_choice("hip_solver", self.hip_solver, ("weighted_id", "dbfc"))
-        check_choice("flywheel_angle", self.flywheel_angle, ("torso", "centroidal"))
+        check_choice("hip_plan", self.hip_plan, ("flywheel", "capture_point"))
         for name in ("k_xi", "com_kp", "com_kd", "height_kp", "height_kd", "momentum_damping", "torso_kp",
                      "torso_kd", "joint_kp_scale", "joint_kd_ratio", "cop_ki"):
             check_range(name, getattr(self, name), 0.0, 1e5)
@@ -92,8 +88,7 @@ class StandingBalancePolicy:
         self.dbfc = DBFC(self.dyn)
         self.wid = WeightedInverseDynamics(self.dyn, self.limits, WeightedIDConfig(
             weights=cfg.hip_weights, contact=cfg.contact)) if cfg.strategy == "hip" else None
-        self.hip: HipPlanner | None = None
-        self._hip_posture_scale = 1.0
+        self.hip = HipStrategy(cfg, self.com_feedback) if cfg.strategy == "hip" else None
         self.source = PrivilegedState(env) if cfg.state == "privileged" else SensorState(env)
         self.cop_integral = CopIntegral(cfg.cop_ki, cfg.cop_t0)
         self.last: dict = {}
@@ -107,7 +102,6 @@ class StandingBalancePolicy:
     def reset(self) -> None:
         self._height = None
         self._started = False
-        self._theta = np.zeros(2)
         self.cop_integral.reset()
         if self.hip is not None:
             self.hip.reset()
@@ -150,24 +144,20 @@ class StandingBalancePolicy:
         acc, cop_des = self.com_feedback(com, com_vel, feet_center, com[2] - ground)
         hdot = -self.cfg.momentum_damping * d.h[3:]
         diag = {"com": com, "com_vel": com_vel, "com_acc_des": acc, "cop_des": cop_des}
-        use_dbfc = self.cfg.strategy == "ankle" or self.cfg.hip_solver == "dbfc"
-        if self.cfg.strategy == "hip":
-            acc, hdot, cop_des, torso_acc = self._hip_objectives(d, com, com_vel, feet_center)
-            diag.update(com_acc_des=acc, cop_des=cop_des, hdot_des=hdot)
-        if use_dbfc:
-            kp = self.cfg.torso_kp * (self._hip_posture_scale if self.cfg.strategy == "hip" else 1.0)
-            tasks = [torso_posture(d, kp=kp, kd=self.cfg.torso_kd)] if kp else []
+        if self.cfg.strategy == "ankle":
+            tasks = [torso_posture(d, kp=self.cfg.torso_kp, kd=self.cfg.torso_kd)] if self.cfg.torso_kp else []
             u = np.concatenate([d.mass * acc + [0, 0, d.mass * GRAVITY], hdot]) + task_com_wrench(d, tasks)
             cf = self.contacts.solve(u, d.foot_pos, d.foot_rot, d.com)
             t_qp = time.perf_counter()
             tau, _ = self.dbfc.solve([0, 1], cf.F, tasks)
             diag.update(wrench_des=u, contact_forces=cf.F, contact_solve=cf.solve.value, residual=cf.residual)
         else:
+            acc, hdot, cop_des, torso_acc = self.hip.objectives(d, com, com_vel, feet_center, self._height)
             res = self.wid.solve(acc, hdot, cop_des, torso_acc)
             t_qp = time.perf_counter()
             tau = res.tau
             diag.update(com_acc_des=acc, cop_des=cop_des, hdot_des=hdot, contact_forces=res.F,
-                        contact_solve=res.status, wid_ok=res.ok, flywheel_status=self.hip.statuses if self.hip else None)
+                        contact_solve=res.status, wid_ok=res.ok, flywheel_status=self.hip.statuses)
         q, qd = st.q[7:], st.v[6:]
         tau = tau + self.kq * (self.home - q) - self.cfg.joint_kd_ratio * self.kq * qd  # Eq. (5.24)
         if not np.all(np.isfinite(tau)):
@@ -181,96 +171,6 @@ class StandingBalancePolicy:
                                      "total": t_end - t0})
         self.last = diag
         return (tau / self.limits).astype(np.float32), state
-
-    def _hip_objectives(self, d: RobotDynamics, com, com_vel, feet_center):
-        """Flywheel-MPC plan (baselines.wbc.hip) -> C̈_des, Ḣ_des, COP_des, torso ω̇_des (world frame)."""
-        if self.cfg.hip_plan == "capture_point":
-            return self._hip_capture_point(d, com, com_vel, feet_center)
-        if self.cfg.hip_plan == "reactive":
-            return self._hip_reactive(d, com, com_vel, feet_center)
-        if self.hip is None:
-            c = self.cfg.contact
-            half_y = 0.5 * abs(d.foot_pos[0, 1] - d.foot_pos[1, 1]) + c.foot_half_width
-            self.hip = HipPlanner(d.mass, self._height - d.foot_pos[:, 2].mean(),
-                                  ((-c.foot_half_length, c.foot_half_length), (-half_y, half_y)),
-                                  **self.cfg.flywheel)
-        R = d.frame_pose(d.torso).rotation
-        w = d.frame_velocity(d.torso)[3:]
-        inertia = self.hip.params[0].flywheel_inertia
-        # the flywheel's rate is the centroidal angular momentum over I; its angle the torso's tilt, or the
-        # integral of that rate ("centroidal")
-        rate = np.array([d.h[4], -d.h[3]]) / inertia
-        if self.cfg.flywheel_angle == "torso":
-            theta = np.array([np.arctan2(R[0, 2], R[2, 2]), np.arctan2(R[1, 2], R[2, 2])])
-        else:
-            self._theta += rate * self.dt
-            theta = self._theta
-        delta, tau = self.hip.plan(com[:2] - feet_center, com_vel[:2], theta, rate)
-        z0 = com[2] - d.foot_pos[:, 2].mean()
-        omega2 = GRAVITY / max(z0, 0.2)
-        acc_xy = omega2 * (com[:2] - feet_center - delta) - tau / (d.mass * z0)
-        az = self.cfg.height_kp * (self._height - com[2]) - self.cfg.height_kd * com_vel[2]
-        torso_acc = np.array([-tau[1] / inertia, tau[0] / inertia, -self.cfg.torso_kd / 10 * w[2]])
-        return np.array([acc_xy[0], acc_xy[1], az]), np.array([-tau[1], tau[0], 0.0]), feet_center + delta, torso_acc
-
-    def _hip_reactive(self, d: RobotDynamics, com, com_vel, feet_center):
-        """CMP capture-point feedback with an angular-momentum budget.
-
-        The COP goes to the capture-point COP clipped into the support; the rest of the CMP shift is asked of
-        the momentum, τ = m g (CMP_des − COP), |τ| ≤ τ_max, fading out as the torso tilt approaches θ_max
-        (the flywheel limits of 3.2.3). Once the capture point is back inside the support, τ turns to
-        restoring the posture and removing the momentum (τ = −K_θ θ − K_H H)."""
-        c = self.cfg
-        fw = {"tau_max": 100.0, "theta_max": 0.5, "k_theta": 60.0, "k_h": 4.0, "inertia_eff": 6.0, **c.flywheel}
-        z0 = com[2] - d.foot_pos[:, 2].mean()
-        acc_cp, cmp = self.com_feedback(com, com_vel, feet_center, z0)
-        lo = d.foot_pos[:, :2].min(axis=0) - [c.contact.foot_half_length, c.contact.foot_half_width]
-        hi = d.foot_pos[:, :2].max(axis=0) + [c.contact.foot_half_length, c.contact.foot_half_width]
-        cop = np.clip(cmp, lo, hi)
-        R = d.frame_pose(d.torso).rotation
-        theta = np.array([np.arctan2(R[0, 2], R[2, 2]), np.arctan2(R[1, 2], R[2, 2])])  # tilt toward +x, +y
-        h = np.array([d.h[4], -d.h[3]])  # momentum in the same sense
-        w = d.frame_velocity(d.torso)[3:]
-        theta_dot = np.array([w[1], -w[0]])
-        tau = np.clip(d.mass * GRAVITY * (cmp - cop), -fw["tau_max"], fw["tau_max"])
-        tau = np.clip(tau, *self._tilt_limits(theta, theta_dot, fw))
-        inside = np.all(np.abs(cmp - cop) < 1e-9)
-        if inside:
-            tau = np.clip(-fw["k_theta"] * theta - fw["k_h"] * h, -fw["tau_max"], fw["tau_max"])
-            # the restoring moment must not push the CMP out of the support
-            room_hi, room_lo = d.mass * GRAVITY * (hi - cop), d.mass * GRAVITY * (lo - cop)
-            tau = np.clip(np.clip(tau, room_lo, room_hi), *self._tilt_limits(theta, theta_dot, fw))
-        self._hip_posture_scale = 1.0 if inside else 0.0
-        acc_xy = GRAVITY / max(z0, 0.2) * (com[:2] - cop) - tau / (d.mass * z0)
-        az = c.height_kp * (self._height - com[2]) - c.height_kd * com_vel[2]
-        torso_acc = np.array([-tau[1], tau[0], 0.0]) / fw["inertia_eff"] - 0.1 * c.torso_kd * np.array([0.0, 0.0, w[2]])
-        return np.array([acc_xy[0], acc_xy[1], az]), np.array([-tau[1], tau[0], 0.0]), cop, torso_acc
-
-    @staticmethod
-    def _tilt_limits(theta, theta_dot, fw, t_c: float = 0.05):
-        """Torque bounds that keep the torso tilt inside ±θ_max: the tilt rate may not exceed the rate from
-        which full braking (τ_max / I_eff) still stops at the limit, θ̇_max = √(2 a (θ_max − θ)), reached in t_c."""
-        a = fw["tau_max"] / fw["inertia_eff"]
-        room_f = fw["theta_max"] - theta  # room toward +tilt
-        room_b = fw["theta_max"] + theta
-        rate_hi = np.sign(room_f) * np.sqrt(2 * a * np.abs(room_f))
-        rate_lo = -np.sign(room_b) * np.sqrt(2 * a * np.abs(room_b))
-        hi = np.clip(fw["inertia_eff"] * (rate_hi - theta_dot) / t_c, -fw["tau_max"], fw["tau_max"])
-        lo = np.clip(fw["inertia_eff"] * (rate_lo - theta_dot) / t_c, -fw["tau_max"], fw["tau_max"])
-        return np.minimum(lo, hi), np.maximum(lo, hi)
-
-    def _hip_capture_point(self, d: RobotDynamics, com, com_vel, feet_center):
-        """Capture-point feedback asks for its full C̈ (the CMP may leave the feet); the COP objective holds the
-        COP at that point clipped into the support; Ḣ_des = 0 at low weight; the torso returns upright."""
-        acc, cmp = self.com_feedback(com, com_vel, feet_center, com[2] - d.foot_pos[:, 2].mean())
-        c = self.cfg.contact
-        lo = d.foot_pos[:, :2].min(axis=0) - [c.foot_half_length, c.foot_half_width]
-        hi = d.foot_pos[:, :2].max(axis=0) + [c.foot_half_length, c.foot_half_width]
-        R = d.frame_pose(d.torso).rotation
-        w = d.frame_velocity(d.torso)[3:]
-        tilt = np.cross(R[:, 2], [0.0, 0.0, 1.0])
-        torso_acc = self.cfg.torso_kp / 10 * tilt - self.cfg.torso_kd / 10 * w
-        return acc, -self.cfg.momentum_damping * d.h[3:], np.clip(cmp, lo, hi), torso_acc
 
     @staticmethod
     def _measured_cop(d: RobotDynamics, diag: dict) -> np.ndarray:

@@ -1,0 +1,73 @@
+"""Cost per control tick of the standing reference policy (thesis ch. 5 / 7.3), side by side in one run.
+
+    python benchmarks/bench_wbc.py [--ticks 2000]
+
+Each policy drives thesis72 Stand-v0 through a 15 N·s forward push (so the contact QPs see saturated as well
+as easy ticks); its own ``last["timing"]`` splits every tick into the model update (Pinocchio terms from the
+state), the contact QP (5.3-5.12; for the hip strategy the weighted-objective QP 7.10 plus the flywheel MPC)
+and the torque solve (5.19) with the joint bias. The joint-PD hold's predict and one env step are timed in
+the same run as references. One process, one core; median and p99 in µs.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+import gymnasium as gym
+import numpy as np
+
+import humanoid_push_envs  # noqa: F401
+from baselines.pd_hold import JointPDHoldPolicy
+from baselines.wbc.standing import StandingBalancePolicy, StandingConfig
+
+
+def _env():
+    push = dict(impulse_range=(15.0, 15.0), direction_deg=0.0, duration=0.1, first_time=0.5, max_pushes=1,
+                body="torso")
+    return gym.make("HumanoidPush/Stand-v0", model="thesis72", push=push, episode_length_s=60.0)
+
+
+def run(make_policy, ticks: int) -> dict[str, np.ndarray]:
+    env = _env()
+    pol = make_policy(env)
+    obs, _ = env.reset(seed=0)
+    rows, total, step = [], [], []
+    for _ in range(ticks):
+        t0 = time.perf_counter()
+        a, _ = pol.predict(obs)
+        t1 = time.perf_counter()
+        obs, _, term, _, _ = env.step(a)
+        step.append(time.perf_counter() - t1)
+        total.append(t1 - t0)
+        if hasattr(pol, "last"):
+            rows.append([pol.last["timing"][k] for k in ("model", "qp", "torque")])
+        if term:
+            obs, _ = env.reset(seed=0)
+    env.close()
+    out = {"predict": np.array(total), "env step": np.array(step)}
+    if rows:
+        r = np.array(rows)
+        out.update({"model update": r[:, 0], "contact/ID QP": r[:, 1], "torque solve + bias": r[:, 2]})
+    return out
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--ticks", type=int, default=2000)
+    args = ap.parse_args()
+    policies = {
+        "joint-PD hold (reference)": JointPDHoldPolicy.from_env,
+        "DBFC-VMC ankle": lambda env: StandingBalancePolicy(env, StandingConfig(strategy="ankle")),
+        "weighted-objective ID hip": lambda env: StandingBalancePolicy(env, StandingConfig(strategy="hip",
+                                                                                           joint_kp_scale=0.02)),
+    }
+    print("| policy | part | median (µs) | p99 (µs) |")
+    print("|---|---|---|---|")
+    for name, make in policies.items():
+        for part, ts in run(make, args.ticks).items():
+            print(f"| {name} | {part} | {np.median(ts) * 1e6:.0f} | {np.percentile(ts, 99) * 1e6:.0f} |")
+
+
+if __name__ == "__main__":
+    main()
