@@ -12,7 +12,7 @@ from humanoid_push_envs.errors import ConfigError
 
 def _run(cfg: StandingConfig, impulse: float = 0.0, seconds: float = 3.0, direction: float = 0.0, seed: int = 0):
     push = dict(impulse_range=(impulse, impulse), direction_deg=direction, duration=0.1, first_time=0.5,
-                max_pushes=1, body="torso") if impulse else None
+                max_pushes=1, body="torso") if impulse else {"enabled": False}
     env = gym.make("HumanoidPush/Stand-v0", model="thesis72", push=push, episode_length_s=seconds)
     pol = StandingBalancePolicy(env, cfg)
     obs, info = env.reset(seed=seed)
@@ -33,9 +33,10 @@ def test_quiet_standing_holds(strategy):
     fell, info, pol = _run(StandingConfig(strategy=strategy, joint_kp_scale=0.1 if strategy == "ankle" else 0.02),
                            seconds=3.0)
     assert not fell
-    assert np.hypot(*info["com_vel"][:2]) < 0.01
+    assert np.hypot(*info["com_vel"][:2]) < 1e-3
     assert info["torso_tilt"] < 0.05
-    for key in ("com_acc_des", "cop_des", "contact_forces", "contact_solve", "tau", "timing"):
+    for key in ("com_acc_des", "cop_des", "contact_forces", "wrench_des", "wrench_solved", "contact_solve", "tau",
+                "timing"):
         assert key in pol.last
     F = pol.last["contact_forces"]
     assert F[:, 2].sum() == pytest.approx(72.0 * 9.81, rel=0.02)  # the feet carry the weight
@@ -71,3 +72,11 @@ def test_errors_and_nan_guard(monkeypatch):
     a, _ = pol.predict(obs)
     assert np.all(np.isfinite(a)) and pol.last.get("nan_fallback")
     env.close()
+
+
+def test_cli_quiet_standing_report():
+    from baselines.wbc.cli import stand
+
+    r = stand("ankle", 2.0, "privileged")
+    assert not r["fell"] and r["seconds"] == pytest.approx(2.0)
+    assert r["max_com_speed_mps"] < 0.01 and r["max_torso_tilt_rad"] < 0.05

@@ -1,6 +1,6 @@
 """Command line for the whole-body reference policy: quiet standing and the push-recovery table.
 
-    hpe-wbc stand --strategy ankle --seconds 60 [--state estimated]
+    hpe-wbc stand --strategy ankle --seconds 60 [--state estimated] [--pushes]
     hpe-wbc table [--directions 1|8] [--seeds 0 1 2] [--workers 2] [--out runs/wbc]
 
 ``table`` runs the push-recovery evaluation (thesis72 Stand-v0, pushes at mid torso for 0.1 s) for the
@@ -21,14 +21,16 @@ POLICIES = {"zero torque": "baselines.policies:zero_torque", "joint-PD hold": "b
 THESIS = {"DBFC-VMC ankle": "18 (model 22)", "weighted-ID hip": "27 (model 31)"}
 
 
-def stand(strategy: str, seconds: float, state: str, seed: int = 0) -> dict:
-    """Quiet standing: no push; returns the fall flag and the largest COM excursion, speed and tilt."""
+def stand(strategy: str, seconds: float, state: str, seed: int = 0, pushes: bool = False) -> dict:
+    """Quiet standing (no push; or the env's default random pushes with ``pushes``): the fall flag and the
+    largest COM excursion, speed and torso tilt after the first second."""
     import gymnasium as gym
 
     import humanoid_push_envs  # noqa: F401
     from baselines.wbc.standing import StandingBalancePolicy, StandingConfig
 
-    env = gym.make("HumanoidPush/Stand-v0", model="thesis72", episode_length_s=seconds)
+    env = gym.make("HumanoidPush/Stand-v0", model="thesis72", episode_length_s=seconds,
+                   **({} if pushes else {"push": {"enabled": False}}))
     kw = {"joint_kp_scale": 0.02} if strategy == "hip" else {}
     pol = StandingBalancePolicy(env, StandingConfig(strategy=strategy, state=state, **kw))
     obs, info = env.reset(seed=seed)
@@ -48,7 +50,7 @@ def stand(strategy: str, seconds: float, state: str, seed: int = 0) -> dict:
             fell = bool(term)
             break
     env.close()
-    return {"strategy": strategy, "state": state, "seconds": t, "fell": fell, "max_com_drift_m": drift,
+    return {"strategy": strategy, "state": state, "pushes": pushes, "seconds": t, "fell": fell, "max_com_drift_m": drift,
             "max_com_speed_mps": speed, "max_torso_tilt_rad": tilt,
             "tick_median_us": float(np.median(ticks) * 1e6)}
 
@@ -74,6 +76,7 @@ def main(argv: list[str] | None = None) -> int:
     sp.add_argument("--strategy", choices=("ankle", "hip"), default="ankle")
     sp.add_argument("--seconds", type=float, default=60.0)
     sp.add_argument("--state", choices=("privileged", "estimated"), default="privileged")
+    sp.add_argument("--pushes", action="store_true", help="keep the env's default random pushes")
     tp = sub.add_parser("table")
     tp.add_argument("--directions", type=int, choices=(1, 8), default=1)
     tp.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
@@ -81,7 +84,7 @@ def main(argv: list[str] | None = None) -> int:
     tp.add_argument("--out", type=Path, default=None)
     args = ap.parse_args(argv)
     if args.cmd == "stand":
-        print(json.dumps(stand(args.strategy, args.seconds, args.state)))
+        print(json.dumps(stand(args.strategy, args.seconds, args.state, pushes=args.pushes)))
         return 0
     dirs = [0.0] if args.directions == 1 else [45.0 * k for k in range(8)]
     if args.out is not None:

@@ -150,13 +150,16 @@ class StandingBalancePolicy:
             cf = self.contacts.solve(u, d.foot_pos, d.foot_rot, d.com)
             t_qp = time.perf_counter()
             tau, _ = self.dbfc.solve([0, 1], cf.F, tasks)
-            diag.update(wrench_des=u, contact_forces=cf.F, contact_solve=cf.solve.value, residual=cf.residual)
+            diag.update(wrench_des=u, contact_forces=cf.F, contact_solve=cf.solve.value, residual=cf.residual,
+                        wrench_solved=ContactForceSolver.matrix(d.foot_pos, d.com) @ cf.F.ravel())
         else:
             acc, hdot, cop_des, torso_acc = self.hip.objectives(d, com, com_vel, feet_center, self._height)
             res = self.wid.solve(acc, hdot, cop_des, torso_acc)
             t_qp = time.perf_counter()
             tau = res.tau
-            diag.update(com_acc_des=acc, cop_des=cop_des, hdot_des=hdot, contact_forces=res.F,
+            u = np.concatenate([d.mass * acc + [0, 0, d.mass * GRAVITY], hdot])
+            diag.update(com_acc_des=acc, cop_des=cop_des, hdot_des=hdot, contact_forces=res.F, wrench_des=u,
+                        wrench_solved=ContactForceSolver.matrix(d.foot_pos, d.com) @ res.F.ravel(),
                         contact_solve=res.status, wid_ok=res.ok, flywheel_status=self.hip.statuses)
         q, qd = st.q[7:], st.v[6:]
         tau = tau + self.kq * (self.home - q) - self.cfg.joint_kd_ratio * self.kq * qd  # Eq. (5.24)
