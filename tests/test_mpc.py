@@ -195,3 +195,16 @@ def test_walking_objective_steps_forward():
     assert xs[0] == pytest.approx(0.4 * cfg.step_time, abs=0.05)  # first step ≈ v_des · T_step
     assert plan.footstep_feet == ("left", "right", "left")
     assert np.mean(plan.com_vel[:20, 0]) == pytest.approx(0.4, abs=0.15)
+
+
+def test_update_replans_per_the_configured_mode():
+    X = lipm_state([0, 0], [0.4, 0], [0, 0])
+    td = PRMPC(PRMPCConfig(n_steps=1, replan="touchdown"))
+    first = td.update(X, LEFT, RIGHT, elapsed=0.0)
+    assert td.update(X * 1.1, LEFT, RIGHT, elapsed=0.02) is first  # between touchdowns: the stored plan
+    assert td.update(X, LEFT, RIGHT, elapsed=0.5, touchdown=True) is not first
+    td.reset()
+    assert td.last_plan is None
+    tick = PRMPC(PRMPCConfig(n_steps=1, replan="every_tick"))
+    a = tick.update(X, LEFT, RIGHT, elapsed=0.0)
+    assert tick.update(X, LEFT, RIGHT, elapsed=0.02) is not a

@@ -126,6 +126,22 @@ class PRMPC:
             self.last_plan = plan
         return plan
 
+    def reset(self) -> None:
+        """Forget the stored plan (a new manoeuvre); the precomputed phases stay."""
+        self.last_plan = None
+        self.last_result = None
+
+    def update(self, X, left, right, elapsed: float = 0.0, touchdown: bool = False, disturbance=None,
+               alpha: float = 1.0) -> MPCPlan:
+        """Receding-horizon use (4.3.6). With ``replan="every_tick"`` this re-optimizes on every call; with
+        ``"touchdown"`` only on the first call, when ``touchdown`` is true, or when the stored plan no longer
+        covers ``elapsed`` (or was a HOLD), and otherwise returns the stored plan unchanged."""
+        p = self.last_plan
+        if (self.cfg.replan == "every_tick" or touchdown or p is None or p.status is PlanStatus.HOLD
+                or not p.t[0] - 1e-12 <= elapsed <= p.t[-1]):
+            return self.plan(X, left, right, elapsed, disturbance, alpha)
+        return p
+
     def _soften(self, pq: PhaseQP, f, lo, hi):
         """Retry with every inequality soft (DAQP sense 8: violations cost a large quadratic penalty)."""
         import daqp

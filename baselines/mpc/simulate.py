@@ -47,12 +47,13 @@ def simulate_push(cfg: PRMPCConfig, v0=(0.0, 0.0), push_force=(0.0, 0.0), push_d
     check_range("sim_dt", sim_dt, 1e-4, cfg.dt)
     mpc = mpc or PRMPC(cfg, params=params)
     stand = stand or PRMPC(cfg.replace(n_steps=0), params=params)
+    mpc.reset()
     hl, hw = cfg.foot_half_length, cfg.foot_half_width
     feet = {"left": np.array([0.0, params.stance_width / 2]), "right": np.array([0.0, -params.stance_width / 2])}
     sys = lipm(params).discretize(sim_dt)
     mass, omega = params.mass, params.omega
     X = lipm_state([0, 0], v0, [0, 0])
-    t, t_start, plan = 0.0, None if trigger == "capture_point" else 0.0, None
+    t, t_start, plan, touched = 0.0, None if trigger == "capture_point" else 0.0, None, False
     pending = list(range(cfg.n_steps))
     next_foot = cfg.first_swing
     log = {"t": [], "com": [], "vel": [], "cop": []}
@@ -68,15 +69,17 @@ def simulate_push(cfg: PRMPCConfig, v0=(0.0, 0.0), push_force=(0.0, 0.0), push_d
         xi = X[:, 0] + X[:, 1] / omega
         if t_start is None and signed_distance(poly, xi) > 0:
             t_start, elapsed = t, 0.0
-        active = stand if (t_start is None or not pending) else mpc
-        el = 0.0 if active is stand else elapsed
-        replan = plan is None or cfg.replan == "every_tick" or active is stand or plan.extras.get("mpc") is not active
-        if replan:
-            plan = active.plan(X, feet["left"], feet["right"], elapsed=el)
-            plan.extras["mpc"], plan.extras["t0"] = active, t
+        if t_start is None or not pending:  # standing on both feet: the no-step PR-MPC, every tick
+            plan, query = stand.plan(X, feet["left"], feet["right"]), sim_dt
             out.solves += 1
-            out.non_optimal += not plan.ok
-        target = project(poly, plan.cop_at(plan.t[0] + (t + sim_dt - plan.extras["t0"])))
+        else:
+            prev = plan
+            plan = mpc.update(X, feet["left"], feet["right"], elapsed=elapsed, touchdown=touched)
+            query = elapsed + sim_dt
+            out.solves += plan is not prev
+        out.non_optimal += not plan.ok
+        touched = False
+        target = project(poly, plan.cop_at(query))
         u = (target - X[:, 2]) / sim_dt
         a_ext = (np.asarray(push_force, float) / mass) if t < push_duration - 1e-12 else np.zeros(2)
         for ax in (0, 1):  # exact LIPM step, the push as a constant acceleration over the tick
@@ -92,7 +95,7 @@ def simulate_push(cfg: PRMPCConfig, v0=(0.0, 0.0), push_force=(0.0, 0.0), push_d
             out.footsteps.append((t, airborne, feet[airborne].copy()))
             pending.pop(0)
             next_foot = "left" if airborne == "right" else "right"
-            plan = None  # touchdown: replan in both modes
+            touched = True  # touchdown: replan in both modes
         if not pending or t_start is None:
             poly_now = support_polygon(list(feet.values()), hl, hw)
             if signed_distance(poly_now, X[:, 0] + X[:, 1] / omega) > 0.05 and (t_start is not None or
