@@ -42,19 +42,24 @@ def test_mass_matrix_and_bias_match_mujoco(moving_state):
     assert dyn.mass == pytest.approx(u.total_mass)
 
 
-def _advance(dyn, q, v, eps):
-    return pin.integrate(dyn.model, q, v * eps)
+EPS = 1e-6
 
 
-def test_foot_jacobian_and_classical_drift_by_finite_differences(moving_state):
+def _at_state(moving_state):
+    """Dynamics updated at the recorded state; also returns (q, v) and the state advanced by EPS along v."""
     u, qpos, qvel = moving_state
     dyn = RobotDynamics(u.desc)
     q, v = mujoco_to_pin_q(qpos), mujoco_velocity_to_pin(qpos, qvel)
-    eps = 1e-6
     dyn.update(q, v)
+    return dyn, q, v, pin.integrate(dyn.model, q, v * EPS)
+
+
+def test_foot_jacobian_and_classical_drift_by_finite_differences(moving_state):
+    dyn, q, v, q_next = _at_state(moving_state)
+    eps = EPS
     J0, Jdv, p0 = [j.copy() for j in dyn.J_feet], [a.copy() for a in dyn.Jdv_feet], dyn.foot_pos.copy()
     R0 = dyn.foot_rot.copy()
-    dyn.update(_advance(dyn, q, v, eps), v)
+    dyn.update(q_next, v)
     for i in range(2):
         vel = J0[i] @ v
         np.testing.assert_allclose((dyn.foot_pos[i] - p0[i]) / eps, vel[:3], atol=1e-4)  # linear rows: ṗ
@@ -72,16 +77,13 @@ def test_foot_jacobian_and_classical_drift_by_finite_differences(moving_state):
 
 
 def test_com_jacobian_drift_and_momentum(moving_state):
-    u, qpos, qvel = moving_state
-    dyn = RobotDynamics(u.desc)
-    q, v = mujoco_to_pin_q(qpos), mujoco_velocity_to_pin(qpos, qvel)
-    eps = 1e-6
-    dyn.update(q, v)
+    dyn, q, v, q_next = _at_state(moving_state)
+    eps = EPS
     c0, Jc, drift, h = dyn.com.copy(), dyn.J_com.copy(), dyn.com_drift.copy(), dyn.h.copy()
     np.testing.assert_allclose(Jc @ v, dyn.com_vel, atol=1e-10)
     np.testing.assert_allclose(h[:3], dyn.mass * dyn.com_vel, atol=1e-9)  # linear momentum = m ċ
     np.testing.assert_allclose(dyn.Ag @ v, h, atol=1e-9)
-    dyn.update(_advance(dyn, q, v, eps), v)
+    dyn.update(q_next, v)
     np.testing.assert_allclose((dyn.com - c0) / eps, Jc @ v, atol=1e-4)
     np.testing.assert_allclose((dyn.J_com @ v - Jc @ v) / eps, drift, atol=2e-3)
 
