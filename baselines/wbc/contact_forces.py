@@ -68,6 +68,7 @@ class ContactForces:
     solve: ContactSolve
     residual: float  # ‖KF − u‖∞ (N or N·m)
     qp_status: QPStatus | None
+    wrench: np.ndarray | None = None  # K F: the total (force, moment about the COM) the wrenches give
 
 
 class ContactForceSolver:
@@ -118,6 +119,11 @@ class ContactForceSolver:
 
     def solve(self, u: np.ndarray, foot_pos: np.ndarray, foot_rot: np.ndarray, com: np.ndarray) -> ContactForces:
         """Wrenches (n_feet × 6) for the desired total ``u`` = (force, moment about the COM) of Eq. (5.1)."""
+        out = self._solve(u, foot_pos, foot_rot, com)
+        out.wrench = self.matrix(foot_pos, com) @ out.F.ravel()
+        return out
+
+    def _solve(self, u, foot_pos, foot_rot, com) -> ContactForces:
         u = np.asarray(u, dtype=float)
         if u.shape != (6,) or not np.all(np.isfinite(u)):
             raise ConfigError(f"desired COM wrench u must be 6 finite values, got {u}")

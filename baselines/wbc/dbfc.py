@@ -26,6 +26,7 @@ import numpy as np
 import pinocchio as pin
 
 from baselines.wbc.dynamics import RobotDynamics
+from humanoid_push_envs.physics import cross
 from humanoid_push_envs.errors import ConfigError, check_range
 
 
@@ -95,7 +96,7 @@ def task_com_wrench(dyn: RobotDynamics, tasks: list[TaskWrench]) -> np.ndarray:
     out = np.zeros(6)
     for t in tasks:
         out[:3] += t.force
-        out[3:] += np.cross(t.point(dyn) - dyn.com, t.force) + t.moment
+        out[3:] += cross(t.point(dyn) - dyn.com, t.force) + t.moment
     return out
 
 
@@ -125,15 +126,20 @@ class DBFC:
             rhs_dyn += J.T @ Fi
         for t in tasks:
             rhs_dyn += t.jacobian(d).T @ np.concatenate([t.force, t.moment])
-        rows = [np.hstack([d.M, -d.S])]
-        rhs = [rhs_dyn]
-        for i in contacts:
-            rows.append(np.hstack([d.J_feet[i], np.zeros((6, d.nj))]))
-            rhs.append(-d.Jdv_feet[i])
+        feet = list(contacts) + ([swing[0]] if swing is not None else [])
+        nv, nj = d.nv, d.nj
+        G = np.zeros((nv + 6 * len(feet), nv + nj))
+        G[:nv, :nv] = d.M
+        G[6:nv, nv:] = -np.eye(nj)  # −S
+        f = np.empty(G.shape[0])
+        f[:nv] = rhs_dyn
+        for k, i in enumerate(feet):
+            r = nv + 6 * k
+            G[r:r + 6, :nv] = d.J_feet[i]
+            f[r:r + 6] = -d.Jdv_feet[i]
         if swing is not None:
-            i, acc = swing
-            rows.append(np.hstack([d.J_feet[i], np.zeros((6, d.nj))]))
-            rhs.append(np.asarray(acc, float) - d.Jdv_feet[i])
-        G, f = np.vstack(rows), np.concatenate(rhs)
-        z = np.linalg.solve(G.T @ G + np.diag(self.Wdiag), G.T @ f)
+            f[-6:] += np.asarray(swing[1], float)
+        GtG = G.T @ G
+        GtG[np.diag_indices_from(GtG)] += self.Wdiag
+        z = np.linalg.solve(GtG, G.T @ f)
         return z[d.nv:], z[:d.nv]

@@ -151,7 +151,7 @@ class StandingBalancePolicy:
             t_qp = time.perf_counter()
             tau, _ = self.dbfc.solve([0, 1], cf.F, tasks)
             diag.update(wrench_des=u, contact_forces=cf.F, contact_solve=cf.solve.value, residual=cf.residual,
-                        wrench_solved=ContactForceSolver.matrix(d.foot_pos, d.com) @ cf.F.ravel())
+                        wrench_solved=cf.wrench)
         else:
             acc, hdot, cop_des, torso_acc = self.hip.objectives(d, com, com_vel, feet_center, self._height)
             res = self.wid.solve(acc, hdot, cop_des, torso_acc)
