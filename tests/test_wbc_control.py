@@ -170,3 +170,17 @@ def test_swing_trajectory_boundaries_clearance_and_derivatives(kind):
         np.testing.assert_allclose((v1 - v0) / h, a0, atol=1e-2)
     with pytest.raises(ConfigError, match="kind"):
         SwingTrajectory([0, 0, 0], [1, 0, 0], 0, 1, kind="cubic")
+
+
+def test_weighted_id_soft_dynamics_rows_agree_with_hard(standing):
+    from baselines.wbc.weighted_id import WeightedIDConfig
+
+    u, dyn = standing
+    args = (np.array([-0.2, 0.1, 0.0]), np.zeros(3), dyn.foot_pos[:, :2].mean(axis=0) + [0.02, 0.0], np.zeros(3))
+    hard = WeightedInverseDynamics(dyn, u.desc.torque_limits).solve(*args)
+    soft = WeightedInverseDynamics(dyn, u.desc.torque_limits, WeightedIDConfig(hard=False)).solve(*args)
+    assert hard.ok and soft.ok
+    # weight 1 on DYN/CON against ≤ 1e-2 elsewhere: the printed weighted form nearly satisfies the dynamics
+    resid = dyn.M @ soft.qdd - dyn.S @ soft.tau - np.vstack(dyn.J_feet).T @ soft.F.ravel() + dyn.N
+    assert np.abs(resid).max() < 1.0
+    np.testing.assert_allclose(soft.F[:, 2], hard.F[:, 2], rtol=0.05)

@@ -65,60 +65,74 @@ class WeightedInverseDynamics:
         self._contacts = ContactForceSolver(self.cfg.contact)
         self._solver = make_solver(backend)
         self._last: WeightedIDResult | None = None
+        nv, nj, nF = dyn.nv, dyn.nj, 12
+        self._n = n = nv + nj + nF
+        self._iq, self._it, self._iF = slice(0, nv), slice(nv, nv + nj), slice(nv + nj, n)
+        w = self.cfg.weights
+        # objective rows (Eq. 7.10): [DYN (nv), CON (12)] if soft, COM 3, ANG 3, HIP 3, TOR nj, COP 2
+        soft = 0 if self.cfg.hard else nv + 12
+        self._r0 = soft
+        weights = ([w["DYN"]] * nv + [w["CON"]] * 12 if soft else []) + list(w["COM"]) + [w["ANG"]] * 3 \
+            + [w["HIP"]] * 3 + [w["TOR"]] * nj + [w["COP"]] * 2
+        self._W2 = np.asarray(weights, float) ** 2
+        self._A = np.zeros((len(weights), n))
+        self._b = np.zeros(len(weights))
+        r_tor = soft + 9
+        self._A[r_tor:r_tor + nj, self._it] = np.eye(nj)
+        # constraints: contact (per foot), torque limits, then (hard) floating-base DYN rows and CON
+        nc = 2 * self._contacts._local.shape[0]
+        self._nc = nc
+        self._C = np.zeros((nc + nj + (18 if self.cfg.hard else 0), n))
+        self._C[nc:nc + nj, self._it] = np.eye(nj)
+        self._lo = np.concatenate([np.full(nc, -np.inf), -self.limits, np.zeros(18 if self.cfg.hard else 0)])
+        self._hi = np.concatenate([np.zeros(nc), self.limits, np.zeros(18 if self.cfg.hard else 0)])
+        self._P = np.eye(n)[:, np.r_[0:nv, nv + nj:n]].copy() if self.cfg.hard else np.eye(n)
+        self._p0 = np.zeros(n)
 
     def solve(self, com_acc_des: np.ndarray, hdot_des: np.ndarray, cop_des: np.ndarray,
               torso_acc_des: np.ndarray) -> WeightedIDResult:
         """All arguments world frame: C̈_des (m/s²), Ḣ_des (N·m), COP_des (x, y) (m), torso ω̇_des (rad/s²)."""
-        d, w = self.dyn, self.cfg.weights
-        nv, nj, nF = d.nv, d.nj, 12
-        n = nv + nj + nF
-        iq, it, iF = slice(0, nv), slice(nv, nv + nj), slice(nv + nj, n)
+        d = self.dyn
+        nv, nj, n = d.nv, d.nj, self._n
+        iq, it, iF = self._iq, self._it, self._iF
         J = np.vstack(d.J_feet)
         Jdv = np.concatenate(d.Jdv_feet)
         K = ContactForceSolver.matrix(d.foot_pos, d.com)
-        rows, rhs, wts = [], [], []
-
-        def add(A_blocks, b, weight):
-            A = np.zeros((len(b), n))
-            for sl, blk in A_blocks:
-                A[:, sl] = blk
-            rows.append(A)
-            rhs.append(np.asarray(b, float))
-            wts.append(np.broadcast_to(np.asarray(weight, float), (len(b),)))
-
-        dyn_rows = ([(iq, d.M), (it, -d.S), (iF, -J.T)], -d.N)
-        con_rows = ([(iq, J)], -Jdv)
+        A, b, r = self._A, self._b, self._r0
         if not self.cfg.hard:
-            add(*dyn_rows, w["DYN"])
-            add(*con_rows, w["CON"])
-        add([(iF, K[:3])], d.mass * np.asarray(com_acc_des) + [0, 0, d.mass * GRAVITY], w["COM"])
-        add([(iF, K[3:])], hdot_des, w["ANG"])
-        J_T = d.frame_jacobian(d.torso)[3:]
-        add([(iq, J_T)], np.asarray(torso_acc_des) - d.frame_drift(d.torso)[3:], w["HIP"])
-        add([(it, np.eye(nj))], np.zeros(nj), w["TOR"])
-        Dc = np.zeros((2, nF))
+            A[:nv, iq], A[:nv, it], A[:nv, iF], b[:nv] = d.M, -d.S, -J.T, -d.N
+            A[nv:nv + 12, iq], b[nv:nv + 12] = J, -Jdv
+        A[r:r + 3, iF], b[r:r + 3] = K[:3], d.mass * np.asarray(com_acc_des) + [0, 0, d.mass * GRAVITY]
+        A[r + 3:r + 6, iF], b[r + 3:r + 6] = K[3:], hdot_des
+        A[r + 6:r + 9, iq] = d.frame_jacobian(d.torso)[3:]
+        b[r + 6:r + 9] = np.asarray(torso_acc_des) - d.frame_drift(d.torso)[3:]
+        rc = r + 9 + nj
+        Dc = np.zeros((2, 12))
         for i, p in enumerate(d.foot_pos):  # Eq. (7.11)
             Dc[0, 6 * i + 2], Dc[0, 6 * i + 4] = p[0] - cop_des[0], -1.0
             Dc[1, 6 * i + 2], Dc[1, 6 * i + 3] = p[1] - cop_des[1], 1.0
-        add([(iF, Dc)], np.zeros(2), w["COP"])
-        A, b, W = np.vstack(rows), np.concatenate(rhs), np.concatenate(wts)
-        H = 2 * A.T @ (W[:, None] ** 2 * A) + 1e-9 * np.eye(n)
-        f = -2 * A.T @ (W ** 2 * b)
+        A[rc:rc + 2, iF] = Dc
+        C, nc = self._C, self._nc
         B, c = self._contacts.inequalities(d.foot_rot)
-        cons = [np.hstack([np.zeros((len(c), nv + nj)), B])]
-        lo, hi = [np.full(len(c), -np.inf)], [c]
-        cons.append(np.hstack([np.zeros((nj, nv)), np.eye(nj), np.zeros((nj, nF))]))
-        lo.append(-self.limits)
-        hi.append(self.limits)
-        if self.cfg.hard:
-            for blocks, bb in (dyn_rows, con_rows):
-                Aeq = np.zeros((len(bb), n))
-                for sl, blk in blocks:
-                    Aeq[:, sl] = blk
-                cons.append(Aeq)
-                lo.append(bb)
-                hi.append(bb)
-        res = self._solver.solve(QPProblem.trusted(H, f, np.vstack(cons), np.concatenate(lo), np.concatenate(hi)))
+        C[:nc, iF] = B
+        self._hi[:nc] = c
+        P, p0 = self._P, self._p0
+        if self.cfg.hard:  # τ = M_j q̈ + N_j − J_jᵀ F substituted out: x = P y + p0, y = (q̈, F)
+            P[it, :nv], P[it, nv:] = d.M[6:], -J[:, 6:].T
+            p0[it] = d.N[6:]
+            e = nc + nj
+            C[e:e + 6, iq], C[e:e + 6, iF] = d.M[:6], -J[:, :6].T  # floating-base rows of DYN
+            self._lo[e:e + 6] = self._hi[e:e + 6] = -d.N[:6]
+            C[e + 6:e + 18, iq] = J  # CON
+            self._lo[e + 6:e + 18] = self._hi[e + 6:e + 18] = -Jdv
+        Ay, by = A @ P, b - A @ p0
+        Cy, off = C @ P, C @ p0
+        H = 2 * Ay.T @ (self._W2[:, None] * Ay)
+        H[np.diag_indices_from(H)] += 1e-9
+        f = -2 * Ay.T @ (self._W2 * by)
+        res = self._solver.solve(QPProblem.trusted(H, f, Cy, self._lo - off, self._hi - off))
+        if res.ok:
+            res.x = P @ res.x + p0
         if res.ok:
             out = WeightedIDResult(res.x[it], res.x[iq], res.x[iF].reshape(2, 6), res.status.value, True)
             self._last = out
