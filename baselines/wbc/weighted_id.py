@@ -93,7 +93,7 @@ class WeightedInverseDynamics:
               torso_acc_des: np.ndarray) -> WeightedIDResult:
         """All arguments world frame: C̈_des (m/s²), Ḣ_des (N·m), COP_des (x, y) (m), torso ω̇_des (rad/s²)."""
         d = self.dyn
-        nv, nj, n = d.nv, d.nj, self._n
+        nv, nj = d.nv, d.nj
         iq, it, iF = self._iq, self._it, self._iF
         J = np.vstack(d.J_feet)
         Jdv = np.concatenate(d.Jdv_feet)
