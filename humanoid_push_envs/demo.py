@@ -1,9 +1,10 @@
 """The main job of the quick start: one ``HumanoidPush/Stand-v0`` episode under random pushes.
 
-A joint-PD hold policy stands the robot; each push is printed (impulse in N·s, Δv in m/s, direction), then
-whether the robot fell; a plot of COM, COP and push force over time and a JSON summary go to ``--out``.
+The reference policy (DBFC-VMC standing balance, ankle strategy: ``baselines.wbc.standing``) or the joint-PD
+hold stands the robot; each push is printed (impulse in N·s, Δv in m/s, direction), then whether the robot
+fell; a plot of COM, COP and push force over time and a JSON summary go to ``--out``.
 
-    hpe-demo --model thesis72 --seed 3 --duration 12 --out runs/demo
+    hpe-demo --model thesis72 --seed 3 --duration 12 --policy reference --out runs/demo
 """
 
 from __future__ import annotations
@@ -22,13 +23,20 @@ import humanoid_push_envs  # noqa: F401  (registers the ids)
 from baselines.pd_hold import JointPDHoldPolicy
 from humanoid_push_envs.models import PRESETS
 
+POLICIES = {"reference": "DBFC-VMC ankle strategy", "pd_hold": "joint-PD hold"}
+
 
 def run_episode(model: str, seed: int, duration: float, impulse_range: tuple[float, float],
-                action_mode: str = "torque") -> dict:
-    """Run one episode with the PD hold; return the time series and the push records."""
+                action_mode: str = "torque", policy: str = "reference") -> dict:
+    """Run one episode; return the time series and the push records."""
     env = gym.make("HumanoidPush/Stand-v0", model=model, action_mode=action_mode, episode_length_s=duration,
                    push={"impulse_range": impulse_range, "first_time": 1.0, "interval_range": (1.5, 2.5)})
-    policy = JointPDHoldPolicy.from_env(env)
+    if policy == "reference":
+        from baselines.wbc.standing import ankle
+
+        policy = ankle(env)
+    else:
+        policy = JointPDHoldPolicy.from_env(env)
     obs, info = env.reset(seed=seed)
     series = {k: [] for k in ("t", "com_x", "com_y", "cop_x", "cop_y", "force_x", "force_y")}
     pushes, outcome = [], {"fell": False, "reason": None, "time": None}
@@ -90,21 +98,28 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--duration", type=float, default=10.0, help="episode length (s)")
     p.add_argument("--impulse-range", type=float, nargs=2, default=(10.0, 40.0), metavar=("LOW", "HIGH"),
                    help="push impulse range (N·s)")
-    p.add_argument("--action-mode", default="torque", choices=("torque", "pd"))
+    p.add_argument("--policy", default="reference", choices=sorted(POLICIES),
+                   help="reference: the model-based DBFC-VMC controller; pd_hold: the joint-PD baseline")
+    p.add_argument("--action-mode", default="torque", choices=("torque", "pd"),
+                   help="pd works with --policy pd_hold only (the reference policy outputs torques)")
     p.add_argument("--out", type=Path, default=Path("runs/demo"))
     args = p.parse_args(argv)
     if not (math.isfinite(args.duration) and args.duration > 0):
         p.error(f"--duration must be positive, got {args.duration}")
-    print(f"HumanoidPush/Stand-v0, model={args.model}, joint-PD hold ({args.action_mode} mode), seed {args.seed}, "
-          f"{args.duration:g} s, pushes of {args.impulse_range[0]:g}-{args.impulse_range[1]:g} N·s")
-    result = run_episode(args.model, args.seed, args.duration, tuple(args.impulse_range), args.action_mode)
+    if args.policy == "reference" and args.action_mode != "torque":
+        p.error("--action-mode pd needs --policy pd_hold (the reference policy outputs torques)")
+    print(f"HumanoidPush/Stand-v0, model={args.model}, {POLICIES[args.policy]} ({args.action_mode} mode), "
+          f"seed {args.seed}, {args.duration:g} s, pushes of {args.impulse_range[0]:g}-{args.impulse_range[1]:g} N·s")
+    result = run_episode(args.model, args.seed, args.duration, tuple(args.impulse_range), args.action_mode,
+                         args.policy)
+    result["policy"] = args.policy
     o = result["outcome"]
     print(f"fell: {'yes' if o['fell'] else 'no'}" + (f" ({o['reason']} at t = {o['time']:.2f} s)" if o["fell"] else "")
           + f"; {len(result['pushes'])} push(es) completed")
     args.out.mkdir(parents=True, exist_ok=True)
     plot_path = args.out / "stand_episode.png"
     plot_episode(result, plot_path)
-    summary = {k: result[k] for k in ("model", "seed", "mass_kg", "pushes", "outcome")}
+    summary = {k: result[k] for k in ("model", "policy", "seed", "mass_kg", "pushes", "outcome")}
     (args.out / "summary.json").write_text(json.dumps(summary, indent=2))
     print(f"wrote {plot_path} and {args.out / 'summary.json'}")
     return 0

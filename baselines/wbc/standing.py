@@ -20,6 +20,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import time
 from dataclasses import dataclass, field
 
@@ -54,7 +55,7 @@ class StandingConfig:
     cop_t0: float = 700.0
     state: str = "privileged"
     mismatch: ModelMismatch | None = None
-    contact: ContactForceConfig = field(default_factory=ContactForceConfig)
+    contact: ContactForceConfig | None = None  # None: the env model's feet (half length and width), μ = 0.8
     hip_weights: dict = field(default_factory=lambda: dict(HIP_WEIGHTS))
     hip_plan: str = "flywheel"  # baselines.wbc.hip: "flywheel" (3.27-3.28 MPC) or "capture_point"
     flywheel: dict = field(default_factory=dict)  # HipPlanner kwargs: inertia, tau_max, theta_max, horizon, ...
@@ -74,8 +75,13 @@ class StandingBalancePolicy:
     """Model-based standing balance. Build with :meth:`from_env` (it needs the env's model and layout)."""
 
     def __init__(self, env, cfg: StandingConfig | None = None):
-        self.cfg = cfg = cfg or StandingConfig()
+        cfg = cfg or StandingConfig()
         u = env.unwrapped
+        if cfg.contact is None:
+            p = u.desc.params
+            cfg = dataclasses.replace(cfg, contact=ContactForceConfig(foot_half_length=p.foot_length / 2,
+                                                                      foot_half_width=p.foot_width / 2))
+        self.cfg = cfg
         if getattr(u, "_action_mode", "torque") != "torque":
             raise ConfigError("StandingBalancePolicy outputs torque-mode actions; make the env with "
                               "action_mode='torque' (or wrap it with AdaptedPolicy for 'hydraulic')")
