@@ -40,7 +40,6 @@ class Timeline:
         knot_center: (N, K + 2) coefficients of the region centre over ``seq``.
         goal: (K + 2,) coefficients of the COM goal ½(seq[K] + seq[K+1]) (Eq. 4.18).
         touchdowns: times from now of the K touchdowns (s).
-        prev: for each footstep v_i (i = 1..K) the index in ``seq`` of its stance foot (``i``).
         side: +1 if v_i is a left foot, −1 if right.
     """
 
