@@ -73,15 +73,8 @@ class PhaseQP:
         delta = (cfg.foot_half_length, cfg.foot_half_width)
         for ax in (0, 1):
             z0 = ax * self.nza
-            t = lambda: np.zeros((N, lay.size))  # noqa: E731
-            free = {}
-            for name, idx in (("c", pred.ic), ("v", pred.iv), ("z", pred.iz)):
-                Phi, Gam, Psi = pred.rows(idx)
-                T = t()
-                T[:, lay.X[ax]], T[:, lay.w[ax]] = Phi, Psi
-                G = np.zeros((N, self.nz))
-                G[:, z0:z0 + N * nu] = Gam
-                free[name] = (G, T)
+            free = {name: self._state_rows(idx, z0, ax) for name, idx in (("c", pred.ic), ("v", pred.iv),
+                                                                        ("z", pred.iz))}
 
             def seq_terms(coef):  # coef (r, K+2) over seq -> (G part on v, P part on θ)
                 G = np.zeros((coef.shape[0], self.nz))

@@ -25,6 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
+from baselines.wbc.contact_forces import skew
 from baselines.wbc.dynamics import RobotDynamics
 from humanoid_push_envs.physics import cross
 from humanoid_push_envs.errors import ConfigError, check_range
@@ -47,8 +48,7 @@ class TaskWrench:
         J = dyn.frame_jacobian(self.frame)
         if self.offset is not None:  # shift the linear rows to the offset point: v_P = v_O + ω × r
             J = J.copy()
-            r = self.offset
-            J[:3] -= np.array([[0, -r[2], r[1]], [r[2], 0, -r[0]], [-r[1], r[0], 0]]) @ J[3:]
+            J[:3] -= skew(self.offset) @ J[3:]
         return J
 
 

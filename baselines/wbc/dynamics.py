@@ -110,6 +110,12 @@ class RobotDynamics:
         self.foot_rot = np.array([d.oMf[f].rotation for f in self.sole])
         return self
 
+    def foot_jacobians(self, q: np.ndarray) -> list[np.ndarray]:
+        """The sole Jacobians at q alone (kinematics only, no dynamics), LOCAL_WORLD_ALIGNED."""
+        pin.computeJointJacobians(self.model, self.data, np.asarray(q, float))
+        pin.updateFramePlacements(self.model, self.data)
+        return [pin.getFrameJacobian(self.model, self.data, f, LWA) for f in self.sole]
+
     def frame_jacobian(self, frame: int) -> np.ndarray:
         """6 × nv Jacobian of a frame origin, LOCAL_WORLD_ALIGNED (after :meth:`update`)."""
         return pin.getFrameJacobian(self.model, self.data, frame, LWA)

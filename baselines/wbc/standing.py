@@ -138,7 +138,7 @@ class StandingBalancePolicy:
             self.source.reset(obs)
             self._started = True
         st = self.source.read(obs, self.dyn)
-        d = self.dyn.update(st.q, st.v)
+        d = self.dyn if st.updated else self.dyn.update(st.q, st.v)
         t_model = time.perf_counter()
         ground = d.foot_pos[:, 2].mean()
         if self._height is None:

@@ -25,6 +25,7 @@ class RobotState:
     v: np.ndarray
     com: np.ndarray | None = None  # (2,) horizontal COM for the feedback; None: from the dynamics model
     com_vel: np.ndarray | None = None
+    updated: bool = False  # the source already ran ``dyn.update(q, v)`` (no second update needed)
 
 
 class PrivilegedState:
@@ -71,9 +72,10 @@ class SensorState:
         v = np.zeros(dyn.nv)
         v[3:6] = obs[L["imu_gyro"]]
         v[6:] = qdj
-        dyn.update(q, v)  # base linear velocity from the no-slip feet: J_b,lin v_lin = −(J v)|_{v_lin = 0}
-        J = np.vstack(dyn.J_feet)[:, :3]
-        v[:3] = np.linalg.lstsq(J, -np.vstack(dyn.J_feet) @ v, rcond=None)[0]
+        # base linear velocity from the no-slip feet: J_b,lin v_lin = −(J v)|_{v_lin = 0}
+        J = np.vstack(dyn.foot_jacobians(q))
+        v[:3] = np.linalg.lstsq(J[:, :3], -J @ v, rcond=None)[0]
+        dyn.update(q, v)
         est = self.estimator.update(obs)
         origin = 0.5 * (dyn.foot_pos[0, :2] + dyn.foot_pos[1, :2])  # the estimator's support frame origin
-        return RobotState(q, v, est.com_pos + origin, est.com_vel)
+        return RobotState(q, v, est.com_pos + origin, est.com_vel, updated=True)
