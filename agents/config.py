@@ -15,7 +15,7 @@ from pathlib import Path
 
 import yaml
 
-from humanoid_push_envs.errors import ConfigError
+from humanoid_push_envs.core.errors import ConfigError
 
 ALGOS = ("PPO", "SAC")
 VEC_ENVS = ("dummy", "subproc")

@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 
 from agents.config import load_config
-from humanoid_push_envs.errors import ConfigError
+from humanoid_push_envs.core.errors import ConfigError
 
 MODEL_FILE, VECNORM_FILE, CONFIG_FILE = "model.zip", "vecnormalize.pkl", "config.yaml"
 

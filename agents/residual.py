@@ -14,7 +14,7 @@ from __future__ import annotations
 import gymnasium as gym
 import numpy as np
 
-from humanoid_push_envs.errors import ConfigError, check_range
+from humanoid_push_envs.core.errors import ConfigError, check_range
 
 
 class ResidualActionWrapper(gym.Wrapper):

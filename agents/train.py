@@ -18,7 +18,7 @@ import yaml
 import humanoid_push_envs  # noqa: F401
 from agents.config import TrainConfig, load_config
 from agents.policy import CONFIG_FILE, MODEL_FILE, VECNORM_FILE
-from humanoid_push_envs.errors import ConfigError
+from humanoid_push_envs.core.errors import ConfigError
 
 
 def _env_fn(cfg: TrainConfig, rank: int, monitor_dir: Path | None):

@@ -13,7 +13,8 @@ import numpy as np
 import pinocchio as pin
 
 from baselines.wbc.robot_model import RobotModel
-from humanoid_push_envs.errors import ConfigError
+from humanoid_push_envs.core.constants import GRAVITY
+from humanoid_push_envs.core.errors import ConfigError
 
 
 @dataclass
@@ -137,7 +138,7 @@ def dynamic_offset_system(robot: RobotModel, joint_pos: np.ndarray, imu_quat: np
     for fid, w_obs in zip(robot.ft, (ft_l, ft_r)):
         J = pin.getFrameJacobian(m, d, fid, pin.LOCAL)
         R = d.oMf[fid].rotation
-        f_g = R.T @ np.array([0.0, 0.0, -robot.foot_mass * 9.81])
+        f_g = R.T @ np.array([0.0, 0.0, -robot.foot_mass * GRAVITY])
         w_g = np.concatenate([f_g, np.cross(robot.foot_com, f_g)])
         A.append(J.T)
         b = b + J.T @ (w_obs + w_g)

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from humanoid_push_envs.errors import ConfigError
+from humanoid_push_envs.core.errors import ConfigError
 
 
 class JointPDHoldPolicy:
@@ -48,7 +48,7 @@ class JointPDHoldPolicy:
         layout = u.obs_layout
         vel = layout["joint_vel"] if "joint_vel" in layout else None
         return cls(u.desc.home_qpos[7:], u.desc.torque_limits, layout["joint_pos"], vel, u.control_dt,
-                   action_mode=u._action_mode, **kwargs)
+                   action_mode=u.action_mode, **kwargs)
 
     def reset(self) -> None:
         self._prev_q = None

@@ -49,7 +49,7 @@ class AdaptedPolicy:
 
         u = env.unwrapped
         self.policy, self.layout, self.limits = torque_policy, u.obs_layout, u.desc.torque_limits
-        self.adapter = HydraulicAdapter(u.desc, getattr(u._actuator, "params", None), dt=u.control_dt)
+        self.adapter = HydraulicAdapter(u.desc, getattr(u.actuator, "params", None), dt=u.control_dt)
 
     def reset(self):
         self.adapter.reset()

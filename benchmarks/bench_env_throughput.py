@@ -83,7 +83,7 @@ def measure(case: dict, steps: int, seed: int) -> dict:
     if hasattr(u, "n_substeps"):  # HumanoidPush: torque mode, ctrl = a * tau_max
         substeps, control_dt = u.n_substeps, u.control_dt
         ctrls = [np.clip(a, -1, 1) * u.desc.torque_limits for a in actions] \
-            if u._action_mode == "torque" else None
+            if u.action_mode == "torque" else None
     else:  # Gymnasium MujocoEnv: ctrl = action, frame_skip physics steps
         substeps, control_dt = u.frame_skip, u.dt
         ctrls = [np.asarray(a, float) for a in actions]

@@ -6,12 +6,13 @@ Importing the package registers the ids in :data:`humanoid_push_envs.registratio
     env = gym.make("humanoid_push_envs:HumanoidPush/Stand-v0", model="thesis72")
 """
 
-from humanoid_push_envs.errors import ActionError, ConfigError, HumanoidPushError, PhysicsDivergedError
+from humanoid_push_envs.core.errors import (ActionError, ConfigError, HumanoidPushError, NumericalError,
+                                            PhysicsDivergedError, PolicyError, ResetNeededError)
 from humanoid_push_envs.registration import ENV_IDS, register_envs
 
 __version__ = "0.1.0"
 
 register_envs()
 
-__all__ = ["ENV_IDS", "ActionError", "ConfigError", "HumanoidPushError", "PhysicsDivergedError", "register_envs",
-           "__version__"]
+__all__ = ["ENV_IDS", "ActionError", "ConfigError", "HumanoidPushError", "NumericalError", "PhysicsDivergedError",
+           "PolicyError", "ResetNeededError", "__version__", "register_envs"]

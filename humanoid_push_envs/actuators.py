@@ -15,13 +15,15 @@ an object with the :class:`ActuatorModel` interface.
 
 from __future__ import annotations
 
+import inspect
+
 from dataclasses import dataclass
 from typing import Callable, Protocol
 
 import mujoco
 import numpy as np
 
-from humanoid_push_envs.errors import ConfigError
+from humanoid_push_envs.core.errors import ConfigError
 from humanoid_push_envs.models.builder import HumanoidDescription
 
 
@@ -69,14 +71,6 @@ class TorqueActuator:
 
     def info(self) -> dict:
         return {}
-
-
-@dataclass(frozen=True)
-class PDGains:
-    """Joint PD gains: per-joint arrays, or ``None`` for the default ``kp = τ_max / 0.15 rad``, ``kd = kp / 25 s⁻¹``."""
-
-    kp: np.ndarray | None = None
-    kd: np.ndarray | None = None
 
 
 class PDActuator:
@@ -145,7 +139,12 @@ def action_modes() -> tuple[str, ...]:
 def make_actuator(name: str, desc: HumanoidDescription, options: dict | None) -> ActuatorModel:
     if name not in _REGISTRY:
         raise ConfigError(f"action_mode={name!r} is not available; choose one of {list(_REGISTRY)}")
-    try:
-        return _REGISTRY[name](desc, **(options or {}))
+    factory = _REGISTRY[name]
+    options = dict(options or {})
+    try:  # check the keywords against the factory's signature; a TypeError raised inside it stays a bug
+        inspect.signature(factory).bind(desc, **options)
     except TypeError as e:
-        raise ConfigError(f"actuator_options for action_mode={name!r} are invalid: {e}") from None
+        allowed = list(inspect.signature(factory).parameters)[1:]
+        raise ConfigError(f"actuator_options for action_mode={name!r} are invalid ({e}); allowed keys "
+                          f"{allowed}") from None
+    return factory(desc, **options)

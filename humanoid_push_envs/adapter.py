@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import gymnasium as gym
 import numpy as np
 
-from humanoid_push_envs.errors import ActionError, ConfigError, check_range
+from humanoid_push_envs.core.errors import ActionError, ConfigError, check_range
 from humanoid_push_envs.hydraulics import HydraulicParams, ValveModel
 
 
@@ -50,7 +50,7 @@ class HydraulicAdapter:
 
     def __init__(self, desc, params=None, integrator_gain: float = 5.0, velocity_compensation: bool = True,
                  dt: float = 0.0025):
-        from humanoid_push_envs.errors import config_from_value
+        from humanoid_push_envs.core.errors import config_from_value
 
         self.params = config_from_value(HydraulicParams, params, "params")
         self.model = ValveModel(desc.torque_limits, desc.joint_ranges, desc.home_qpos[7:], self.params)
@@ -106,11 +106,11 @@ class HydraulicActionWrapper(gym.ActionWrapper):
     def __init__(self, env: gym.Env, **adapter_options):
         super().__init__(env)
         u = env.unwrapped
-        if getattr(u, "_action_mode", None) != "hydraulic":
+        if getattr(u, "action_mode", None) != "hydraulic":
             raise ConfigError("HydraulicActionWrapper needs an env made with action_mode='hydraulic'")
         if "joint_vel" not in u.obs_layout:
             raise ConfigError("HydraulicActionWrapper needs joint_velocity_sensing=True")
-        params = getattr(u._actuator, "params", None)
+        params = getattr(u.actuator, "params", None)
         self.adapter = HydraulicAdapter(u.desc, params, dt=u.control_dt, **adapter_options)
         self.limits = u.desc.torque_limits
         self.layout = u.obs_layout

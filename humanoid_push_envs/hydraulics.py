@@ -22,7 +22,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from humanoid_push_envs.errors import ConfigError, check_range
+from humanoid_push_envs.core.errors import ConfigError, check_range
 
 VALVE_RATE = 5000.0  # Hz, the robot's local loop
 
@@ -125,7 +125,7 @@ class HydraulicActuator:
     per_substep = True
 
     def __init__(self, desc, params=None):
-        from humanoid_push_envs.errors import config_from_value
+        from humanoid_push_envs.core.errors import config_from_value
 
         self.params = config_from_value(HydraulicParams, params, "actuator_options.params")
         self.desc = desc

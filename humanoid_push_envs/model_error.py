@@ -22,7 +22,7 @@ from dataclasses import dataclass, field
 import mujoco
 import numpy as np
 
-from humanoid_push_envs.errors import ConfigError, config_from_value
+from humanoid_push_envs.core.errors import ConfigError, config_from_value
 
 
 OFFSET_CHANNELS = ("joint_pos", "joint_torque", "ft_l", "ft_r")
@@ -36,7 +36,14 @@ def _vec3(name: str, value) -> tuple[float, float, float]:
 
 
 @dataclass(frozen=True)
-class ModelError:
+class ModelErrorConfig:
+    """What the controller's nominal model gets wrong about the simulated robot (the env's ``model_error``).
+
+    Attributes: ``com_offset`` (m, of the simulated COM against the nominal model), ``hose_force`` (N, constant,
+    on the pelvis), ``latency`` (control steps of observation delay), ``sensor_offsets`` (constant offsets per
+    sensor channel, see ``OFFSET_CHANNELS``).
+    """
+
     com_offset: tuple[float, float, float] = (0.0, 0.0, 0.0)
     hose_force: tuple[float, float, float] = (0.0, 0.0, 0.0)
     latency: int = 0
@@ -64,7 +71,7 @@ class ModelError:
         object.__setattr__(self, "sensor_offsets", clean)
 
     @classmethod
-    def from_value(cls, value) -> "ModelError":
+    def from_value(cls, value) -> "ModelErrorConfig":
         return config_from_value(cls, value, "model_error")
 
     def as_dict(self) -> dict:

@@ -8,20 +8,43 @@ wrenches the last physics step.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass, fields
 
 import mujoco
 import numpy as np
 
+from humanoid_push_envs.core.capture import capture_point, lipm_omega
+from humanoid_push_envs.core.geometry import cross
 from humanoid_push_envs.models.builder import HumanoidDescription
 
 SIDES = ("l", "r")
 
 
-def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """a × b over the last axis of 3-vectors (broadcasting); several times faster than ``np.cross`` on tiny arrays."""
-    a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
-    b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
-    return np.stack((a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0), axis=-1)
+@dataclass(slots=True)
+class PhysicsSnapshot:
+    """The privileged truth of one instant, as fresh arrays (never views of ``MjData``); world frame, SI units.
+
+    The tasks compute their reward terms and falls from it; :meth:`as_info` gives the env's ``info`` entries.
+    """
+
+    com_pos: np.ndarray  # (3,) m, robot COM
+    com_vel: np.ndarray  # (3,) m/s
+    cop: np.ndarray  # (2,) m, total COP on the ground (see RobotPhysics.cop)
+    capture_point: np.ndarray  # (2,) m, ξ = x + ẋ/ω with ω = √(g / z_com), Eq. (3.13)
+    foot_pos: np.ndarray  # (2, 3) m, sole centres, left first
+    foot_quat: np.ndarray  # (2, 4) foot orientations, w x y z
+    foot_contact: np.ndarray  # (2,) bool, normal force above the contact threshold
+    foot_force: np.ndarray  # (2, 3) N, ground reaction force on each foot
+    foot_cop: np.ndarray  # (2, 2) m, per-foot COP (the sole centre when out of contact)
+    torso_tilt: float  # rad, torso z axis against the vertical
+
+    def as_info(self) -> dict:
+        """The snapshot as ``info`` entries (a new dict; the arrays are the snapshot's own)."""
+        return {name: getattr(self, name) for name in SNAPSHOT_FIELDS}
+
+
+#: The ``info`` keys that :class:`PhysicsSnapshot` fills, in order.
+SNAPSHOT_FIELDS = tuple(f.name for f in fields(PhysicsSnapshot))
 
 
 class RobotPhysics:
@@ -68,8 +91,7 @@ class RobotPhysics:
 
     def capture_point(self, com: np.ndarray, com_vel: np.ndarray) -> np.ndarray:
         """Instantaneous capture point ξ = x + ẋ/ω, ω = √(g/z) (thesis Eq. 3.13), on the ground (x, y)."""
-        omega = math.sqrt(self.gravity / max(com[2], 0.05))
-        return com[:2] + com_vel[:2] / omega
+        return capture_point(com, com_vel, gravity=self.gravity)
 
     def heading(self) -> float:
         """Pelvis yaw (rad): angle of its x axis projected on the ground."""
@@ -147,20 +169,19 @@ class RobotPhysics:
         cop, foot_cop, contact = self._cop_scalars(*self._wrench_scalars())
         return np.array(cop), np.array(foot_cop), np.array(contact)
 
-    def snapshot(self) -> dict:
+    def snapshot(self) -> PhysicsSnapshot:
         """All privileged quantities of the current state, as fresh arrays (see the env's ``info``)."""
         sd = self._sd
         com, com_vel = sd[self._com].copy(), sd[self._comvel].copy()  # never alias simulator memory
         forces, moments, soles = self._wrench_scalars()
         cop, foot_cop, contact = self._cop_scalars(forces, moments, soles)
         x, y, z = com.tolist()
-        omega = math.sqrt(self.gravity / max(z, 0.05))
+        omega = lipm_omega(z, self.gravity)
         vx, vy, _ = com_vel.tolist()
-        return {"com_pos": com, "com_vel": com_vel, "cop": np.array(cop),
-                "capture_point": np.array((x + vx / omega, y + vy / omega)),
-                "foot_pos": self._site[self.soles], "foot_quat": self._xquat[self.feet],
-                "foot_contact": np.array(contact), "foot_force": self._cfrc[self.feet, 3:],
-                "foot_cop": np.array(foot_cop), "torso_tilt": self.torso_tilt()}
+        return PhysicsSnapshot(com, com_vel, np.array(cop),
+                               np.array((capture_point(x, vx, omega), capture_point(y, vy, omega))),
+                               self._site[self.soles], self._xquat[self.feet], np.array(contact),
+                               self._cfrc[self.feet, 3:], np.array(foot_cop), self.torso_tilt())
 
     def fall_contact(self) -> bool:
         """True when a non-foot geom touches the floor."""

@@ -15,7 +15,7 @@ from typing import Callable
 
 import numpy as np
 
-from humanoid_push_envs.errors import ConfigError, check_choice, check_range, config_from_value
+from humanoid_push_envs.core.errors import ConfigError, check_choice, check_range, config_from_value
 
 PULSE_SHAPES = ("rect", "half_sine")
 

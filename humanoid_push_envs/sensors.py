@@ -28,7 +28,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from humanoid_push_envs.errors import ConfigError, check_range, config_from_value
+from humanoid_push_envs.core.errors import ConfigError, check_range, config_from_value
 
 #: Sensor groups that can enter the observation, in order.
 SENSOR_GROUPS = ("joint_pos", "joint_vel", "joint_torque", "imu_quat", "imu_gyro", "imu_accel", "ft_l", "ft_r")

@@ -9,11 +9,11 @@ import yaml
 
 pytest.importorskip("stable_baselines3")
 
-from agents.cli import main as agents_main  # noqa: E402
+from humanoid_push_envs.apps.agents import main as agents_main  # noqa: E402
 from agents.config import load_config  # noqa: E402
 from agents.residual import ResidualActionWrapper  # noqa: E402
 from agents.train import resume, train  # noqa: E402
-from humanoid_push_envs.errors import ConfigError  # noqa: E402
+from humanoid_push_envs.core.errors import ConfigError  # noqa: E402
 from humanoid_push_envs.evaluation import PushScenario, evaluate  # noqa: E402
 
 TINY = {"algo": "PPO", "env": {"id": "HumanoidPush/LIPM-v0", "kwargs": {"action_mode": "target"}},

@@ -9,7 +9,7 @@ from baselines.calibration import (FootPoseSample, calibrate_dynamic_offsets, ca
                                    dynamic_offset_system)
 from baselines.wbc.robot_model import RobotModel
 from humanoid_push_envs.envs import StandEnv
-from humanoid_push_envs.errors import ConfigError
+from humanoid_push_envs.core.errors import ConfigError
 
 NAMES = StandEnv().joint_names
 LEGS = np.array([i for i, n in enumerate(NAMES) if n[:2] in ("l_", "r_") and

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import json
 
-from humanoid_push_envs import demo
+from humanoid_push_envs.apps import demo
 
 
 def test_demo_prints_pushes_and_writes_plot(tmp_path, capsys):

@@ -15,7 +15,7 @@ import pytest
 from baselines.pd_hold import JointPDHoldPolicy
 from humanoid_push_envs.actuators import PDActuator, action_modes
 from humanoid_push_envs.envs import StandEnv, WalkEnv
-from humanoid_push_envs.errors import ActionError, ConfigError, PhysicsDivergedError
+from humanoid_push_envs.core.errors import ActionError, ConfigError, PhysicsDivergedError
 
 
 @pytest.fixture
@@ -198,7 +198,7 @@ def test_pd_mode_holds_home_pose_and_tracks_targets():
     assert not term
     err = e.data.qpos[7:] - e.desc.home_qpos[7:]
     assert np.abs(err).max() < 0.05
-    assert isinstance(e._actuator, PDActuator)
+    assert isinstance(e.actuator, PDActuator)
     target = np.zeros(21)
     i = e.joint_names.index("l_elbow")
     target[i] = -1.0  # elbow to home - 0.5 rad
@@ -249,7 +249,7 @@ def test_model_body_names_unique_and_ctrl_limits(env):
 
 
 def test_model_error_com_offset_hose_force_and_latency():
-    from humanoid_push_envs.model_error import ModelError
+    from humanoid_push_envs.model_error import ModelErrorConfig
 
     nominal = StandEnv(push={"enabled": False}, reset_noise_scale=0.0)
     _, i0 = nominal.reset(seed=0)
@@ -284,7 +284,7 @@ def test_model_error_com_offset_hose_force_and_latency():
         assert np.array_equal(lags[t], refs[t - k])
     assert np.array_equal(lags[1], refs[0])
     with pytest.raises(ConfigError, match="latency"):
-        ModelError(latency=-1)
+        ModelErrorConfig(latency=-1)
     with pytest.raises(ConfigError, match="com_offset"):
         StandEnv(model_error={"com_offset": (0.5, 0, 0)})
 

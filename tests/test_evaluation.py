@@ -7,15 +7,18 @@ import json
 import numpy as np
 import pytest
 
-from baselines.simple_models import THESIS72
+from humanoid_push_envs.models import simple_params
+
+THESIS72 = simple_params("thesis72")
 from baselines.simple_models.regions import ankle_limit_pulse
-from humanoid_push_envs.errors import ConfigError
+from humanoid_push_envs.core.errors import ConfigError
 from humanoid_push_envs.evaluation import EvaluationResult, PushScenario, SuccessRule, evaluate, run_trial
-from humanoid_push_envs.evaluation.cli import main as cli_main
+from humanoid_push_envs.apps.evaluate import main as cli_main
 from humanoid_push_envs.evaluation.policies import policy_factory
 
 LIPM = PushScenario(env_id="HumanoidPush/LIPM-v0",
-                    env_kwargs={"action_mode": "target", "control_dt": 0.002, "max_cop_rate": 100.0},
+                    env_kwargs={"model": "thesis72", "action_mode": "target", "control_dt": 0.002,
+                                "max_cop_rate": 100.0},
                     duration=1e-3, settle_time=0.1)
 
 

@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 
 from humanoid_push_envs.adapter import HydraulicActionWrapper, HydraulicAdapter
-from humanoid_push_envs.errors import ActionError, ConfigError
-from humanoid_push_envs.hydraulic_rig import bias_error, phase_lag, rise_time
+from humanoid_push_envs.core.errors import ActionError, ConfigError
+from humanoid_push_envs.apps.hydraulic_rig import bias_error, phase_lag, rise_time
 from humanoid_push_envs.hydraulics import HydraulicParams, ValveModel
 from tests.conftest import strict_warnings
 
@@ -78,7 +78,7 @@ def test_parameters_per_joint():
     arms = tuple(0.04 + 0.001 * i for i in range(n))
     env = gym.make("HumanoidPush/Stand-v0", action_mode="hydraulic",
                    actuator_options={"params": {"moment_arm": arms, "valve_bias": 0.01}})
-    vm = env.unwrapped._actuator.valve
+    vm = env.unwrapped.actuator.valve
     np.testing.assert_allclose(vm.r0, arms)
     np.testing.assert_allclose(vm.bias, 0.01)
     with pytest.raises(ConfigError, match="expected 1 or 21"):

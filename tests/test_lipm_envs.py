@@ -5,11 +5,13 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from baselines.simple_models import THESIS72 as p
+from humanoid_push_envs.models import simple_params
+
+p = simple_params("thesis72")
 from baselines.simple_models.controllers import cop_feedback
 from baselines.simple_models.regions import cmp_margin
 from humanoid_push_envs.envs import LIPMEnv, LIPMFlywheelEnv, LIPMStepEnv
-from humanoid_push_envs.errors import ActionError, ConfigError
+from humanoid_push_envs.core.errors import ActionError, ConfigError
 
 
 def _forward_push(J, duration=1e-3):
@@ -35,7 +37,7 @@ def test_lipm_fall_rule_is_the_ankle_bound(J, survives):
     """A near-instantaneous forward push: the capture-point controller survives just below 22.55 N·s, and the
     env ends the episode at once above it (the capture point left the support). The controller sees the push
     one 2 ms step late, which costs a factor e^{-ω dt} (0.6 %) of the bound."""
-    env = LIPMEnv(action_mode="target", control_dt=0.002, max_cop_rate=100.0, push=_forward_push(J))
+    env = LIPMEnv(model="thesis72", action_mode="target", control_dt=0.002, max_cop_rate=100.0, push=_forward_push(J))
     obs, _ = env.reset(seed=0)
     act = _ankle_policy(env)
     terminated, steps = False, 0
@@ -53,7 +55,7 @@ def test_push_changes_momentum_by_the_impulse():
     """Linear dynamics: the difference between pushed and unpushed runs after a short pulse is Δv = J/m."""
     runs = []
     for J in (0.0, 7.2):
-        env = LIPMEnv(push=_forward_push(J, duration=0.005) if J else {"enabled": False})
+        env = LIPMEnv(model="thesis72", push=_forward_push(J, duration=0.005) if J else {"enabled": False})
         env.reset(seed=0)
         for _ in range(7):
             _, _, _, _, info = env.step(np.zeros(2, np.float32))
@@ -63,7 +65,7 @@ def test_push_changes_momentum_by_the_impulse():
 
 
 def test_push_records_in_physical_units():
-    env = LIPMEnv(push={"impulse_range": (10.0, 10.0), "first_time": 0.1, "duration": 0.1, "max_pushes": 1})
+    env = LIPMEnv(model="thesis72", push={"impulse_range": (10.0, 10.0), "first_time": 0.1, "duration": 0.1, "max_pushes": 1})
     env.reset(seed=3)
     records = []
     for _ in range(40):
@@ -76,7 +78,7 @@ def test_push_records_in_physical_units():
 
 
 def test_cop_stays_in_the_support_and_rate_is_limited():
-    env = LIPMEnv(action_mode="rate", max_cop_rate=1.0, push={"enabled": False})
+    env = LIPMEnv(model="thesis72", action_mode="rate", max_cop_rate=1.0, push={"enabled": False})
     env.reset(seed=0)
     prev = env._cop()
     for _ in range(50):
@@ -93,9 +95,9 @@ def test_cop_stays_in_the_support_and_rate_is_limited():
 def test_flywheel_env_extends_the_recoverable_region():
     """A push between the ankle and hip bounds: recoverable only with the flywheel, which stays in range."""
     J = 24.5  # ankle bound 22.55 N·s, hip bound 25.79 N·s
-    env = LIPMFlywheelEnv(action_mode="target", max_cop_rate=100.0, push=_forward_push(J))
+    env = LIPMFlywheelEnv(model="thesis72", action_mode="target", max_cop_rate=100.0, push=_forward_push(J))
     obs, _ = env.reset(seed=0)
-    assert not LIPMEnv(push=_forward_push(J))._fall_reason((J / 72 / p.omega + 1e-9, 0.0)) is None
+    assert not LIPMEnv(model="thesis72", push=_forward_push(J))._fall_reason((J / 72 / p.omega + 1e-9, 0.0)) is None
     from baselines.simple_models.controllers import BangBangFlywheel
 
     ctrl, t0 = BangBangFlywheel(p), None
@@ -113,7 +115,7 @@ def test_flywheel_env_extends_the_recoverable_region():
 
 
 def test_step_env_places_the_foot_and_widens_the_support():
-    env = LIPMStepEnv(push={"enabled": False})
+    env = LIPMStepEnv(model="thesis72", push={"enabled": False})
     obs, info = env.reset(seed=0)
     lay = env.obs_layout
     a = np.array([0.0, 0.0, 0.6, 0.0, -1.0, -1.0], np.float32)  # right foot 0.3 m forward, 0.2 s
@@ -135,7 +137,7 @@ def test_step_recovers_a_push_beyond_the_hip_bound():
     """40 N·s forward: beyond ankle and hip; a step of the right foot 0.45 m ahead and out to the side (the lateral
     capture step of Eq. 3.34 lands outside the falling side), then capture-point COP
     control over the new double support, brings the COM to rest."""
-    env = LIPMStepEnv(action_mode="target", max_cop_rate=100.0, push=_forward_push(40.0))
+    env = LIPMStepEnv(model="thesis72", action_mode="target", max_cop_rate=100.0, push=_forward_push(40.0))
     obs, _ = env.reset(seed=0)
     stepped = False
     for _ in range(400):
@@ -156,14 +158,14 @@ def test_step_recovers_a_push_beyond_the_hip_bound():
 
 def test_simple_env_validation():
     with pytest.raises(ConfigError, match="action_mode"):
-        LIPMEnv(action_mode="torque")
+        LIPMEnv(model="thesis72", action_mode="torque")
     with pytest.raises(ConfigError, match="push.body and push.point"):
-        LIPMEnv(push={"body": "pelvis"})
+        LIPMEnv(model="thesis72", push={"body": "pelvis"})
     with pytest.raises(ConfigError, match="max_width"):
-        LIPMStepEnv(min_width=0.4, max_width=0.2)
+        LIPMStepEnv(model="thesis72", min_width=0.4, max_width=0.2)
     with pytest.raises(ConfigError, match="not a preset"):
-        LIPMEnv(params="atlas")
-    env = LIPMEnv()
+        LIPMEnv(model="atlas")
+    env = LIPMEnv(model="thesis72")
     env.reset(seed=0)
     with pytest.raises(ActionError, match="shape"):
         env.step(np.zeros(3))
@@ -175,10 +177,9 @@ def test_simple_env_validation():
 
 def test_flywheel_env_matches_the_exact_discretization():
     """The reused LIPM step with −τ/(m z0) equals the exact ZOH of Eqs. (3.10)-(3.12) with the push input."""
-    from baselines.simple_models.lipm import lipm_flywheel
-    from humanoid_push_envs.envs.lipm_base import with_external_acceleration
+    from humanoid_push_envs.dynamics import lipm_flywheel, with_external_acceleration
 
-    env = LIPMFlywheelEnv(action_mode="rate", max_cop_rate=1.0, push={"enabled": False})
+    env = LIPMFlywheelEnv(model="thesis72", action_mode="rate", max_cop_rate=1.0, push={"enabled": False})
     env.reset(seed=0, options={"state": (0.01, -0.02, 0.1, 0.05)})
     d = with_external_acceleration(lipm_flywheel(p)).discretize(env.control_dt)
     X = np.array([[0.01, 0.1, 0.0, 0.0, 0.0], [-0.02, 0.05, 0.0, 0.0, 0.0]])

@@ -10,7 +10,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from humanoid_push_envs.errors import ConfigError
+from humanoid_push_envs.core.errors import ConfigError
 from humanoid_push_envs.models import PRESETS, PRIMUS, THESIS72, HumanoidParams, JointSpec, describe
 from humanoid_push_envs.models import anthropometry as anth
 from humanoid_push_envs.models.params import resolve_params

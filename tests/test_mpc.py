@@ -8,9 +8,11 @@ from baselines.mpc.prediction import predict
 from baselines.mpc.support import double_support_strip, signed_distance, support_polygon
 from baselines.mpc.timeline import build_timeline, locate
 from baselines.qp import QPStatus, solve_qp
-from baselines.simple_models.lipm import lipm
-from baselines.simple_models.params import THESIS72
-from humanoid_push_envs.errors import ConfigError
+from humanoid_push_envs.dynamics import lipm
+from humanoid_push_envs.models.simple import simple_params
+
+THESIS72 = simple_params("thesis72")
+from humanoid_push_envs.core.errors import ConfigError
 
 LEFT, RIGHT = (0.0, 0.125), (0.0, -0.125)
 

@@ -6,7 +6,9 @@ import pytest
 from baselines.mpc import PRMPCConfig
 from baselines.mpc import examples as ex
 from baselines.mpc.simulate import max_impulse, simulate_push
-from baselines.simple_models.params import THESIS72
+from humanoid_push_envs.models.simple import simple_params
+
+THESIS72 = simple_params("thesis72")
 
 W = THESIS72.omega
 
@@ -83,7 +85,7 @@ def test_closed_loop_recovery_trajectory_is_consistent():
 def test_cli_writes_the_chapter_4_figures(tmp_path):
     import json
 
-    from baselines.mpc.figures import main
+    from humanoid_push_envs.apps.mpc_figures import main
 
     assert main(["figures", "--out", str(tmp_path)]) == 0
     for name in ("fig_4_4", "fig_4_5", "fig_4_9", "fig_4_11", "fig_4_12", "fig_4_13", "fig_4_16"):

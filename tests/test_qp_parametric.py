@@ -5,7 +5,7 @@ import pytest
 
 from baselines.qp import QPStatus, solve_qp
 from baselines.qp.parametric import ParametricQP
-from humanoid_push_envs.errors import ConfigError
+from humanoid_push_envs.core.errors import ConfigError
 
 
 def _data(seed):

@@ -8,13 +8,14 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from baselines.simple_models import (THESIS72, SimpleModelParams, capture_step, cmp_margin, cop_stable,
-                                     hofmann_step, lipm, lipm_flywheel, lipm_force, push_limits, t_max)
+from baselines.simple_models import capture_step, cop_stable, hofmann_step, push_limits
 from baselines.simple_models.regions import bang_bang_half_period
 from baselines.simple_models.stepping import lipm_trajectory, max_velocity_one_step
-from humanoid_push_envs.errors import ConfigError
+from humanoid_push_envs.core.errors import ConfigError
+from humanoid_push_envs.dynamics import cmp_margin, lipm, lipm_flywheel, lipm_force, t_max
+from humanoid_push_envs.models import SimpleModelParams, simple_params
 
-p = THESIS72
+p = simple_params("thesis72")
 
 
 def test_thesis72_ankle_limit_closed_form():

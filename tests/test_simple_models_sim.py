@@ -7,8 +7,10 @@ import json
 import numpy as np
 import pytest
 
-from baselines.simple_models import THESIS72 as p
-from baselines.simple_models.cli import main as cli_main
+from humanoid_push_envs.models import simple_params
+
+p = simple_params("thesis72")
+from humanoid_push_envs.apps.simple_models import main as cli_main
 from baselines.simple_models.controllers import FlywheelMPC
 from baselines.simple_models.regions import cmp_stable, cop_stable
 from baselines.simple_models.simulate import (agreement, flywheel_bang_bang_falls, flywheel_mpc_falls,

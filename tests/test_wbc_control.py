@@ -12,7 +12,7 @@ from baselines.wbc.ik import FeatureTarget, InverseKinematics
 from baselines.wbc.robot_model import mujoco_to_pin_q
 from baselines.wbc.swing import SwingTrajectory
 from baselines.wbc.weighted_id import WeightedInverseDynamics
-from humanoid_push_envs.errors import ConfigError
+from humanoid_push_envs.core.errors import ConfigError
 
 
 @pytest.fixture(scope="module")

@@ -7,7 +7,7 @@ import pytest
 import humanoid_push_envs  # noqa: F401
 from baselines.wbc.dynamics import ModelMismatch
 from baselines.wbc.standing import StandingBalancePolicy, StandingConfig
-from humanoid_push_envs.errors import ConfigError
+from humanoid_push_envs.core.errors import ConfigError
 
 
 def _run(cfg: StandingConfig, impulse: float = 0.0, seconds: float = 3.0, direction: float = 0.0, seed: int = 0):
@@ -75,7 +75,7 @@ def test_errors_and_nan_guard(monkeypatch):
 
 
 def test_cli_quiet_standing_report():
-    from baselines.wbc.cli import stand
+    from humanoid_push_envs.apps.wbc import stand
 
     r = stand("ankle", 2.0, "privileged")
     assert not r["fell"] and r["seconds"] == pytest.approx(2.0)

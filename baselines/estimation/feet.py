@@ -15,6 +15,7 @@ from __future__ import annotations
 import numpy as np
 
 from baselines.estimation.kalman import ExtendedKalmanFilter
+from humanoid_push_envs.core.capture import capture_point
 
 N = 15
 IX, IY, IVX, IVY, IXL, IYL, IXCL, IYCL, IXR, IYR, IXCR, IYCR, IA, IFX, IFY = range(N)
@@ -111,8 +112,7 @@ def lipm_walk(omega: float, dt: float, n_steps: int = 12, step_length: float = 0
         sx, sy = (IXL, IYL) if stance == 0 else (IXR, IYR)
         wx, wy = (IXR, IYR) if stance == 0 else (IXL, IYL)
         # Next foothold from the end-of-step divergent component (DCM): p = ξ_end − b.
-        xi_x = X[IX] + X[IVX] / omega
-        xi_y = X[IY] + X[IVY] / omega
+        xi_x, xi_y = capture_point(X[[IX, IY]], X[[IVX, IVY]], omega)
         end_x = X[sx] + (xi_x - X[sx]) * z
         end_y = X[sy] + (xi_y - X[sy]) * z
         # The swing foot lands at p' = ξ_end − d with the steady offsets d_x = L/(z − 1) and

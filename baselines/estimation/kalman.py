@@ -7,7 +7,7 @@ from typing import Callable
 import numpy as np
 
 from baselines.estimation.models import EstimatorModel
-from humanoid_push_envs.errors import ConfigError
+from humanoid_push_envs.core.errors import ConfigError
 
 
 class KalmanFilter:

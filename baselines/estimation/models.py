@@ -28,7 +28,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.linalg import expm
 
-from humanoid_push_envs.errors import ConfigError, check_choice, check_range
+from humanoid_push_envs.core.errors import ConfigError, check_choice, check_range
 
 PROCESS_MODELS = ("A0", "A1", "A2", "A12")
 SENSORS = ("S1", "S2", "S3")

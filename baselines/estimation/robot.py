@@ -17,8 +17,9 @@ import numpy as np
 from baselines.estimation.kalman import KalmanFilter
 from baselines.estimation.models import build_model
 from baselines.wbc.robot_model import RobotModel
+from humanoid_push_envs.core.capture import lipm_omega
+from humanoid_push_envs.core.constants import GRAVITY
 
-GRAVITY = 9.81
 
 
 @dataclass
@@ -85,7 +86,7 @@ class StateEstimator:
     # --- filter ------------------------------------------------------------------------------------
     def reset(self, obs: np.ndarray) -> EstimatedState:
         com, cop, force, origin = self._measure(obs)
-        omega = np.sqrt(GRAVITY / max(com[2], 0.1))
+        omega = lipm_omega(com[2])
         self._filters = []
         for axis in (0, 1):
             m = build_model(self.process, self.sensors, dt=self.dt, omega=omega, mass=self.desc.total_mass,

@@ -12,7 +12,10 @@ from __future__ import annotations
 import dataclasses
 from dataclasses import dataclass
 
-from humanoid_push_envs.errors import ConfigError, check_choice, check_range
+from typing import Any
+
+from humanoid_push_envs.core.errors import ConfigError, check_choice, check_range
+from humanoid_push_envs.models.simple import SimpleModelParams
 
 OBJECTIVES = ("com", "capture_point")
 REPLAN = ("every_tick", "touchdown")
@@ -36,10 +39,13 @@ class PRMPCConfig:
         objective: ``"com"`` (4.17) or ``"capture_point"`` (4.37-4.39; with ``desired_velocity`` ≠ 0 the
             walking goal of 4.40).
         desired_velocity: (ẋ, ẏ) of the walking objective (4.40), m/s.
-        foot_half_length, foot_half_width: Δx, Δy of the COP regions (4.24-4.25), from the foot centre (m).
-            Smaller than the real foot on purpose (4.3.2: "smaller-than-actual-size feet").
+        foot_half_length, foot_half_width: Δx, Δy of the COP regions (4.24-4.25), from the ankle (m).
+            ``None`` (default): from the robot description, see :meth:`for_robot` (the shorter of ankle-to-toe
+            and ankle-to-heel, half the foot width). Set them smaller than the real foot to plan with
+            "smaller-than-actual-size feet" (4.3.2).
         nominal_step_width: lateral offset of the reference footstep from its stance foot (m); the reference
             of each step is [x_stance, y_stance ± width] (4.17's p_ref, "bias towards a desired step width").
+            ``None`` (default): the robot's stance width.
         max_stance_width: largest |Δx| and |Δy| between a new footstep and its stance foot (m).
         min_lateral_gap: smallest lateral distance from a new footstep to its stance foot, on its own side
             (m): the legs never cross.
@@ -62,9 +68,9 @@ class PRMPCConfig:
     w_step: float = 1e-2
     objective: str = "com"
     desired_velocity: tuple[float, float] = (0.0, 0.0)
-    foot_half_length: float = 0.1
-    foot_half_width: float = 0.05
-    nominal_step_width: float = 0.25
+    foot_half_length: float | None = None
+    foot_half_width: float | None = None
+    nominal_step_width: float | None = None
     max_stance_width: float = 0.5
     min_lateral_gap: float = 0.15
     terminal_capture: bool = False
@@ -96,9 +102,12 @@ class PRMPCConfig:
             raise ConfigError("desired_velocity must be (vx, vy)")
         for v in self.desired_velocity:
             check_range("desired_velocity", v, -5.0, 5.0)
-        check_range("foot_half_length", self.foot_half_length, 0.0, 1.0, lo_open=True)
-        check_range("foot_half_width", self.foot_half_width, 0.0, 1.0, lo_open=True)
-        check_range("nominal_step_width", self.nominal_step_width, 0.0, 2.0)
+        if self.foot_half_length is not None:
+            check_range("foot_half_length", self.foot_half_length, 0.0, 1.0, lo_open=True)
+        if self.foot_half_width is not None:
+            check_range("foot_half_width", self.foot_half_width, 0.0, 1.0, lo_open=True)
+        if self.nominal_step_width is not None:
+            check_range("nominal_step_width", self.nominal_step_width, 0.0, 2.0)
         check_range("max_stance_width", self.max_stance_width, 0.0, 3.0, lo_open=True)
         check_range("min_lateral_gap", self.min_lateral_gap, 0.0, self.max_stance_width)
         check_range("phase_resolution", self.phase_resolution, 1e-4, self.dt)
@@ -109,5 +118,13 @@ class PRMPCConfig:
     def horizon(self) -> float:
         return self.horizon_steps * self.dt
 
-    def replace(self, **changes) -> "PRMPCConfig":
+    def replace(self, **changes: Any) -> PRMPCConfig:
         return dataclasses.replace(self, **changes)
+
+    def for_robot(self, p: SimpleModelParams) -> PRMPCConfig:
+        """This config with the robot-derived fields left at ``None`` filled from ``p``: the COP region
+        half-sizes min(δ⁺, −δ⁻) and w/2 about the ankle, the nominal step width W."""
+        return self.replace(
+            foot_half_length=min(p.foot_front, -p.foot_back) if self.foot_half_length is None else self.foot_half_length,
+            foot_half_width=p.foot_width / 2 if self.foot_half_width is None else self.foot_half_width,
+            nominal_step_width=p.stance_width if self.nominal_step_width is None else self.nominal_step_width)

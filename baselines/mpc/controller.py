@@ -22,9 +22,9 @@ from baselines.mpc.plan import MPCPlan, PlanStatus
 from baselines.mpc.prediction import predict
 from baselines.mpc.timeline import PhaseKey, build_timeline, first_interval, locate
 from baselines.qp.problem import QPProblem, QPStatus
-from baselines.simple_models.lipm import StateSpace, lipm
-from baselines.simple_models.params import THESIS72, SimpleModelParams
-from humanoid_push_envs.errors import ConfigError
+from humanoid_push_envs.dynamics import StateSpace, lipm
+from humanoid_push_envs.models.simple import SimpleModelParams, simple_params
+from humanoid_push_envs.core.errors import ConfigError
 
 
 def lipm_state(com, com_vel, cop) -> np.ndarray:
@@ -33,12 +33,17 @@ def lipm_state(com, com_vel, cop) -> np.ndarray:
 
 
 class PRMPC:
-    """PR-MPC on a continuous linear single-axis model (default: the LIPM of Eq. 3.5 for ``params``)."""
+    """PR-MPC on a continuous linear single-axis model (default: the LIPM of Eq. 3.5 for ``params``).
+
+    ``params``: the robot's simple-model parameters, or anything :func:`simple_params` takes (a preset name);
+    they fill the config's robot-derived fields (:meth:`PRMPCConfig.for_robot`) and the default model.
+    """
 
     def __init__(self, cfg: PRMPCConfig | None = None, model: StateSpace | None = None,
-                 params: SimpleModelParams = THESIS72, b_err: np.ndarray | None = None):
-        self.cfg = cfg or PRMPCConfig()
-        self.model = model if model is not None else lipm(params)
+                 params: SimpleModelParams | str = "thesis72", b_err: np.ndarray | None = None):
+        self.params = simple_params(params)
+        self.cfg = (cfg or PRMPCConfig()).for_robot(self.params)
+        self.model = model if model is not None else lipm(self.params)
         self.b_err = b_err
         self.pred = predict(self.model, self.cfg.dt, self.cfg.horizon_steps, b_err)
         self._preds = {round(self.cfg.dt / self.cfg.phase_resolution): self.pred}

@@ -12,9 +12,11 @@ from baselines.mpc.config import PRMPCConfig
 from baselines.mpc.controller import PRMPC, lipm_state
 from baselines.mpc.multi_strategy import MultiStrategyPRMPC
 from baselines.mpc.simulate import max_impulse, max_recoverable, simulate_push
-from baselines.simple_models.lipm import lipm_force
-from baselines.simple_models.params import THESIS72, SimpleModelParams
+from humanoid_push_envs.dynamics import lipm_force
+from humanoid_push_envs.models.simple import SimpleModelParams, simple_params
 
+#: The thesis's robot (72 kg, COM 1.0 m), derived from the ``"thesis72"`` robot description.
+THESIS72 = simple_params("thesis72")
 LEFT, RIGHT = (0.0, THESIS72.stance_width / 2), (0.0, -THESIS72.stance_width / 2)
 #: Fig. 4.10: the left foot 5 cm ahead of the right one.
 SKEW_LEFT, SKEW_RIGHT = (0.025, THESIS72.stance_width / 2), (-0.025, -THESIS72.stance_width / 2)

@@ -13,7 +13,7 @@ import numpy as np
 from baselines.mpc.config import PRMPCConfig
 from baselines.mpc.controller import PRMPC, lipm_state
 from baselines.mpc.plan import MPCPlan
-from baselines.simple_models.params import THESIS72, SimpleModelParams
+from humanoid_push_envs.models.simple import SimpleModelParams, simple_params
 
 STRATEGIES = {"NS": (0, "right"), "LS1": (1, "left"), "RS1": (1, "right"), "LS2": (2, "left"), "RS2": (2, "right")}
 
@@ -21,7 +21,7 @@ STRATEGIES = {"NS": (0, "right"), "LS1": (1, "left"), "RS1": (1, "right"), "LS2"
 class MultiStrategyPRMPC:
     """One :class:`PRMPC` per strategy; :meth:`plan` returns the best plan (``plan.strategy`` names it)."""
 
-    def __init__(self, cfg: PRMPCConfig | None = None, params: SimpleModelParams = THESIS72,
+    def __init__(self, cfg: PRMPCConfig | None = None, params: SimpleModelParams | str = "thesis72",
                  strategies: tuple[str, ...] = tuple(STRATEGIES)):
         cfg = cfg or PRMPCConfig()
         self.controllers = {name: PRMPC(cfg.replace(n_steps=STRATEGIES[name][0], first_swing=STRATEGIES[name][1]),

@@ -22,9 +22,10 @@ from baselines.mpc.config import PRMPCConfig
 from baselines.mpc.controller import PRMPC, lipm_state
 from baselines.mpc.support import project, signed_distance, support_polygon
 from baselines.simple_models.limits import bisect_velocity
-from baselines.simple_models.lipm import lipm
-from baselines.simple_models.params import THESIS72, SimpleModelParams
-from humanoid_push_envs.errors import check_choice, check_range
+from humanoid_push_envs.dynamics import lipm
+from humanoid_push_envs.models.simple import SimpleModelParams, simple_params
+from humanoid_push_envs.core.capture import capture_point
+from humanoid_push_envs.core.errors import check_choice, check_range
 
 
 @dataclass
@@ -40,15 +41,16 @@ class PushSim:
 
 
 def simulate_push(cfg: PRMPCConfig, v0=(0.0, 0.0), push_force=(0.0, 0.0), push_duration: float = 0.1,
-                  params: SimpleModelParams = THESIS72, duration: float = 3.0, sim_dt: float = 0.01,
+                  params: SimpleModelParams | str = "thesis72", duration: float = 3.0, sim_dt: float = 0.01,
                   trigger: str = "immediate", mpc: PRMPC | None = None, stand: PRMPC | None = None) -> PushSim:
     """Simulate one push; ``mpc``/``stand`` may be passed in to reuse their precomputed phases."""
     check_choice("trigger", trigger, ("immediate", "capture_point"))
     check_range("sim_dt", sim_dt, 1e-4, cfg.dt)
+    params = simple_params(params)
     mpc = mpc or PRMPC(cfg, params=params)
     stand = stand or PRMPC(cfg.replace(n_steps=0), params=params)
     mpc.reset()
-    hl, hw = cfg.foot_half_length, cfg.foot_half_width
+    hl, hw = mpc.cfg.foot_half_length, mpc.cfg.foot_half_width  # robot-derived when the config leaves them unset
     feet = {"left": np.array([0.0, params.stance_width / 2]), "right": np.array([0.0, -params.stance_width / 2])}
     sys = lipm(params).discretize(sim_dt)
     mass, omega = params.mass, params.omega
@@ -66,7 +68,7 @@ def simulate_push(cfg: PRMPCConfig, v0=(0.0, 0.0), push_force=(0.0, 0.0), push_d
             airborne = next_foot
         contact = [f for name, f in feet.items() if name != airborne]
         poly = support_polygon(contact, hl, hw)
-        xi = X[:, 0] + X[:, 1] / omega
+        xi = capture_point(X[:, 0], X[:, 1], omega)
         if t_start is None and signed_distance(poly, xi) > 0:
             t_start, elapsed = t, 0.0
         if t_start is None or not pending:  # standing on both feet: the no-step PR-MPC, every tick
@@ -98,12 +100,12 @@ def simulate_push(cfg: PRMPCConfig, v0=(0.0, 0.0), push_force=(0.0, 0.0), push_d
             touched = True  # touchdown: replan in both modes
         if not pending or t_start is None:
             poly_now = support_polygon(list(feet.values()), hl, hw)
-            if signed_distance(poly_now, X[:, 0] + X[:, 1] / omega) > 0.05 and (t_start is not None or
+            if signed_distance(poly_now, capture_point(X[:, 0], X[:, 1], omega)) > 0.05 and (t_start is not None or
                                                                                   trigger == "immediate"):
                 break
     out.t, out.com, out.com_vel, out.cop = (np.array(log[k]) for k in ("t", "com", "vel", "cop"))
     poly_now = support_polygon(list(feet.values()), hl, hw)
-    xi = X[:, 0] + X[:, 1] / omega
+    xi = capture_point(X[:, 0], X[:, 1], omega)
     out.recovered = bool(len(out.t) == n_ticks and np.linalg.norm(X[:, 1]) < 0.05
                          and signed_distance(poly_now, xi) <= 0)
     return out
@@ -116,9 +118,10 @@ def max_recoverable(recovers, lo: float = 0.0, hi: float = 2.0, resolution: floa
     return bisect_velocity(lambda v: not recovers(v), lo, hi, resolution)
 
 
-def max_impulse(cfg: PRMPCConfig, direction=(1.0, 0.0), params: SimpleModelParams = THESIS72, **kw) -> float:
+def max_impulse(cfg: PRMPCConfig, direction=(1.0, 0.0), params: SimpleModelParams | str = "thesis72", **kw) -> float:
     """Largest initial-velocity impulse m·v0 (N·s) PR-MPC recovers from (Table 4.1's model column)."""
     d = np.asarray(direction, float) / np.linalg.norm(direction)
+    params = simple_params(params)
     mpc, stand = PRMPC(cfg, params=params), PRMPC(cfg.replace(n_steps=0), params=params)
     ok = lambda v: simulate_push(cfg, v0=v * d, params=params, mpc=mpc, stand=stand, **kw).recovered  # noqa: E731
     return params.mass * max_recoverable(ok)

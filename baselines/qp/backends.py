@@ -13,7 +13,7 @@ import time
 import numpy as np
 
 from baselines.qp.problem import QPProblem, QPResult, QPStatus
-from humanoid_push_envs.errors import ConfigError
+from humanoid_push_envs.core.errors import ConfigError
 
 _DAQP_STATUS = {1: QPStatus.SOLVED, 2: QPStatus.SOLVED, -1: QPStatus.PRIMAL_INFEASIBLE,
                 -2: QPStatus.NUMERICAL_ERROR, -3: QPStatus.DUAL_INFEASIBLE, -4: QPStatus.MAX_ITER,

@@ -15,7 +15,7 @@ import numpy as np
 
 from baselines.qp.backends import _DAQP_STATUS, DEFAULT_BACKEND, OsqpSolver
 from baselines.qp.problem import QPProblem, QPResult, QPStatus
-from humanoid_push_envs.errors import ConfigError
+from humanoid_push_envs.core.errors import ConfigError
 
 _BIG = 1e30  # DAQP's "no bound"
 

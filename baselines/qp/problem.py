@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from humanoid_push_envs.errors import ConfigError, HumanoidPushError
+from humanoid_push_envs.core.errors import ConfigError, HumanoidPushError
 
 
 class QPStatus(enum.Enum):

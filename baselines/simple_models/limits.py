@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from baselines.simple_models.controllers import FlywheelMPC
-from baselines.simple_models.params import SimpleModelParams
+from humanoid_push_envs.models.simple import SimpleModelParams
 from baselines.simple_models.regions import cmp_margin
 from baselines.simple_models.simulate import flywheel_mpc_falls
 from baselines.simple_models.stepping import hofmann_step, max_velocity_one_step

@@ -4,7 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from humanoid_push_envs.errors import ConfigError
+from humanoid_push_envs.core.capture import capture_point
+from humanoid_push_envs.core.errors import ConfigError
+from humanoid_push_envs.envs.lipm_base import SimpleModelPushEnv
 
 
 class CapturePointPolicy:
@@ -22,9 +24,10 @@ class CapturePointPolicy:
     @classmethod
     def from_env(cls, env, gain: float = 3.0) -> "CapturePointPolicy":
         u = env.unwrapped
-        if not hasattr(u, "_lim"):
-            raise ConfigError("CapturePointPolicy needs a HumanoidPush LIPM env")
-        return cls(u.omega, u._lim, u.action_mode, u.max_cop_rate, u.control_dt, gain, u.action_space.shape[0])
+        if not isinstance(u, SimpleModelPushEnv):
+            raise ConfigError(f"CapturePointPolicy needs a HumanoidPush LIPM env, got {type(u).__name__}")
+        return cls(u.omega, u.support_limits, u.action_mode, u.max_cop_rate, u.control_dt, gain,
+                   u.action_space.shape[0])
 
     def predict(self, observation, state=None, episode_start=None, deterministic=True):
         o = np.asarray(observation, dtype=float)
@@ -32,7 +35,7 @@ class CapturePointPolicy:
         for i in (0, 1):
             lo, hi = self.lim[i]
             c = 0.5 * (lo + hi)
-            xi = o[i] + o[2 + i] / self.omega
+            xi = capture_point(float(o[i]), float(o[2 + i]), self.omega)
             target = min(hi, max(lo, c + self.gain * (xi - c)))
             if self.mode == "target":
                 a[i] = 2 * (target - lo) / (hi - lo) - 1

@@ -11,9 +11,10 @@ import math
 
 import numpy as np
 
-from baselines.simple_models.controllers import BangBangFlywheel, FlywheelMPC, cop_feedback, flywheel_limit_clip
-from baselines.simple_models.lipm import lipm_flywheel
-from baselines.simple_models.params import SimpleModelParams
+from baselines.simple_models.controllers import BangBangFlywheel, FlywheelMPC, cop_feedback
+from humanoid_push_envs.dynamics import flywheel_limit_clip
+from humanoid_push_envs.dynamics import lipm_flywheel
+from humanoid_push_envs.models.simple import SimpleModelParams
 
 
 def pendulum_pd_falls(p: SimpleModelParams, x0: float, xd0: float, duration: float = 5.0, dt: float = 5e-4,

@@ -19,13 +19,9 @@ import numpy as np
 
 from baselines.qp import QPStatus, make_solver
 from baselines.qp.problem import QPProblem
-from humanoid_push_envs.errors import ConfigError, check_range
-
-GRAVITY = 9.81
-
-
-def skew(p: np.ndarray) -> np.ndarray:
-    return np.array([[0, -p[2], p[1]], [p[2], 0, -p[0]], [-p[1], p[0], 0]])
+from humanoid_push_envs.core.constants import GRAVITY
+from humanoid_push_envs.core.geometry import skew
+from humanoid_push_envs.core.errors import ConfigError, check_range
 
 
 class ContactSolve(enum.Enum):

@@ -25,10 +25,10 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-from baselines.wbc.contact_forces import skew
 from baselines.wbc.dynamics import RobotDynamics
-from humanoid_push_envs.physics import cross
-from humanoid_push_envs.errors import ConfigError, check_range
+from humanoid_push_envs.core.geometry import cross, skew
+from humanoid_push_envs.core.constants import GRAVITY
+from humanoid_push_envs.core.errors import ConfigError, check_range
 
 
 @dataclass
@@ -69,7 +69,7 @@ def lift_task(dyn: RobotDynamics, frame: int, p_des: np.ndarray, kop: float, obj
               offset: np.ndarray | None = None) -> TaskWrench:
     """Eq. (5.28), with the optional feed-forward m_obj g: the force the hand applies to hold the object."""
     task = TaskWrench(frame, np.zeros(3), np.zeros(3), offset)
-    F = kop * (np.asarray(p_des) - task.point(dyn)) + np.array([0.0, 0.0, object_mass * 9.81])
+    F = kop * (np.asarray(p_des) - task.point(dyn)) + np.array([0.0, 0.0, object_mass * GRAVITY])
     task.force = F
     return task
 

@@ -22,9 +22,9 @@ from __future__ import annotations
 import numpy as np
 
 from baselines.simple_models.controllers import FlywheelMPC
-from baselines.simple_models.params import SimpleModelParams
-from baselines.wbc.contact_forces import GRAVITY
-from humanoid_push_envs.errors import check_choice, check_range
+from humanoid_push_envs.models.simple import SimpleModelParams
+from humanoid_push_envs.core.capture import lipm_omega
+from humanoid_push_envs.core.errors import check_choice, check_range
 
 
 class HipPlanner:
@@ -110,7 +110,7 @@ class HipStrategy:
         inertia = self.planner.params[0].flywheel_inertia
         rate = np.array([d.h[4], -d.h[3]]) / inertia  # the flywheel's rate: centroidal momentum / I
         delta, tau = self.planner.plan(com[:2] - feet_center, com_vel[:2], theta, rate)
-        acc_xy = GRAVITY / max(z0, 0.2) * (com[:2] - feet_center - delta) - tau / (d.mass * z0)
+        acc_xy = lipm_omega(z0) ** 2 * (com[:2] - feet_center - delta) - tau / (d.mass * z0)
         torso_acc = np.array([-tau[1] / inertia, tau[0] / inertia, -c.torso_kd / 10 * w[2]])
         return (np.array([acc_xy[0], acc_xy[1], az]), np.array([-tau[1], tau[0], 0.0]), feet_center + delta,
                 torso_acc)

@@ -21,7 +21,7 @@ import pinocchio as pin
 
 from baselines.qp import QPProblem, QPSolveError, make_solver
 from baselines.wbc.robot_model import RobotModel
-from humanoid_push_envs.errors import ConfigError, check_range
+from humanoid_push_envs.core.errors import ConfigError, check_range
 from humanoid_push_envs.models import HumanoidDescription
 
 LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED

@@ -26,13 +26,15 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from baselines.wbc.contact_forces import GRAVITY, ContactForceConfig, ContactForceSolver
+from baselines.wbc.contact_forces import ContactForceConfig, ContactForceSolver
+from humanoid_push_envs.core.capture import capture_point, lipm_omega
+from humanoid_push_envs.core.constants import GRAVITY
 from baselines.wbc.dbfc import DBFC, CopIntegral, task_com_wrench, torso_posture
 from baselines.wbc.dynamics import ModelMismatch, RobotDynamics
 from baselines.wbc.hip import HipStrategy
 from baselines.wbc.state import PrivilegedState, SensorState
 from baselines.wbc.weighted_id import WeightedIDConfig, WeightedInverseDynamics
-from humanoid_push_envs.errors import ConfigError, check_choice, check_range
+from humanoid_push_envs.core.errors import ConfigError, check_choice, check_range
 
 HIP_WEIGHTS = {"COM": (1e-2, 1e-2, 1e-2), "ANG": 1e-4, "HIP": 1e-3, "TOR": 1e-4, "COP": 1e-2}
 
@@ -82,7 +84,7 @@ class StandingBalancePolicy:
             cfg = dataclasses.replace(cfg, contact=ContactForceConfig(foot_half_length=p.foot_length / 2,
                                                                       foot_half_width=p.foot_width / 2))
         self.cfg = cfg
-        if getattr(u, "_action_mode", "torque") != "torque":
+        if getattr(u, "action_mode", "torque") != "torque":
             raise ConfigError("StandingBalancePolicy outputs torque-mode actions; make the env with "
                               "action_mode='torque' (or wrap it with AdaptedPolicy for 'hydraulic')")
         self.desc, self.dt = u.desc, u.control_dt
@@ -116,10 +118,10 @@ class StandingBalancePolicy:
     def com_feedback(self, com, com_vel, feet_center, height) -> tuple[np.ndarray, np.ndarray]:
         """(C̈_des (3,), COP_des (2,)) in the world frame."""
         c = self.cfg
-        omega = np.sqrt(GRAVITY / max(height, 0.2))
+        omega = lipm_omega(height)
         target = feet_center + self.cop_integral.integral * (c.cop_ki / c.cop_t0)
         if c.feedback == "capture_point":
-            xi = com[:2] + com_vel[:2] / omega
+            xi = capture_point(com[:2], com_vel[:2], omega)
             cop = xi + c.k_xi * (xi - target)
             acc_xy = omega ** 2 * (com[:2] - cop)
         else:

@@ -17,7 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from humanoid_push_envs.errors import check_choice, check_range
+from humanoid_push_envs.core.errors import check_choice, check_range
 
 
 def _smoothstep(s: float) -> tuple[float, float, float]:

@@ -9,7 +9,7 @@ from humanoid_push_envs.envs.lipm_envs import LIPMEnv, LIPMFlywheelEnv, LIPMStep
 from humanoid_push_envs.envs.lipm_vector import LIPMVectorEnv
 from humanoid_push_envs.envs.stand import StandEnv
 from humanoid_push_envs.envs.walk import WalkEnv
-from humanoid_push_envs.errors import check_range
+from humanoid_push_envs.core.errors import check_range
 
 
 def _time_limited(env: HumanoidPushEnv, episode_length_s: float) -> TimeLimit:

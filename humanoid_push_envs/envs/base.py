@@ -22,10 +22,12 @@ import mujoco
 import numpy as np
 
 from humanoid_push_envs.actuators import make_actuator
-from humanoid_push_envs.errors import ActionError, ConfigError, PhysicsDivergedError, check_range, merge_weights
-from humanoid_push_envs.model_error import Latency, ModelError, apply_com_offset
+from humanoid_push_envs.core.errors import (ActionError, ConfigError, PhysicsDivergedError, ResetNeededError,
+                                            check_range, merge_weights)
+from humanoid_push_envs.model_error import Latency, ModelErrorConfig, apply_com_offset
 from humanoid_push_envs.models import describe, resolve_params
-from humanoid_push_envs.physics import RobotPhysics, cross
+from humanoid_push_envs.core.geometry import cross
+from humanoid_push_envs.physics import PhysicsSnapshot, RobotPhysics
 from humanoid_push_envs.pushes import PushConfig, PushScheduler
 from humanoid_push_envs.sensors import ObservationLayout, SensorNoise, SensorReader
 
@@ -73,7 +75,7 @@ class HumanoidPushEnv(gym.Env, metaclass=abc.ABCMeta):
         self.n_substeps = n_sub
         self.push_config = PushConfig.from_value(push)
         self.sensor_noise = SensorNoise.from_value(sensor_noise)
-        self.model_error = ModelError.from_value(model_error)
+        self.model_error = ModelErrorConfig.from_value(model_error)
         if not isinstance(joint_velocity_sensing, bool):
             raise ConfigError(f"joint_velocity_sensing must be True or False, got {joint_velocity_sensing!r}")
         self.reset_noise_scale = check_range("reset_noise_scale", reset_noise_scale, 0.0, 0.5)
@@ -99,11 +101,29 @@ class HumanoidPushEnv(gym.Env, metaclass=abc.ABCMeta):
         self.push_history = self._push.history
         self._last_obs = np.zeros(self.obs_layout.size, np.float32)
         self._diverged = False
+        self._needs_reset = True
 
+    # --- what controllers may read (public, documented; never the private attributes) ---------------
     @property
     def total_mass(self) -> float:
         """Total mass of the robot (kg)."""
         return self.desc.total_mass
+
+    @property
+    def action_mode(self) -> str:
+        """The action mode the env was made with (``"torque"``, ``"pd"``, ``"hydraulic"``, or a registered one)."""
+        return self._action_mode
+
+    @property
+    def actuator(self) -> Any:
+        """The action mode's actuator (see :mod:`humanoid_push_envs.actuators`); for ``"hydraulic"`` it carries the
+        valve model's ``params`` and ``valve``. Read it; do not drive it (the env calls it every step)."""
+        return self._actuator
+
+    @property
+    def torque_limits(self) -> np.ndarray:
+        """Joint torque limits τ_max (N·m), in ``joint_names`` order (a copy)."""
+        return self.desc.torque_limits.copy()
 
     # --- construction ----------------------------------------------------------------------------
     def _build_sim(self) -> None:
@@ -151,13 +171,14 @@ class HumanoidPushEnv(gym.Env, metaclass=abc.ABCMeta):
         pass
 
     @abc.abstractmethod
-    def _reward_terms(self, ctx: dict, action: np.ndarray) -> dict[str, float]:
+    def _reward_terms(self, snap: PhysicsSnapshot, action: np.ndarray) -> dict[str, float]:
         """Named reward terms (they sum to the reward); keys are those of ``DEFAULT_REWARD_WEIGHTS``."""
 
     # --- gymnasium API ------------------------------------------------------------------------------
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=seed)
         options = dict(options or {})
+        self._needs_reset = False
         m, d, rng = self.model, self.data, self.np_random
         mujoco.mj_resetData(m, d)
         d.qpos[:] = self.desc.home_qpos
@@ -173,12 +194,14 @@ class HumanoidPushEnv(gym.Env, metaclass=abc.ABCMeta):
         mujoco.mj_forward(m, d)
         self._diverged = False
         obs = self._latency.reset(self._observe())
-        info = self._info(self._privileged(), None, {})
+        info = self._info(self.physics.snapshot(), None, {})
         return obs.copy(), info
 
     def step(self, action):
         if self._diverged:
             raise PhysicsDivergedError("the episode ended because the physics diverged; call reset()")
+        if self._needs_reset:
+            raise ResetNeededError("step() before reset(): call env.reset() to start an episode")
         a, clipped = self._validate_action(action)
         m, d, push, act = self.model, self.data, self._push, self._actuator
         act.set_action(a)
@@ -215,10 +238,10 @@ class HumanoidPushEnv(gym.Env, metaclass=abc.ABCMeta):
         obs = self._observe()
         if self._latency.steps:
             obs = self._latency.push(obs).copy()
-        ctx = self._privileged()
-        terms = self._reward_terms(ctx, a)
-        reason = self._fall_reason(ctx)
-        info = self._info(ctx, force, terms)
+        snap = self.physics.snapshot()
+        terms = self._reward_terms(snap, a)
+        reason = self._fall_reason(snap)
+        info = self._info(snap, force, terms)
         info["action_clipped"] = clipped
         if finished is not None:
             info["push_finished"] = finished.as_dict()
@@ -261,31 +284,29 @@ class HumanoidPushEnv(gym.Env, metaclass=abc.ABCMeta):
         self._last_obs = out
         return out.copy()
 
-    def _privileged(self) -> dict:
-        return self.physics.snapshot()
-
     def _push_point(self) -> np.ndarray:
         """World position of the push application point (m): x_body + R_body · p_local."""
         b = self._push_body
         return self._xpos[b] + self._xmat[b].reshape(3, 3) @ self._push_local
 
-    def _info(self, ctx: dict, force, terms: dict) -> dict:
-        ctx["time"] = float(self.data.time)
-        ctx["push"] = self._push.state(force, self._push_point())
-        ctx["reward_terms"] = terms
-        ctx["actuator"] = self._actuator.info()
+    def _info(self, snap: PhysicsSnapshot, force: np.ndarray | None, terms: dict[str, float]) -> dict[str, Any]:
+        info = snap.as_info()
+        info["time"] = float(self.data.time)
+        info["push"] = self._push.state(force, self._push_point())
+        info["reward_terms"] = terms
+        info["actuator"] = self._actuator.info()
         me = self._model_error_info  # fresh containers each step: an info never aliases another
-        ctx["model_error"] = {**me, "sensor_noise": dict(me["sensor_noise"]),
-                              "sensor_offsets": dict(me["sensor_offsets"])}
-        ctx["physics_diverged"] = False
-        return ctx
+        info["model_error"] = {**me, "sensor_noise": dict(me["sensor_noise"]),
+                               "sensor_offsets": dict(me["sensor_offsets"])}
+        info["physics_diverged"] = False
+        return info
 
-    def _fall_reason(self, ctx: dict) -> str | None:
+    def _fall_reason(self, snap: PhysicsSnapshot) -> str | None:
         """Fall rule: pelvis low, torso tilted, or a non-foot geom on the floor (checked in this order)."""
         ph = self.physics
         if ph.pelvis_height() < self.fall_height_fraction * self._home_pelvis_z:
             return "pelvis_low"
-        if ctx["torso_tilt"] > self.max_tilt:
+        if snap.torso_tilt > self.max_tilt:
             return "torso_tilt"
         if ph.fall_contact():
             return "ground_contact"

@@ -2,7 +2,7 @@
 
 State per horizontal axis (x sagittal, y lateral): COM position and velocity, COP, and for the flywheel
 env the flywheel angle and rate. The dynamics are the exactly discretized models of
-:mod:`baselines.simple_models.lipm`, with the push entering as an external acceleration F/m averaged over
+:mod:`humanoid_push_envs.dynamics.lipm`, with the push entering as an external acceleration F/m averaged over
 each control step (so the applied impulse is exact). Pushes use the same :class:`PushConfig` and report the
 same ``info["push"]`` / ``info["push_finished"]`` records as the MuJoCo envs; the pushed "body" is the point
 mass, so ``push.body`` and ``push.point`` must stay at their defaults.
@@ -12,29 +12,26 @@ from __future__ import annotations
 
 import abc
 import math
+from typing import Any
 
 import gymnasium as gym
 import numpy as np
 
-from baselines.simple_models.lipm import StateSpace
-from baselines.simple_models.params import SimpleModelParams, resolve
-from humanoid_push_envs.errors import ActionError, ConfigError, check_choice, check_range, merge_weights
+from humanoid_push_envs.core.capture import capture_point
+from humanoid_push_envs.core.errors import ActionError, ConfigError, check_choice, check_range, merge_weights
+from humanoid_push_envs.models.simple import SimpleModelParams, simple_params
 from humanoid_push_envs.pushes import PushConfig, PushScheduler
 from humanoid_push_envs.sensors import ObservationLayout
-
-
-def with_external_acceleration(model: StateSpace) -> StateSpace:
-    """Append an input column for an external acceleration on ẋ (Eq. 3.8 with a = f/m)."""
-    col = np.zeros((model.A.shape[0], 1))
-    col[model.state_names.index("xd"), 0] = 1.0
-    return StateSpace(model.A, np.hstack([model.B, col]), model.state_names, model.input_names + ("a_ext",))
 
 
 class SimpleModelPushEnv(gym.Env, metaclass=abc.ABCMeta):
     """Base of the simple-model envs.
 
     Args:
-        params: preset name (``"thesis72"``), :class:`SimpleModelParams`, or dict of its fields.
+        model: the robot, as for the MuJoCo envs: a preset name (``"primus"``, ``"thesis72"``), a
+            :class:`HumanoidParams` or a dict of its fields; its simple-model parameters (mass, COM height,
+            feet, flywheel) are derived by :func:`humanoid_push_envs.models.simple_params`. A
+            :class:`SimpleModelParams` is taken as it is.
         control_dt: step period (s).
         action_mode: ``"rate"`` (a → COP rate a·max_cop_rate) or ``"target"`` (a → COP target over the
             support; the COP moves toward it at up to max_cop_rate).
@@ -48,10 +45,10 @@ class SimpleModelPushEnv(gym.Env, metaclass=abc.ABCMeta):
     DEFAULT_REWARD_WEIGHTS = {"alive": 1.0, "capture_point": 10.0, "effort": 0.01}
     ACTION_MODES = ("rate", "target")
 
-    def __init__(self, params="thesis72", control_dt: float = 0.01, action_mode: str = "rate",
+    def __init__(self, model: Any = "primus", control_dt: float = 0.01, action_mode: str = "rate",
                  max_cop_rate: float = 2.0, push=None, reset_noise_scale: float = 0.0,
                  reward_weights: dict | None = None):
-        self.params: SimpleModelParams = resolve(params)
+        self.params: SimpleModelParams = simple_params(model)
         self.control_dt = check_range("control_dt", control_dt, 1e-4, 0.1)
         self.action_mode = check_choice("action_mode", action_mode, self.ACTION_MODES)
         self.max_cop_rate = check_range("max_cop_rate", max_cop_rate, 0.0, 100.0, lo_open=True)
@@ -73,6 +70,12 @@ class SimpleModelPushEnv(gym.Env, metaclass=abc.ABCMeta):
     def total_mass(self) -> float:
         """Mass of the point mass (kg)."""
         return self.params.mass
+
+    @property
+    def support_limits(self) -> tuple[tuple[float, float], tuple[float, float]]:
+        """The COP bounds ((x_lo, x_hi), (y_lo, y_hi)) of the current support (m, world frame): the box the
+        COP commands of ``action_mode="target"`` span, and the one controllers aim inside."""
+        return self._lim
 
     # --- hooks --------------------------------------------------------------------------------------
     @abc.abstractmethod
@@ -159,7 +162,7 @@ class SimpleModelPushEnv(gym.Env, metaclass=abc.ABCMeta):
         self._advance(a, accel)
         self._time += dt
         x, y, vx, vy = self._com()
-        xi = (x + vx / self.omega, y + vy / self.omega)
+        xi = (capture_point(x, vx, self.omega), capture_point(y, vy, self.omega))
         cx, cy = self._support_centre()
         w = self.reward_weights
         ex, ey = xi[0] - cx, xi[1] - cy
@@ -181,7 +184,7 @@ class SimpleModelPushEnv(gym.Env, metaclass=abc.ABCMeta):
     def _info(self, force, terms: dict, com=None, xi=None) -> dict:
         x, y, vx, vy = self._com() if com is None else com
         if xi is None:
-            xi = (x + vx / self.omega, y + vy / self.omega)
+            xi = (capture_point(x, vx, self.omega), capture_point(y, vy, self.omega))
         z = self.params.com_height
         pos = np.array([x, y, z])
         return {"time": self._time, "com_pos": pos, "com_vel": np.array([vx, vy, 0.0]), "cop": np.array(self._cop()),

@@ -5,11 +5,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from baselines.simple_models.controllers import flywheel_limit_clip
-from baselines.simple_models.lipm import lipm
-from baselines.simple_models.regions import cmp_margin
-from humanoid_push_envs.envs.lipm_base import SimpleModelPushEnv, with_external_acceleration
-from humanoid_push_envs.errors import check_range
+from humanoid_push_envs.dynamics import cmp_margin, flywheel_limit_clip, lipm, with_external_acceleration
+from humanoid_push_envs.envs.lipm_base import SimpleModelPushEnv
+from humanoid_push_envs.core.errors import check_range
 
 
 class LIPMEnv(SimpleModelPushEnv):
@@ -91,7 +89,7 @@ class LIPMFlywheelEnv(LIPMEnv):
     Action (4,): COP command (x, y), then flywheel torque per axis a·τ_max (the torque acting on that axis's
     COM dynamics). Observation adds ``theta`` (rad) and ``theta_rate`` (rad/s). A fall when the capture point
     leaves the support widened by the CMP margin (Eq. 3.26, corrected; see
-    :mod:`baselines.simple_models.regions`), the most the flywheel can add from rest: late, never early.
+    :mod:`humanoid_push_envs.dynamics.margins`), the most the flywheel can add from rest: late, never early.
 
     Integration: with τ held over a step, Eq. (3.10) is the LIPM with an extra constant acceleration
     −τ/(m z0), so LIPM-v0's exact step is reused; the flywheel integrates exactly (θ̈ = τ/I constant).

@@ -18,8 +18,9 @@ import numpy as np
 from gymnasium.utils import seeding
 from gymnasium.vector import AutoresetMode, VectorEnv
 
+from humanoid_push_envs.core.capture import capture_point
 from humanoid_push_envs.envs.lipm_envs import LIPMEnv
-from humanoid_push_envs.errors import ActionError, check_range
+from humanoid_push_envs.core.errors import ActionError, check_range
 
 
 class LIPMVectorEnv(VectorEnv):
@@ -35,8 +36,8 @@ class LIPMVectorEnv(VectorEnv):
         self.observation_space = gym.vector.utils.batch_space(e.observation_space, self.num_envs)
         self.action_space = gym.vector.utils.batch_space(e.action_space, self.num_envs)
         n = self.num_envs
-        self._lo = np.array([lim[0] for lim in e._lim])
-        self._hi = np.array([lim[1] for lim in e._lim])
+        self._lo = np.array([lim[0] for lim in e.support_limits])
+        self._hi = np.array([lim[1] for lim in e.support_limits])
         self._x = np.zeros((n, 2))
         self._v = np.zeros((n, 2))
         self._c = np.zeros((n, 2))
@@ -138,7 +139,7 @@ class LIPMVectorEnv(VectorEnv):
         self._c = np.where(keep, np.minimum(hi, np.maximum(lo, c + u * dt)), c)
         self._t += dt * live
         self._steps += live
-        xi = self._x + self._v / e.omega
+        xi = capture_point(self._x, self._v, e.omega)
         w = e.reward_weights
         reward = w["alive"] - w["capture_point"] * np.sum(xi * xi, axis=1) - w["effort"] * np.mean(a * a, axis=1)
         terminated = np.any((xi <= lo) | (xi >= hi), axis=1)

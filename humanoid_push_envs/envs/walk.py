@@ -7,7 +7,8 @@ import math
 import numpy as np
 
 from humanoid_push_envs.envs.base import HumanoidPushEnv
-from humanoid_push_envs.errors import ConfigError, check_range
+from humanoid_push_envs.physics import PhysicsSnapshot
+from humanoid_push_envs.core.errors import ConfigError, check_range
 
 
 class WalkEnv(HumanoidPushEnv):
@@ -53,15 +54,15 @@ class WalkEnv(HumanoidPushEnv):
     def _task_obs(self, out: np.ndarray) -> None:
         out[self.obs_layout["command"]] = self.command_speed
 
-    def _info(self, ctx: dict, force, terms: dict) -> dict:
-        info = super()._info(ctx, force, terms)
+    def _info(self, snap: PhysicsSnapshot, force: np.ndarray | None, terms: dict[str, float]) -> dict:
+        info = super()._info(snap, force, terms)
         info["command_speed"] = self.command_speed
         return info
 
-    def _reward_terms(self, ctx: dict, action: np.ndarray) -> dict[str, float]:
+    def _reward_terms(self, snap: PhysicsSnapshot, action: np.ndarray) -> dict[str, float]:
         w = self.reward_weights
         h = self.physics.heading()
-        v = ctx["com_vel"]
+        v = snap.com_vel
         v_fwd = math.cos(h) * v[0] + math.sin(h) * v[1]
         v_lat = -math.sin(h) * v[0] + math.cos(h) * v[1]
         err = (v_fwd - self.command_speed) / self.tracking_sigma
@@ -69,6 +70,6 @@ class WalkEnv(HumanoidPushEnv):
             "alive": w["alive"],
             "velocity_tracking": w["velocity_tracking"] * math.exp(-err * err),
             "lateral_velocity": -w["lateral_velocity"] * v_lat * v_lat,
-            "upright": -w["upright"] * ctx["torso_tilt"] ** 2,
+            "upright": -w["upright"] * snap.torso_tilt ** 2,
             "effort": -w["effort"] * float(action @ action) / action.shape[0],
         }

@@ -15,7 +15,7 @@ from __future__ import annotations
 import importlib
 import inspect
 
-from humanoid_push_envs.errors import ConfigError
+from humanoid_push_envs.core.errors import ConfigError
 
 
 def resolve_attribute(spec: str):

@@ -21,7 +21,7 @@ import gymnasium as gym
 import numpy as np
 
 import humanoid_push_envs  # noqa: F401  (registers the ids)
-from humanoid_push_envs.errors import ConfigError, check_choice, check_range
+from humanoid_push_envs.core.errors import ConfigError, check_choice, check_range
 from humanoid_push_envs.pushes import PULSE_SHAPES
 
 

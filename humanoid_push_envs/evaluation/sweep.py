@@ -9,7 +9,7 @@ import os
 import pickle
 from concurrent.futures import ProcessPoolExecutor
 
-from humanoid_push_envs.errors import ConfigError, check_range
+from humanoid_push_envs.core.errors import ConfigError, check_range
 from humanoid_push_envs.evaluation.policies import policy_factory
 from humanoid_push_envs.evaluation.protocol import PushScenario, SuccessRule, TrialRecord, run_trial
 from humanoid_push_envs.evaluation.results import EvaluationResult

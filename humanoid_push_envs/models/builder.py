@@ -24,7 +24,8 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from humanoid_push_envs.errors import ConfigError
+from humanoid_push_envs.core.constants import GRAVITY
+from humanoid_push_envs.core.errors import ConfigError
 from humanoid_push_envs.models import anthropometry as anth
 from humanoid_push_envs.models.params import (ARM_KINDS, LEG_KINDS, MIRRORED_KINDS, TORSO_KINDS,
                                              HumanoidParams, SegmentLengths)
@@ -58,6 +59,11 @@ class HumanoidDescription:
     home_com: np.ndarray  # (3,) m, COM at the home pose
     foot_bodies: tuple[str, str]  # (left, right)
     sensor_slices: dict[str, slice]
+
+    @property
+    def gravity(self) -> float:
+        """g (m/s²) of the generated model (its ``opt.gravity`` is (0, 0, -g))."""
+        return GRAVITY
 
     def make_model(self) -> mujoco.MjModel:
         """Compile a fresh ``MjModel`` (each env owns its own)."""
@@ -121,6 +127,7 @@ def _build_spec(params: HumanoidParams, seg: SegmentLengths, H: float) -> tuple[
     s.modelname = f"humanoid_{params.name}"
     s.compiler.degree = False  # every angle here is in radians (MjSpec defaults to degrees, like MJCF)
     s.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
+    s.option.gravity = [0.0, 0.0, -GRAVITY]
     s.add_texture(name="grid", type=mujoco.mjtTexture.mjTEXTURE_2D, builtin=mujoco.mjtBuiltin.mjBUILTIN_CHECKER,
                   rgb1=[0.25, 0.3, 0.35], rgb2=[0.35, 0.4, 0.45], width=256, height=256)
     s.add_material(name="grid", textures=["", "grid"], texrepeat=[8, 8], reflectance=0.1)

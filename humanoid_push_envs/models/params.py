@@ -11,7 +11,7 @@ import dataclasses
 from dataclasses import dataclass, field
 from typing import Mapping
 
-from humanoid_push_envs.errors import ConfigError, check_range, config_from_value
+from humanoid_push_envs.core.errors import ConfigError, check_range, config_from_value
 
 #: Actuated joint kinds, in the order the builder creates them on each side.
 LEG_KINDS = ("hip_yaw", "hip_roll", "hip_pitch", "knee", "ankle_pitch", "ankle_roll")
@@ -94,6 +94,11 @@ class HumanoidParams:
     stance_width: float = 0.25  # m, lateral distance between the ankle joint centres
     knee_bend: float = 0.4  # rad, knee angle of the home pose (hip and ankle pitch take -knee_bend/2)
     foot_friction: float = 1.0  # Coulomb coefficient, foot against floor
+    # The upper body seen as a flywheel by the simple models (3.2.3, Table 4.1): inertia about the hip (kg·m²),
+    # torque limit (N·m) and angle limit (rad). They shape no MuJoCo body; the hip strategy plans with them.
+    flywheel_inertia: float = 4.0
+    flywheel_torque_limit: float = 40.0
+    flywheel_angle_limit: float = 0.5
     segment_lengths: SegmentLengths | None = None
     joints: Mapping[str, JointSpec] = field(default_factory=lambda: dict(DEFAULT_JOINTS))
 
@@ -109,6 +114,9 @@ class HumanoidParams:
         check_range("stance_width", self.stance_width, self.foot_width, 1.0)
         check_range("knee_bend", self.knee_bend, 0.0, 1.5)
         check_range("foot_friction", self.foot_friction, 0.05, 5.0)
+        check_range("flywheel_inertia", self.flywheel_inertia, 0.0, 1e3, lo_open=True)
+        check_range("flywheel_torque_limit", self.flywheel_torque_limit, 0.0, 1e4)
+        check_range("flywheel_angle_limit", self.flywheel_angle_limit, 0.0, 3.1416)
         unknown = set(self.joints) - set(JOINT_KINDS)
         if unknown:
             raise ConfigError(f"joints has unknown kinds {sorted(unknown)}; allowed {list(JOINT_KINDS)}")
@@ -155,7 +163,8 @@ PRIMUS = HumanoidParams(name="primus", total_mass=95.0, com_height=0.95, foot_le
                         ankle_to_toe=0.10, stance_width=0.25)
 
 #: The thesis's simulated robot (Tables 4.1, 8.1): 72 kg, COM 1.0 m, feet 0.20 x 0.10 m with the ankle at
-#: mid-foot (0.10 m to the toe), 0.25 m between the feet as in Fig. 4.9.
+#: mid-foot (0.10 m to the toe), 0.25 m between the feet as in Fig. 4.9; the flywheel of Table 4.1
+#: (I = 4.0 kg·m², τ_max = 40 N·m, θ_max = 0.5 rad) is the default.
 THESIS72 = HumanoidParams(name="thesis72", total_mass=72.0, com_height=1.0, foot_length=0.20, foot_width=0.10,
                           ankle_to_toe=0.10, stance_width=0.25)
 

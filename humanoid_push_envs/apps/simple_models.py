@@ -12,13 +12,13 @@ import sys
 from pathlib import Path
 
 from baselines.simple_models.limits import strategy_table
-from baselines.simple_models.params import PRESETS, SimpleModelParams, resolve
 from baselines.simple_models.plots import write_all
-from humanoid_push_envs.errors import ConfigError
+from humanoid_push_envs.core.errors import ConfigError
+from humanoid_push_envs.models import PRESETS, SimpleModelParams, simple_params
 
 
 def _params(args) -> SimpleModelParams:
-    p = resolve(args.params)
+    p = simple_params(args.params)
     overrides = {k: v for k, v in (("mass", args.mass), ("com_height", args.com_height),
                                    ("foot_front", args.foot_front), ("tau_max", args.tau_max),
                                    ("flywheel_inertia", args.inertia), ("theta_max", args.theta_max)) if v is not None}
@@ -30,7 +30,8 @@ def main(argv: list[str] | None = None) -> int:
     sub = ap.add_subparsers(dest="cmd", required=True)
     for name in ("limits", "plots"):
         sp = sub.add_parser(name)
-        sp.add_argument("--params", default="thesis72", choices=sorted(PRESETS))
+        sp.add_argument("--params", default="thesis72", choices=sorted(PRESETS),
+                        help="robot preset whose simple-model parameters are used")
         for opt in ("mass", "com-height", "foot-front", "tau-max", "inertia", "theta-max"):
             sp.add_argument(f"--{opt}", type=float, default=None)
         if name == "limits":

@@ -3,7 +3,7 @@
 The joint is a free inertia J (kg·m²) with viscous friction, driven by :class:`ValveModel` (5 kHz valve steps
 inside 1.25 ms physics steps) and commanded by :class:`HydraulicAdapter` at 400 Hz — the env's timing.
 
-    python -m humanoid_push_envs.hydraulic_rig      # per joint: step response and 10 Hz lag, with/without K_v Ψ(θ̇)
+    python -m humanoid_push_envs.apps.hydraulic_rig      # per joint: step response and 10 Hz lag, with/without K_v Ψ(θ̇)
 """
 
 from __future__ import annotations

@@ -11,7 +11,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from humanoid_push_envs.errors import ConfigError
+from humanoid_push_envs.core.errors import ConfigError
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -49,7 +49,7 @@ def main(argv: list[str] | None = None) -> int:
 
             from agents.config import load_config
             from agents.policy import CONFIG_FILE, run_dir_of
-            from humanoid_push_envs.evaluation.cli import main as eval_main
+            from humanoid_push_envs.apps.evaluate import main as eval_main
 
             run = run_dir_of(args.run)
             cfg = load_config(run / CONFIG_FILE)

@@ -1,5 +1,8 @@
 """Linear state-space forms of the lumped-mass models (thesis 3.2), continuous and exactly discretized.
 
+These are the simple-model *dynamics* (environment layer): the LIPM envs integrate them, and the controllers
+(``baselines.simple_models``, ``baselines.mpc``) predict with them.
+
 Every model keeps the COP as a state and takes its rate as the input (Eqs. 3.6, 3.9, 3.12), except the
 optimal-control form of the flywheel model (Eq. 3.27), whose input is the COP itself. Per axis:
 
@@ -19,8 +22,10 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.linalg import block_diag, expm
 
-from baselines.simple_models.params import SimpleModelParams
-from humanoid_push_envs.errors import ConfigError, check_range
+import math
+
+from humanoid_push_envs.core.errors import ConfigError, check_range
+from humanoid_push_envs.models.simple import SimpleModelParams
 
 
 @dataclass(frozen=True)
@@ -104,3 +109,17 @@ def lipm_flywheel(p: SimpleModelParams, dims: int = 1, cop_input: bool = False) 
                  dtype=float)
     B = np.array([[0, 0], [0, -mz], [1, 0], [0, 0], [0, inv_i]], dtype=float)
     return _axes(StateSpace(A, B, ("x", "xd", "xc", "theta", "thetad"), ("u", "tau")), dims)
+
+
+def with_external_acceleration(model: StateSpace) -> StateSpace:
+    """Append an input column for an external acceleration on ẋ (Eq. 3.8 with a = f/m)."""
+    col = np.zeros((model.A.shape[0], 1))
+    col[model.state_names.index("xd"), 0] = 1.0
+    return StateSpace(model.A, np.hstack([model.B, col]), model.state_names, model.input_names + ("a_ext",))
+
+
+def flywheel_limit_clip(p: SimpleModelParams, theta: float, thetad: float) -> tuple[float, float]:
+    """Joint limit of the flywheel (rad, rad/s): an inelastic stop at ±θ_max."""
+    if abs(theta) >= p.theta_max and theta * thetad > 0:
+        return math.copysign(p.theta_max, theta), 0.0
+    return theta, thetad

@@ -16,7 +16,6 @@ import numpy as np
 from baselines.mpc import examples as ex
 from baselines.mpc.config import PRMPCConfig
 from baselines.mpc.controller import PRMPC, lipm_state
-from baselines.simple_models.params import THESIS72
 from baselines.simple_models.plots import _plt, _regions
 
 _COLORS = {"NS": "tab:green", "LS1": "tab:blue", "RS1": "tab:orange", "LS2": "tab:purple", "RS2": "tab:red"}
@@ -51,7 +50,7 @@ def strategy_figure(skewed: bool, path: Path) -> Path:
     xs, xds, names = ex.strategy_map(skewed)
     plt = _plt()
     fig, ax = plt.subplots(figsize=(6, 5))
-    _regions(ax, THESIS72, xlim=(xs[0], xs[-1]))
+    _regions(ax, ex.THESIS72, xlim=(xs[0], xs[-1]))
     for name, color in _COLORS.items():
         ii, jj = np.nonzero(names == name)
         ax.scatter(xs[jj], xds[ii], s=12, color=color, label=name)
@@ -72,7 +71,7 @@ def write_all(out: Path) -> list[Path]:
     paths.append(strategy_figure(True, out / "fig_4_11.png"))
     p12, w = ex.fig_4_12()
     paths.append(_plan_axes(p12, "Perturbed PR-MPC, sinusoidal side force (Fig. 4.12)", out / "fig_4_12.png",
-                            extra=lambda ax, i: i == 1 and ax.plot(p12.t[1:], w[:, 1] / THESIS72.omega ** 2, "--",
+                            extra=lambda ax, i: i == 1 and ax.plot(p12.t[1:], w[:, 1] / ex.THESIS72.omega ** 2, "--",
                                                                    label="a/ω²")))
     plain, pert = ex.fig_4_13()
     paths.append(_plan_axes(pert, f"constant side force: step to y = {pert.footsteps[0, 1]:.2f} m "

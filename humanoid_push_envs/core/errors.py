@@ -1,6 +1,26 @@
-"""Exception hierarchy of the project, rooted at :class:`HumanoidPushError`."""
+"""Exception hierarchy of the project, rooted at :class:`HumanoidPushError`, and the field-naming validators.
+
+Three families, so that a caller can tell bad input from a failure at run time::
+
+    HumanoidPushError
+    ├── ConfigError (ValueError)        an invalid keyword, parameter or file: names the field and the allowed range
+    ├── ActionError (ValueError)        an action of the wrong shape, or containing NaN or inf
+    ├── ResetNeededError (RuntimeError) stepping an env that has no episode (never reset, or ended by divergence)
+    │   └── PhysicsDivergedError        the episode ended because the simulation diverged
+    ├── NumericalError (RuntimeError)   a computation met NaN/inf or an unsolvable problem at run time
+    │   └── (baselines.qp) QPSolveError
+    └── PolicyError (RuntimeError)      a policy raised or returned an invalid action during an evaluation
+
+This module is the neutral core: it imports nothing of the project.
+"""
 
 from __future__ import annotations
+
+import dataclasses
+from collections.abc import Mapping
+from typing import Any, TypeVar
+
+T = TypeVar("T")
 
 
 class HumanoidPushError(Exception):
@@ -8,7 +28,7 @@ class HumanoidPushError(Exception):
 
 
 class ConfigError(HumanoidPushError, ValueError):
-    """An invalid keyword argument or parameter value.
+    """An invalid keyword argument, parameter value or configuration file.
 
     The message always names the field and the allowed range or choices.
     """
@@ -18,8 +38,20 @@ class ActionError(HumanoidPushError, ValueError):
     """An action of the wrong shape, or containing NaN or inf."""
 
 
-class PhysicsDivergedError(HumanoidPushError, RuntimeError):
+class ResetNeededError(HumanoidPushError, RuntimeError):
+    """``step()`` on an env without a running episode: call ``reset()`` first (Gymnasium's ResetNeeded rule)."""
+
+
+class PhysicsDivergedError(ResetNeededError):
     """Raised when stepping an episode that already ended because the physics diverged."""
+
+
+class NumericalError(HumanoidPushError, RuntimeError):
+    """A run-time numerical failure: a non-finite value where a finite one is required, an unsolvable problem."""
+
+
+class PolicyError(HumanoidPushError, RuntimeError):
+    """A policy raised, or returned an action of the wrong shape or with NaN/inf, during an evaluation."""
 
 
 def check_range(name: str, value: float, lo: float | None = None, hi: float | None = None,
@@ -52,18 +84,16 @@ def check_choice(name: str, value: object, choices: tuple[str, ...]) -> str:
     return value  # type: ignore[return-value]
 
 
-def config_from_value(cls, value, name: str):
+def config_from_value(cls: type[T], value: Any, name: str) -> T:
     """Accept an instance of the dataclass ``cls``, a dict of its fields (unknown keys rejected) or ``None``.
 
     ``name`` is the keyword the value came from, used in error messages.
     """
-    import dataclasses
-
     if value is None:
         return cls()
     if isinstance(value, cls):
         return value
-    if isinstance(value, dict):
+    if isinstance(value, Mapping):
         names = {f.name for f in dataclasses.fields(cls)}
         unknown = set(value) - names
         if unknown:
@@ -72,7 +102,7 @@ def config_from_value(cls, value, name: str):
     raise ConfigError(f"{name} must be a {cls.__name__} or dict, got {type(value).__name__}")
 
 
-def merge_weights(defaults: dict, overrides: dict | None, name: str = "reward_weights") -> dict[str, float]:
+def merge_weights(defaults: Mapping[str, float], overrides: Mapping[str, float] | None, name: str = "reward_weights") -> dict[str, float]:
     """``defaults`` updated by ``overrides``; an unknown term or a non-finite weight raises :class:`ConfigError`."""
     weights = dict(defaults)
     for k, v in (overrides or {}).items():

@@ -15,7 +15,7 @@ import json
 import sys
 from pathlib import Path
 
-from humanoid_push_envs.errors import ConfigError
+from humanoid_push_envs.core.errors import ConfigError
 from humanoid_push_envs.evaluation.policies import policy_factory
 from humanoid_push_envs.evaluation.protocol import PushScenario, SuccessRule
 from humanoid_push_envs.evaluation.sweep import evaluate
