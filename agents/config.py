@@ -18,6 +18,15 @@ import yaml
 from humanoid_push_envs.core.errors import ConfigError
 
 ALGOS = ("PPO", "SAC")
+
+
+def algorithm(name: str) -> type:
+    """The stable-baselines3 class of ``name`` (one of :data:`ALGOS`): the one place the names are mapped."""
+    if name not in ALGOS:
+        raise ConfigError(f"algo={name!r}; choose one of {ALGOS}")
+    import stable_baselines3
+
+    return getattr(stable_baselines3, name)  # type: ignore[no-any-return]
 VEC_ENVS = ("dummy", "subproc")
 
 
@@ -76,9 +85,7 @@ class TrainConfig:
                 raise ConfigError(f"{name}={getattr(self, name)} must be >= 1")
         if self.eval.freq < 1 or self.eval.n_episodes < 1:
             raise ConfigError("eval.freq and eval.n_episodes must be >= 1")
-        from stable_baselines3 import PPO, SAC
-
-        cls = {"PPO": PPO, "SAC": SAC}[self.algo]
+        cls = algorithm(self.algo)
         allowed = set(inspect.signature(cls.__init__).parameters) - {"self", "policy", "env", "seed", "device",
                                                                      "tensorboard_log", "policy_kwargs", "verbose",
                                                                      "_init_setup_model"}

@@ -11,8 +11,10 @@ from pathlib import Path
 
 import numpy as np
 
-from agents.config import load_config
+from agents.config import algorithm, load_config
 from humanoid_push_envs.core.errors import ConfigError
+from humanoid_push_envs.core.policy import as_policy, reset_policy
+from humanoid_push_envs.evaluation.policies import policy_factory
 
 MODEL_FILE, VECNORM_FILE, CONFIG_FILE = "model.zip", "vecnormalize.pkl", "config.yaml"
 
@@ -48,16 +50,15 @@ class ResidualPolicy:
     """base + scale · clip(agent residual) on the base env's observation (see agents.residual)."""
 
     def __init__(self, base, agent: SB3Policy, scale: float, clip: float, base_in_obs: bool):
-        self.base, self.agent, self.scale, self.clip, self.base_in_obs = base, agent, scale, clip, base_in_obs
+        self.base, self.agent, self.scale, self.clip, self.base_in_obs = as_policy(base), agent, scale, clip, \
+            base_in_obs
 
-    def reset(self):
-        if hasattr(self.base, "reset"):
-            self.base.reset()
+    def reset(self) -> None:
+        reset_policy(self.base)
 
     def predict(self, observation, state=None, episode_start=None, deterministic=True):
         obs = np.asarray(observation, dtype=np.float32)
-        b, _ = self.base.predict(obs, episode_start=episode_start) if hasattr(self.base, "predict") else \
-            (self.base(obs), None)
+        b, _ = self.base.predict(obs, episode_start=episode_start)
         b = np.asarray(b, dtype=np.float64)
         agent_obs = np.concatenate([obs, b]).astype(np.float32) if self.base_in_obs else obs
         r, _ = self.agent.predict(agent_obs, deterministic=deterministic)
@@ -67,13 +68,12 @@ class ResidualPolicy:
 def load_run(path: str | Path):
     """``factory(env) -> policy`` for a run folder or model file."""
     import torch
-    from stable_baselines3 import PPO, SAC
 
     # Inference of a small MLP: one thread; evaluation workers run side by side on the cores.
     torch.set_num_threads(1)
     run = run_dir_of(path)
     cfg = load_config(run / CONFIG_FILE)
-    model = {"PPO": PPO, "SAC": SAC}[cfg.algo].load(run / MODEL_FILE, device="cpu")
+    model = algorithm(cfg.algo).load(run / MODEL_FILE, device="cpu")
     obs_rms = None
     if (run / VECNORM_FILE).exists() and cfg.normalize.observations:
         import pickle
@@ -85,9 +85,16 @@ def load_run(path: str | Path):
         return lambda env: agent
 
     def factory(env):
-        from humanoid_push_envs.evaluation.policies import policy_factory
-
         r = cfg.residual
         return ResidualPolicy(policy_factory(r.base_policy)(env), agent, r.scale, r.clip, r.base_in_obs)
 
     return factory
+
+
+def saved_run_source(spec: str):
+    """Policy source (entry point ``humanoid_push_envs.policy_sources: sb3_run``): an existing run folder or saved
+    ``.zip`` becomes :func:`load_run`'s factory; any other string is not ours (``None``)."""
+    p = Path(spec)
+    if p.exists() and (p.is_dir() or p.suffix == ".zip"):
+        return load_run(p)
+    return None

@@ -14,7 +14,9 @@ from __future__ import annotations
 import gymnasium as gym
 import numpy as np
 
-from humanoid_push_envs.core.errors import ConfigError, check_range
+from humanoid_push_envs.core.errors import ConfigError, PolicyError, check_range
+from humanoid_push_envs.core.policy import as_policy, reset_policy
+from humanoid_push_envs.evaluation.policies import policy_factory
 
 
 class ResidualActionWrapper(gym.Wrapper):
@@ -30,9 +32,7 @@ class ResidualActionWrapper(gym.Wrapper):
 
     def __init__(self, env: gym.Env, base_policy, scale: float = 0.2, clip: float = 1.0, base_in_obs: bool = True):
         super().__init__(env)
-        from humanoid_push_envs.evaluation.policies import policy_factory
-
-        self.base = policy_factory(base_policy)(env)
+        self.base = as_policy(policy_factory(base_policy)(env))
         self.scale = check_range("residual_scale", scale, 0.0, 10.0)
         self.clip = check_range("residual_clip", clip, 0.0, 10.0, lo_open=True)
         if not isinstance(base_in_obs, bool):
@@ -52,15 +52,13 @@ class ResidualActionWrapper(gym.Wrapper):
         self._first = True
 
     def _base(self, obs) -> np.ndarray:
-        if hasattr(self.base, "predict"):
-            a, self._state = self.base.predict(obs, state=self._state, episode_start=np.array([self._first]),
-                                               deterministic=True)
-        else:
-            a = self.base(obs)
+        a, self._state = self.base.predict(obs, state=self._state, episode_start=np.array([self._first]),
+                                           deterministic=True)
         self._first = False
         a = np.asarray(a, dtype=np.float64)
         if a.shape != self.env.action_space.shape or not np.all(np.isfinite(a)):
-            raise ConfigError(f"base policy returned an invalid action {a!r}")
+            raise PolicyError(f"base policy returned an invalid action {a!r}; expected shape "
+                              f"{self.env.action_space.shape}, finite")
         return a
 
     def _obs(self, obs):
@@ -71,8 +69,7 @@ class ResidualActionWrapper(gym.Wrapper):
 
     def reset(self, **kwargs):
         self._state, self._first = None, True
-        if hasattr(self.base, "reset"):
-            self.base.reset()
+        reset_policy(self.base)
         obs, info = self.env.reset(**kwargs)
         return self._obs(obs), info
 

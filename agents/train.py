@@ -16,7 +16,7 @@ import numpy as np
 import yaml
 
 import humanoid_push_envs  # noqa: F401
-from agents.config import TrainConfig, load_config
+from agents.config import TrainConfig, algorithm, load_config
 from agents.policy import CONFIG_FILE, MODEL_FILE, VECNORM_FILE
 from humanoid_push_envs.core.errors import ConfigError
 
@@ -46,20 +46,13 @@ def make_vec_env(cfg: TrainConfig, n_envs: int, seed: int, monitor_dir: Path | N
 
 
 def _model(cfg: TrainConfig, venv, tb_dir: Path):
-    from stable_baselines3 import PPO, SAC
-
-    cls = {"PPO": PPO, "SAC": SAC}[cfg.algo]
-    return cls(cfg.policy, venv, seed=cfg.seed, device=cfg.device, tensorboard_log=str(tb_dir),
+    return algorithm(cfg.algo)(cfg.policy, venv, seed=cfg.seed, device=cfg.device, tensorboard_log=str(tb_dir),
                policy_kwargs=cfg.policy_kwargs or None, verbose=0, **cfg.hyperparameters)
 
 
 def train(cfg: TrainConfig, out: str | Path, resume: bool = False, extra_timesteps: int | None = None,
           progress_bar: bool = True) -> dict:
     """Train (or, with ``resume``, continue) and save the run in ``out``; returns the metrics."""
-    from stable_baselines3 import PPO, SAC
-    from stable_baselines3.common.callbacks import CallbackList, CheckpointCallback, EvalCallback
-    from stable_baselines3.common.vec_env import VecNormalize
-
     out = Path(out)
     if not resume and (out / MODEL_FILE).exists():
         raise ConfigError(f"{out} already holds a trained model; use resume or another --out")
@@ -67,7 +60,23 @@ def train(cfg: TrainConfig, out: str | Path, resume: bool = False, extra_timeste
     (out / "monitor").mkdir(exist_ok=True)
     (out / CONFIG_FILE).write_text(yaml.safe_dump(cfg.to_dict(), sort_keys=False))
     venv = make_vec_env(cfg, cfg.n_envs, cfg.seed, out / "monitor")
-    eval_env = make_vec_env(cfg, 1, cfg.eval.seed, None)
+    try:
+        eval_env = make_vec_env(cfg, 1, cfg.eval.seed, None)
+    except BaseException:
+        venv.close()
+        raise
+    try:
+        return _train(cfg, out, venv, eval_env, resume, extra_timesteps, progress_bar)
+    finally:  # the subprocess workers never outlive the run, also when learn() raises or is interrupted
+        venv.close()
+        eval_env.close()
+
+
+def _train(cfg: TrainConfig, out: Path, venv, eval_env, resume: bool, extra_timesteps: int | None,
+           progress_bar: bool) -> dict:
+    from stable_baselines3.common.callbacks import CallbackList, CheckpointCallback, EvalCallback
+    from stable_baselines3.common.vec_env import VecNormalize
+
     n = cfg.normalize
     if n.observations or n.rewards:
         if resume:
@@ -78,7 +87,7 @@ def train(cfg: TrainConfig, out: str | Path, resume: bool = False, extra_timeste
         eval_env = VecNormalize(eval_env, norm_obs=n.observations, norm_reward=False, clip_obs=n.clip_obs,
                                 training=False)
     if resume:
-        model = {"PPO": PPO, "SAC": SAC}[cfg.algo].load(out / MODEL_FILE, env=venv, device=cfg.device)
+        model = algorithm(cfg.algo).load(out / MODEL_FILE, env=venv, device=cfg.device)
         model.tensorboard_log = str(out / "tb")
     else:
         model = _model(cfg, venv, out / "tb")
@@ -99,8 +108,6 @@ def train(cfg: TrainConfig, out: str | Path, resume: bool = False, extra_timeste
     model.save(out / MODEL_FILE)
     if isinstance(venv, VecNormalize):
         venv.save(str(out / VECNORM_FILE))
-    venv.close()
-    eval_env.close()
     metrics = {"timesteps": int(model.num_timesteps), "steps_this_run": int(model.num_timesteps - start),
                "wall_time_s": wall, "env_steps_per_s": (model.num_timesteps - start) / wall, "n_envs": cfg.n_envs}
     prev = json.loads((out / "metrics.json").read_text()) if resume and (out / "metrics.json").exists() else {}

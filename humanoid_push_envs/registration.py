@@ -1,10 +1,15 @@
 """Environment ids, registered with Gymnasium when :mod:`humanoid_push_envs` is imported.
 
 Versioned ids: a change that alters an env's dynamics, observation or reward gets a new version and
-the old one stays registered.
+the old one stays registered. Packages built on top (the project's ``agents`` with ``Residual-v0``, or a third
+party's) add ids through the entry-point group :data:`ENV_PLUGIN_GROUP`: each entry point names a function
+that registers its ids; it is called here, so this module never imports those packages.
 """
 
 from __future__ import annotations
+
+import warnings
+from importlib.metadata import entry_points
 
 import gymnasium as gym
 
@@ -17,14 +22,21 @@ ENV_IDS: dict[str, str] = {
     "HumanoidPush/LIPMStep-v0": "humanoid_push_envs.envs:make_lipm_step",
 }
 
-#: Wrapper ids (not tested as plain envs: they take another id, see agents.residual).
-WRAPPER_IDS: dict[str, str] = {
-    "HumanoidPush/Residual-v0": "agents.residual:make_residual_env",
-}
+#: Entry-point group of the functions that register further ids.
+ENV_PLUGIN_GROUP = "humanoid_push_envs.envs"
 
 
 def register_envs() -> None:
-    """Register every id in :data:`ENV_IDS` (idempotent)."""
-    for env_id, entry_point in {**ENV_IDS, **WRAPPER_IDS}.items():
+    """Register every id in :data:`ENV_IDS`, then call the registered plugins (idempotent).
+
+    A plugin that fails to load is reported as a ``RuntimeWarning`` naming it; the built-in ids stay usable.
+    """
+    for env_id, entry_point in ENV_IDS.items():
         if env_id not in gym.registry:
             gym.register(id=env_id, entry_point=entry_point, disable_env_checker=False)
+    for ep in entry_points(group=ENV_PLUGIN_GROUP):
+        try:
+            ep.load()()
+        except Exception as e:  # a broken third-party plugin must not break the built-in envs
+            warnings.warn(f"env plugin {ep.name!r} ({ep.value}) failed to register: {type(e).__name__}: {e}",
+                          RuntimeWarning, stacklevel=2)

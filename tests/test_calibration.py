@@ -7,7 +7,7 @@ import pytest
 
 from baselines.calibration import (FootPoseSample, calibrate_dynamic_offsets, calibrate_joint_offsets,
                                    dynamic_offset_system)
-from baselines.wbc.robot_model import RobotModel
+from baselines.robot_model import RobotModel
 from humanoid_push_envs.envs import StandEnv
 from humanoid_push_envs.core.errors import ConfigError
 

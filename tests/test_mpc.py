@@ -12,7 +12,7 @@ from humanoid_push_envs.dynamics import lipm
 from humanoid_push_envs.models.simple import simple_params
 
 THESIS72 = simple_params("thesis72")
-from humanoid_push_envs.core.errors import ConfigError
+from humanoid_push_envs.core.errors import ConfigError, NumericalError
 
 LEFT, RIGHT = (0.0, 0.125), (0.0, -0.125)
 
@@ -172,7 +172,7 @@ def test_failure_path_softens_then_falls_back_never_nan(monkeypatch):
 
 def test_bad_inputs_name_the_field():
     mpc = PRMPC(PRMPCConfig())
-    with pytest.raises(ConfigError, match="X"):
+    with pytest.raises(NumericalError, match="X"):  # a NaN state is a run-time failure, not a configuration
         mpc.plan(lipm_state([np.nan, 0], [0, 0], [0, 0]), LEFT, RIGHT)
     with pytest.raises(ConfigError, match="shape"):
         mpc.plan(np.zeros((2, 4)), LEFT, RIGHT)

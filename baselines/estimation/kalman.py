@@ -7,7 +7,7 @@ from typing import Callable
 import numpy as np
 
 from baselines.estimation.models import EstimatorModel
-from humanoid_push_envs.core.errors import ConfigError
+from humanoid_push_envs.core.errors import ConfigError, NumericalError
 
 
 class KalmanFilter:
@@ -66,7 +66,7 @@ class ExtendedKalmanFilter:
         self.P = Fx @ self.P @ Fx.T + Qx
         y = np.asarray(y, dtype=float)
         if not np.all(np.isfinite(y)):
-            raise ConfigError("measurement contains NaN or inf")
+            raise NumericalError("Kalman filter measurement contains NaN or inf")
         S = self.C @ self.P @ self.C.T + self.R
         K = np.linalg.solve(S, self.C @ self.P).T
         self.x = self.x + K @ (y - self.C @ self.x)

@@ -16,7 +16,7 @@ import numpy as np
 
 from baselines.estimation.kalman import KalmanFilter
 from baselines.estimation.models import build_model
-from baselines.wbc.robot_model import RobotModel
+from baselines.robot_model import RobotModel
 from humanoid_push_envs.core.capture import lipm_omega
 from humanoid_push_envs.core.constants import GRAVITY
 

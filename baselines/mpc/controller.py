@@ -21,10 +21,11 @@ from baselines.mpc.phase_qp import PhaseQP
 from baselines.mpc.plan import MPCPlan, PlanStatus
 from baselines.mpc.prediction import predict
 from baselines.mpc.timeline import PhaseKey, build_timeline, first_interval, locate
+from baselines.qp.backends import DaqpSolver
 from baselines.qp.problem import QPProblem, QPStatus
 from humanoid_push_envs.dynamics import StateSpace, lipm
 from humanoid_push_envs.models.simple import SimpleModelParams, simple_params
-from humanoid_push_envs.core.errors import ConfigError
+from humanoid_push_envs.core.errors import ConfigError, NumericalError
 
 
 def lipm_state(com, com_vel, cop) -> np.ndarray:
@@ -53,6 +54,7 @@ class PRMPC:
         self.last_timing: dict[str, float] = {}
         self._zero_w = np.zeros((self.cfg.horizon_steps, 2))
         self._vd = np.asarray(self.cfg.desired_velocity, dtype=float)
+        self._soft_solver: DaqpSolver | None = None  # the softened retry's solver, made on first need
 
     # -- the precomputed phases -------------------------------------------------------------------
     def phase_qp(self, elapsed: float) -> tuple[PhaseQP, str]:
@@ -93,7 +95,7 @@ class PRMPC:
         if not np.isfinite(theta).all():
             bad = [n for n, v in (("X", X), ("left", left), ("right", right), ("disturbance", w))
                    if not np.isfinite(v).all()]
-            raise ConfigError(f"PR-MPC input {', '.join(bad)} contains NaN or inf")
+            raise NumericalError(f"PR-MPC input {', '.join(bad)} contains NaN or inf")
         return theta, w
 
     def qp(self, X, left, right, elapsed: float = 0.0, disturbance=None, alpha: float = 1.0) -> QPProblem:
@@ -148,16 +150,12 @@ class PRMPC:
         return p
 
     def _soften(self, pq: PhaseQP, f, lo, hi):
-        """Retry with every inequality soft (DAQP sense 8: violations cost a large quadratic penalty)."""
-        import daqp
-
-        eq = lo == hi
-        sense = np.where(eq, 5, 8).astype(np.int32)
-        x, _, flag, _ = daqp.solve(pq.H, f, pq.solver.A, np.minimum(hi, 1e30), np.maximum(lo, -1e30), sense,
-                                   rho_soft=1e-8)
-        x = np.asarray(x, dtype=float)
-        if flag > 0 and np.all(np.isfinite(x)):
-            return x, PlanStatus.SOFTENED
+        """Retry with every inequality soft (violations cost a large quadratic penalty), through the QP layer."""
+        if self._soft_solver is None:
+            self._soft_solver = DaqpSolver(soft_inequalities=True, soft_penalty=1e-8)
+        res = self._soft_solver.solve(QPProblem.trusted(pq.H, f, pq.solver.A, lo, hi))
+        if res.ok:
+            return res.x, PlanStatus.SOFTENED
         return None, None
 
     def _fallback(self, X, left, right, elapsed, qp_status: QPStatus) -> MPCPlan:

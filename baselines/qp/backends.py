@@ -71,14 +71,26 @@ def refine_active_set(p: QPProblem, x: np.ndarray, y: np.ndarray, max_iter: int 
 
 
 class DaqpSolver:
-    """Dense active-set solver (DAQP). Warm-started from the previous active set when the size is unchanged."""
+    """Dense active-set solver (DAQP). Warm-started from the previous active set when the size is unchanged.
+
+    Args:
+        soft_inequalities: make every inequality row soft (DAQP's soft-constraint sense): a violation costs
+            ``soft_penalty``⁻¹ · violation² instead of making the QP infeasible; equalities stay hard. The
+            "softened" retry of PR-MPC uses this.
+        soft_penalty: DAQP's ``rho_soft`` (smaller = stiffer), used with ``soft_inequalities``.
+        settings: other DAQP settings (``iter_limit``, …).
+    """
 
     name = "daqp"
+    _HARD, _EQUALITY, _SOFT = 0, 5, 8  # DAQP constraint sense codes
 
-    def __init__(self, **settings):
+    def __init__(self, soft_inequalities: bool = False, soft_penalty: float = 1e-8, **settings):
         import daqp  # noqa: F401  (import error surfaces at construction)
 
         self.settings = {"iter_limit": 10_000, **settings}
+        self._inequality_sense = self._SOFT if soft_inequalities else self._HARD
+        if soft_inequalities:
+            self.settings["rho_soft"] = soft_penalty
         self._lam: np.ndarray | None = None
 
     def solve(self, p: QPProblem) -> QPResult:
@@ -88,7 +100,8 @@ class DaqpSolver:
         A = p.A if m else np.zeros((1, p.n))
         u = np.where(np.isfinite(p.u), p.u, 1e30) if m else np.array([1e30])
         lo = np.where(np.isfinite(p.l), p.l, -1e30) if m else np.array([-1e30])
-        sense = np.where(p.l == p.u, 5, 0).astype(np.int32) if m else np.zeros(1, np.int32)
+        sense = np.where(p.l == p.u, self._EQUALITY, self._inequality_sense).astype(np.int32) if m else \
+            np.zeros(1, np.int32)
         kwargs = dict(self.settings)
         if self._lam is not None and self._lam.shape[0] == A.shape[0]:
             kwargs["dual_start"] = self._lam

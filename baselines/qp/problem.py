@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from humanoid_push_envs.core.errors import ConfigError, HumanoidPushError
+from humanoid_push_envs.core.errors import ConfigError, NumericalError
 
 
 class QPStatus(enum.Enum):
@@ -118,7 +118,7 @@ class QPResult:
         return self
 
 
-class QPSolveError(HumanoidPushError, RuntimeError):
+class QPSolveError(NumericalError):
     """A QP solve that did not reach SOLVED; ``.result`` carries the status and the problem."""
 
     def __init__(self, result: QPResult):

@@ -28,7 +28,7 @@ import pinocchio as pin
 from baselines.wbc.dynamics import RobotDynamics
 from humanoid_push_envs.core.geometry import cross, skew
 from humanoid_push_envs.core.constants import GRAVITY
-from humanoid_push_envs.core.errors import ConfigError, check_range
+from humanoid_push_envs.core.errors import ConfigError, NumericalError, check_range
 
 
 @dataclass
@@ -119,7 +119,7 @@ class DBFC:
         d = self.dyn
         F = np.asarray(F, dtype=float).reshape(len(contacts), 6)
         if not np.all(np.isfinite(F)):
-            raise ConfigError("DBFC contact wrenches contain NaN or inf")
+            raise NumericalError("DBFC contact wrenches contain NaN or inf")
         rhs_dyn = -d.N.copy()
         Jc = [d.J_feet[i] for i in contacts]
         for J, Fi in zip(Jc, F):

@@ -20,7 +20,7 @@ import numpy as np
 import pinocchio as pin
 
 from baselines.qp import QPProblem, QPSolveError, make_solver
-from baselines.wbc.robot_model import RobotModel
+from baselines.robot_model import RobotModel
 from humanoid_push_envs.core.errors import ConfigError, check_range
 from humanoid_push_envs.models import HumanoidDescription
 

@@ -13,7 +13,8 @@ from humanoid_push_envs.core.errors import check_range
 
 
 def _time_limited(env: HumanoidPushEnv, episode_length_s: float) -> TimeLimit:
-    """Wrap in ``TimeLimit`` with ``ceil(episode_length_s / control_dt)`` steps (truncation, not termination)."""
+    """Wrap in ``TimeLimit`` with ``round(episode_length_s / control_dt)`` steps, at least 1 (truncation, not
+    termination): the nearest whole number of control steps, so 10 s at 0.0025 s is exactly 4000."""
     length = check_range("episode_length_s", episode_length_s, 0.0, 1e5, lo_open=True)
     steps = max(1, int(round(length / env.control_dt)))
     return TimeLimit(env, max_episode_steps=steps)

@@ -1,30 +1,66 @@
-"""Policy references for the evaluation: ``"module:attribute"`` strings that every worker process resolves.
+"""Policy references for the evaluation: strings that every worker process resolves to ``factory(env) -> policy``.
 
-The attribute may be:
+A reference is either ``"module:attribute"``, where the attribute may be
 
 * a factory taking the env (its first parameter is named ``env``), returning a policy;
 * a class with a ``from_env(env)`` classmethod;
 * an object with an SB3-style ``predict(observation, state, episode_start, deterministic)``;
 * a plain callable ``observation -> action``;
 
-or the string is the path of a saved agent (a training run folder or its ``model.zip``).
+or a string that a registered **policy source** claims, such as the path of a saved agent (a training run
+folder or its ``model.zip``, claimed by the ``agents`` package). Sources plug in without this module knowing
+them: a package declares a callable ``source(spec: str) -> factory | None`` in the entry-point group
+:data:`POLICY_SOURCE_GROUP` (``[project.entry-points."humanoid_push_envs.policy_sources"]``), or calls
+:func:`register_policy_source`. Whatever comes out is used through the policy protocol
+(:mod:`humanoid_push_envs.core.policy`).
 """
 
 from __future__ import annotations
 
 import importlib
 import inspect
+from collections.abc import Callable
+from importlib.metadata import entry_points
+from pathlib import Path
+from typing import Any
 
 from humanoid_push_envs.core.errors import ConfigError
+from humanoid_push_envs.core.policy import PolicyFactory, as_policy
+
+#: Entry-point group of the policy sources.
+POLICY_SOURCE_GROUP = "humanoid_push_envs.policy_sources"
+
+PolicySource = Callable[[str], "PolicyFactory | None"]
+_SOURCES: dict[str, PolicySource] = {}
+_LOADED = False
 
 
-def resolve_attribute(spec: str):
+def register_policy_source(name: str, source: PolicySource, *, overwrite: bool = False) -> None:
+    """Add a policy source: ``source(spec)`` returns a factory for the strings it recognizes, else ``None``."""
+    if name in _SOURCES and not overwrite:
+        raise ConfigError(f"policy source {name!r} is already registered; pass overwrite=True to replace it")
+    _SOURCES[name] = source
+
+
+def policy_sources() -> dict[str, PolicySource]:
+    """The registered sources, the entry-point ones loaded on first use."""
+    global _LOADED
+    if not _LOADED:
+        _LOADED = True
+        for ep in entry_points(group=POLICY_SOURCE_GROUP):
+            _SOURCES.setdefault(ep.name, ep.load())
+    return dict(_SOURCES)
+
+
+def resolve_attribute(spec: str) -> Any:
     """Import ``module:attribute`` (attribute may be dotted); a clear error for a bad path."""
     if not isinstance(spec, str) or ":" not in spec:
-        raise ConfigError(f"policy={spec!r} must look like 'module:attribute'")
+        hint = f"; no file or folder {spec!r} exists either" if isinstance(spec, str) and not Path(spec).exists() \
+            else ""
+        raise ConfigError(f"policy={spec!r} must look like 'module:attribute' or name a saved agent{hint}")
     module_name, attr = spec.split(":", 1)
     try:
-        obj = importlib.import_module(module_name)
+        obj: Any = importlib.import_module(module_name)
     except ImportError as e:
         raise ConfigError(f"policy={spec!r}: cannot import module {module_name!r} ({e})") from None
     for part in attr.split("."):
@@ -34,7 +70,7 @@ def resolve_attribute(spec: str):
     return obj
 
 
-def _is_env_factory(obj) -> bool:
+def _is_env_factory(obj: Any) -> bool:
     if not callable(obj) or inspect.isclass(obj):
         return False
     try:
@@ -44,28 +80,23 @@ def _is_env_factory(obj) -> bool:
     return bool(params) and params[0] == "env"
 
 
-def policy_factory(obj):
-    """Turn a resolved attribute (or a live object) into ``factory(env) -> policy``.
-
-    A string that names an existing training run folder or saved ``.zip`` loads that stable-baselines3
-    agent (``agents.policy.load_run``, the ``rl`` extra).
-    """
+def policy_factory(obj: Any) -> PolicyFactory:
+    """Turn a reference string (or a live object) into ``factory(env) -> policy``."""
     if isinstance(obj, str):
-        from pathlib import Path
-
-        if Path(obj).exists() and (Path(obj).is_dir() or obj.endswith(".zip")):
-            from agents.policy import load_run
-
-            return load_run(obj)
+        for source in policy_sources().values():
+            factory = source(obj)
+            if factory is not None:
+                return factory
         obj = resolve_attribute(obj)
     if inspect.isclass(obj):
         if hasattr(obj, "from_env"):
-            return obj.from_env
+            return obj.from_env  # type: ignore[no-any-return]
         raise ConfigError(f"policy class {obj.__name__} needs a from_env(env) classmethod")
     if hasattr(obj, "from_env") and not hasattr(obj, "predict"):
-        return obj.from_env
+        return obj.from_env  # type: ignore[no-any-return]
     if _is_env_factory(obj):
-        return obj
+        return obj  # type: ignore[no-any-return]
     if hasattr(obj, "predict") or callable(obj):
-        return lambda env: obj
+        policy = as_policy(obj)
+        return lambda env: policy
     raise ConfigError(f"policy {obj!r} is neither a factory, a policy with predict, nor a callable")

@@ -21,6 +21,8 @@ import gymnasium as gym
 import numpy as np
 
 import humanoid_push_envs  # noqa: F401  (registers the ids)
+from humanoid_push_envs.core.errors import PolicyError
+from humanoid_push_envs.core.policy import Policy, as_policy, reset_policy
 from humanoid_push_envs.core.errors import ConfigError, check_choice, check_range
 from humanoid_push_envs.pushes import PULSE_SHAPES
 
@@ -90,17 +92,10 @@ class TrialRecord:
         return dataclasses.asdict(self)
 
 
-class PolicyError(RuntimeError):
-    pass
-
-
-def _act(policy, obs, state, first: bool, space: gym.spaces.Box):
-    """Call an SB3-style ``predict`` or a plain callable; check the action."""
+def _act(policy: Policy, obs, state, first: bool, space: gym.spaces.Box):
+    """Call the policy's ``predict``; check the action (a :class:`PolicyError` says what was wrong)."""
     try:
-        if hasattr(policy, "predict"):
-            action, state = policy.predict(obs, state=state, episode_start=np.array([first]), deterministic=True)
-        else:
-            action = policy(obs)
+        action, state = policy.predict(obs, state=state, episode_start=np.array([first]), deterministic=True)
     except Exception as e:  # the policy's own failure is the trial's outcome, not the sweep's
         raise PolicyError(f"{type(e).__name__}: {e}") from e
     action = np.asarray(action, dtype=np.float64)
@@ -139,9 +134,8 @@ def run_trial(scenario: PushScenario, policy_factory, impulse: float, direction_
     push_end = push_start + scenario.duration
     window_end = push_end + rule.recovery_window
     try:
-        policy = policy_factory(env)
-        if hasattr(policy, "reset"):
-            policy.reset()
+        policy = as_policy(policy_factory(env))
+        reset_policy(policy)
     except Exception as e:
         return TrialRecord(impulse, impulse, direction_deg, seed, False, "policy_error",
                            f"{type(e).__name__}: {e}", impulse / mass, 0.0, 0, None, 0.0)
