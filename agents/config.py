@@ -26,7 +26,7 @@ def algorithm(name: str) -> type:
         raise ConfigError(f"algo={name!r}; choose one of {ALGOS}")
     import stable_baselines3
 
-    return getattr(stable_baselines3, name)  # type: ignore[no-any-return]
+    return getattr(stable_baselines3, name)
 VEC_ENVS = ("dummy", "subproc")
 
 

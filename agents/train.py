@@ -92,7 +92,7 @@ def _train(cfg: TrainConfig, out: Path, venv, eval_env, resume: bool, extra_time
     else:
         model = _model(cfg, venv, out / "tb")
     steps = extra_timesteps if resume and extra_timesteps else cfg.total_timesteps
-    per_env = lambda k: max(1, k // cfg.n_envs)  # noqa: E731  callbacks count calls, one per n_envs steps
+    per_env = lambda k: max(1, k // cfg.n_envs)
     callbacks = CallbackList([
         CheckpointCallback(per_env(cfg.checkpoint_freq), str(out / "checkpoints"), name_prefix="model",
                            save_vecnormalize=True),

@@ -42,7 +42,7 @@ class JointPDHoldPolicy:
         self._prev_q: np.ndarray | None = None
 
     @classmethod
-    def from_env(cls, env, **kwargs) -> "JointPDHoldPolicy":
+    def from_env(cls, env, **kwargs) -> JointPDHoldPolicy:
         """Build from a (possibly wrapped) HumanoidPush MuJoCo env."""
         u = env.unwrapped
         layout = u.obs_layout
@@ -70,4 +70,4 @@ class JointPDHoldPolicy:
         tau = self.kp * (self.home - q) - self.kd * qd
         return np.clip(tau / self.limits, -1.0, 1.0).astype(np.float32), state
 
-    __call__ = lambda self, obs: self.predict(obs)[0]  # noqa: E731 - a plain callable too
+    __call__ = lambda self, obs: self.predict(obs)[0]

@@ -19,11 +19,11 @@ import time
 
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 
-import gymnasium as gym  # noqa: E402
-import mujoco  # noqa: E402
-import numpy as np  # noqa: E402
+import gymnasium as gym
+import mujoco
+import numpy as np
 
-import humanoid_push_envs  # noqa: E402,F401
+import humanoid_push_envs  # noqa: F401
 
 STATE = mujoco.mjtState.mjSTATE_INTEGRATION
 

@@ -48,7 +48,8 @@ def run(make_policy, ticks: int) -> dict[str, np.ndarray]:
     out = {"predict": np.array(total), "env step": np.array(step)}
     if rows:
         r = np.array(rows)
-        out.update({"model update": r[:, 0], "COM feedback + contact or ID QP": r[:, 1], "torque solve + bias": r[:, 2]})
+        out.update({"model update": r[:, 0], "COM feedback + contact or ID QP": r[:, 1],
+                    "torque solve + bias": r[:, 2]})
     return out
 
 

@@ -6,8 +6,15 @@ Importing the package registers the ids in :data:`humanoid_push_envs.registratio
     env = gym.make("humanoid_push_envs:HumanoidPush/Stand-v0", model="thesis72")
 """
 
-from humanoid_push_envs.core.errors import (ActionError, ConfigError, HumanoidPushError, NumericalError,
-                                            PhysicsDivergedError, PolicyError, ResetNeededError)
+from humanoid_push_envs.core.errors import (
+                                            ActionError,
+                                            ConfigError,
+                                            HumanoidPushError,
+                                            NumericalError,
+                                            PhysicsDivergedError,
+                                            PolicyError,
+                                            ResetNeededError,
+)
 from humanoid_push_envs.registration import ENV_IDS, register_envs
 
 __version__ = "0.1.0"

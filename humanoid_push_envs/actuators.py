@@ -16,9 +16,8 @@ an object with the :class:`ActuatorModel` interface.
 from __future__ import annotations
 
 import inspect
-
-from dataclasses import dataclass
-from typing import Callable, Protocol
+from collections.abc import Callable
+from typing import Protocol
 
 import mujoco
 import numpy as np

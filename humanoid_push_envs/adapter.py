@@ -14,6 +14,7 @@ send); :class:`HydraulicActionWrapper` lets any torque-space policy drive a ``ac
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import gymnasium as gym
 import numpy as np
@@ -105,7 +106,7 @@ class HydraulicActionWrapper(gym.ActionWrapper):
 
     def __init__(self, env: gym.Env, **adapter_options):
         super().__init__(env)
-        u = env.unwrapped
+        u: Any = env.unwrapped
         if getattr(u, "action_mode", None) != "hydraulic":
             raise ConfigError("HydraulicActionWrapper needs an env made with action_mode='hydraulic'")
         if "joint_vel" not in u.obs_layout:

@@ -24,7 +24,6 @@ import numpy as np
 
 from humanoid_push_envs.core.errors import ConfigError, config_from_value
 
-
 OFFSET_CHANNELS = ("joint_pos", "joint_torque", "ft_l", "ft_r")
 
 
@@ -32,7 +31,7 @@ def _vec3(name: str, value) -> tuple[float, float, float]:
     v = tuple(float(x) for x in value)
     if len(v) != 3 or not all(np.isfinite(v)):
         raise ConfigError(f"model_error.{name}={value!r} must be three finite numbers")
-    return v  # type: ignore[return-value]
+    return v
 
 
 @dataclass(frozen=True)
@@ -71,7 +70,7 @@ class ModelErrorConfig:
         object.__setattr__(self, "sensor_offsets", clean)
 
     @classmethod
-    def from_value(cls, value) -> "ModelErrorConfig":
+    def from_value(cls, value) -> ModelErrorConfig:
         return config_from_value(cls, value, "model_error")
 
     def as_dict(self) -> dict:

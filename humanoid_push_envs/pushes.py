@@ -10,8 +10,8 @@ robot's heading (pelvis yaw) when the push starts: 0° pushes forward (+x of the
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import asdict, dataclass, field
-from typing import Callable
 
 import numpy as np
 
@@ -78,7 +78,7 @@ class PushConfig:
             raise ConfigError(f"push.max_pushes={self.max_pushes!r} must be a non-negative integer or None")
 
     @classmethod
-    def from_value(cls, value: "PushConfig | dict | None") -> "PushConfig":
+    def from_value(cls, value: PushConfig | dict | None) -> PushConfig:
         """Accept a config, a dict of fields (unknown keys rejected) or ``None`` (defaults)."""
         return config_from_value(cls, value, "push")
 

@@ -56,7 +56,7 @@ class SensorNoise:
             check_range(f"sensor_noise.{f.name}", getattr(self, f.name), 0.0, 1e3)
 
     @classmethod
-    def from_value(cls, value: "SensorNoise | dict | None") -> "SensorNoise":
+    def from_value(cls, value: SensorNoise | dict | None) -> SensorNoise:
         """Accept a config, a dict of channel stds (unknown keys rejected) or ``None`` (no noise)."""
         return config_from_value(cls, value, "sensor_noise")
 

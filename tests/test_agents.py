@@ -9,12 +9,12 @@ import yaml
 
 pytest.importorskip("stable_baselines3")
 
-from humanoid_push_envs.apps.agents import main as agents_main  # noqa: E402
-from agents.config import load_config  # noqa: E402
-from agents.residual import ResidualActionWrapper  # noqa: E402
-from agents.train import resume, train  # noqa: E402
-from humanoid_push_envs.core.errors import ConfigError  # noqa: E402
-from humanoid_push_envs.evaluation import PushScenario, evaluate  # noqa: E402
+from agents.config import load_config
+from agents.residual import ResidualActionWrapper
+from agents.train import resume, train
+from humanoid_push_envs.apps.agents import main as agents_main
+from humanoid_push_envs.core.errors import ConfigError
+from humanoid_push_envs.evaluation import PushScenario, evaluate
 
 TINY = {"algo": "PPO", "env": {"id": "HumanoidPush/LIPM-v0", "kwargs": {"action_mode": "target"}},
         "total_timesteps": 256, "n_envs": 2, "hyperparameters": {"n_steps": 64, "batch_size": 64, "n_epochs": 1},

@@ -5,11 +5,15 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from baselines.calibration import (FootPoseSample, calibrate_dynamic_offsets, calibrate_joint_offsets,
-                                   dynamic_offset_system)
+from baselines.calibration import (
+    FootPoseSample,
+    calibrate_dynamic_offsets,
+    calibrate_joint_offsets,
+    dynamic_offset_system,
+)
 from baselines.robot_model import RobotModel
-from humanoid_push_envs.envs import StandEnv
 from humanoid_push_envs.core.errors import ConfigError
+from humanoid_push_envs.envs import StandEnv
 
 NAMES = StandEnv().joint_names
 LEGS = np.array([i for i, n in enumerate(NAMES) if n[:2] in ("l_", "r_") and

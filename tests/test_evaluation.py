@@ -7,14 +7,14 @@ import json
 import numpy as np
 import pytest
 
+from baselines.simple_models.regions import ankle_limit_pulse
+from humanoid_push_envs.apps.evaluate import main as cli_main
+from humanoid_push_envs.core.errors import ConfigError
+from humanoid_push_envs.evaluation import EvaluationResult, PushScenario, SuccessRule, evaluate, run_trial
+from humanoid_push_envs.evaluation.policies import policy_factory
 from humanoid_push_envs.models import simple_params
 
 THESIS72 = simple_params("thesis72")
-from baselines.simple_models.regions import ankle_limit_pulse
-from humanoid_push_envs.core.errors import ConfigError
-from humanoid_push_envs.evaluation import EvaluationResult, PushScenario, SuccessRule, evaluate, run_trial
-from humanoid_push_envs.apps.evaluate import main as cli_main
-from humanoid_push_envs.evaluation.policies import policy_factory
 
 LIPM = PushScenario(env_id="HumanoidPush/LIPM-v0",
                     env_kwargs={"model": "thesis72", "action_mode": "target", "control_dt": 0.002,

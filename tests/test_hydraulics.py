@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 
 from humanoid_push_envs.adapter import HydraulicActionWrapper, HydraulicAdapter
-from humanoid_push_envs.core.errors import ActionError, ConfigError
 from humanoid_push_envs.apps.hydraulic_rig import bias_error, phase_lag, rise_time
+from humanoid_push_envs.core.errors import ActionError, ConfigError
 from humanoid_push_envs.hydraulics import HydraulicParams, ValveModel
 from tests.conftest import strict_warnings
 

@@ -5,13 +5,13 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from baselines.simple_models.controllers import cop_feedback
+from baselines.simple_models.regions import cmp_margin
+from humanoid_push_envs.core.errors import ActionError, ConfigError
+from humanoid_push_envs.envs import LIPMEnv, LIPMFlywheelEnv, LIPMStepEnv
 from humanoid_push_envs.models import simple_params
 
 p = simple_params("thesis72")
-from baselines.simple_models.controllers import cop_feedback
-from baselines.simple_models.regions import cmp_margin
-from humanoid_push_envs.envs import LIPMEnv, LIPMFlywheelEnv, LIPMStepEnv
-from humanoid_push_envs.core.errors import ActionError, ConfigError
 
 
 def _forward_push(J, duration=1e-3):
@@ -65,7 +65,8 @@ def test_push_changes_momentum_by_the_impulse():
 
 
 def test_push_records_in_physical_units():
-    env = LIPMEnv(model="thesis72", push={"impulse_range": (10.0, 10.0), "first_time": 0.1, "duration": 0.1, "max_pushes": 1})
+    env = LIPMEnv(model="thesis72",
+                  push={"impulse_range": (10.0, 10.0), "first_time": 0.1, "duration": 0.1, "max_pushes": 1})
     env.reset(seed=3)
     records = []
     for _ in range(40):
@@ -97,7 +98,7 @@ def test_flywheel_env_extends_the_recoverable_region():
     J = 24.5  # ankle bound 22.55 N·s, hip bound 25.79 N·s
     env = LIPMFlywheelEnv(model="thesis72", action_mode="target", max_cop_rate=100.0, push=_forward_push(J))
     obs, _ = env.reset(seed=0)
-    assert not LIPMEnv(model="thesis72", push=_forward_push(J))._fall_reason((J / 72 / p.omega + 1e-9, 0.0)) is None
+    assert LIPMEnv(model="thesis72", push=_forward_push(J))._fall_reason((J / 72 / p.omega + 1e-9, 0.0)) is not None
     from baselines.simple_models.controllers import BangBangFlywheel
 
     ctrl, t0 = BangBangFlywheel(p), None

@@ -6,8 +6,8 @@ import gymnasium as gym
 import numpy as np
 import pytest
 
-from humanoid_push_envs.envs import LIPMVectorEnv
 from humanoid_push_envs.core.errors import ActionError
+from humanoid_push_envs.envs import LIPMVectorEnv
 
 KW = dict(action_mode="target", reset_noise_scale=0.01,
           push={"impulse_range": (5.0, 30.0), "first_time": 0.05, "interval_range": (0.2, 0.4), "duration": 0.05,

@@ -8,11 +8,11 @@ from baselines.mpc.prediction import predict
 from baselines.mpc.support import double_support_strip, signed_distance, support_polygon
 from baselines.mpc.timeline import build_timeline, locate
 from baselines.qp import QPStatus, solve_qp
+from humanoid_push_envs.core.errors import ConfigError, NumericalError
 from humanoid_push_envs.dynamics import lipm
 from humanoid_push_envs.models.simple import simple_params
 
 THESIS72 = simple_params("thesis72")
-from humanoid_push_envs.core.errors import ConfigError, NumericalError
 
 LEFT, RIGHT = (0.0, 0.125), (0.0, -0.125)
 

@@ -10,6 +10,7 @@ from humanoid_push_envs.models.simple import simple_params
 
 THESIS72 = simple_params("thesis72")
 
+
 W = THESIS72.omega
 
 

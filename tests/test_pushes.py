@@ -7,8 +7,8 @@ import math
 import numpy as np
 import pytest
 
-from humanoid_push_envs.envs import StandEnv
 from humanoid_push_envs.core.errors import ConfigError
+from humanoid_push_envs.envs import StandEnv
 from humanoid_push_envs.pushes import PushConfig, PushScheduler, pulse_impulse
 
 

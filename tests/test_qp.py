@@ -6,11 +6,11 @@ import numpy as np
 import pytest
 
 from baselines.qp import QPProblem, QPSolveError, QPStatus, make_solver, solve_qp
+from baselines.simple_models.controllers import FlywheelMPC
+from humanoid_push_envs.core.errors import ConfigError
 from humanoid_push_envs.models import simple_params
 
 THESIS72 = simple_params("thesis72")
-from baselines.simple_models.controllers import FlywheelMPC
-from humanoid_push_envs.core.errors import ConfigError
 
 BACKENDS = ["daqp", "osqp"]
 

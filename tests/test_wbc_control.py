@@ -5,13 +5,14 @@ import numpy as np
 import pytest
 
 import humanoid_push_envs  # noqa: F401
-from baselines.wbc.contact_forces import GRAVITY, ContactForceConfig, ContactForceSolver, ContactSolve
+from baselines.robot_model import mujoco_to_pin_q
+from baselines.wbc.contact_forces import ContactForceConfig, ContactForceSolver, ContactSolve
 from baselines.wbc.dbfc import DBFC, CopIntegral, lift_task, task_com_wrench, torso_posture
 from baselines.wbc.dynamics import RobotDynamics
 from baselines.wbc.ik import FeatureTarget, InverseKinematics
-from baselines.robot_model import mujoco_to_pin_q
 from baselines.wbc.swing import SwingTrajectory
 from baselines.wbc.weighted_id import WeightedInverseDynamics
+from humanoid_push_envs.core.constants import GRAVITY
 from humanoid_push_envs.core.errors import ConfigError
 
 

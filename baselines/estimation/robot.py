@@ -5,7 +5,8 @@ Kalman filter F_{i|j} per horizontal axis.
 Frame: the *support frame* has its origin at the mid-point of the two sole centres (from kinematics,
 whether or not a foot is loaded) and world-aligned axes (the IMU gives the orientation). Standing, it is
 fixed to the ground; the thesis references the left foot instead (Eq. 6.32), which differs only by a
-constant. (A walking estimator needs the feet EKF of 6.6 instead, :mod:`baselines.estimation.feet`.) The filters take u = 0 (the COP as a random walk, its rate unmeasured).
+constant. (A walking estimator needs the feet EKF of 6.6 instead, :mod:`baselines.estimation.feet`.) The
+filters take u = 0 (the COP as a random walk, its rate unmeasured).
 """
 
 from __future__ import annotations
@@ -19,7 +20,6 @@ from baselines.estimation.models import build_model
 from baselines.robot_model import RobotModel
 from humanoid_push_envs.core.capture import lipm_omega
 from humanoid_push_envs.core.constants import GRAVITY
-
 
 
 @dataclass
@@ -51,7 +51,8 @@ class StateEstimator:
         self.robot = RobotModel(self.desc)
         self.process, self.sensors = process, sensors
         self._model_kwargs = model_kwargs
-        self._foot_mass = float(self.robot.model.inertias[self.robot.model.frames[self.robot.ankle[0]].parentJoint].mass)
+        model = self.robot.model
+        self._foot_mass = float(model.inertias[model.frames[self.robot.ankle[0]].parentJoint].mass)
         self._filters: list[KalmanFilter] = []
 
     # --- measurements -----------------------------------------------------------------------------

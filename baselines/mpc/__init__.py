@@ -4,4 +4,4 @@ from baselines.mpc.config import PRMPCConfig
 from baselines.mpc.controller import PRMPC, lipm_state
 from baselines.mpc.plan import MPCPlan, PlanStatus
 
-__all__ = ["MPCPlan", "PRMPC", "PRMPCConfig", "PlanStatus", "lipm_state"]
+__all__ = ["PRMPC", "MPCPlan", "PRMPCConfig", "PlanStatus", "lipm_state"]

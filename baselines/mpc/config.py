@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import dataclasses
 from dataclasses import dataclass
-
 from typing import Any
 
 from humanoid_push_envs.core.errors import ConfigError, check_choice, check_range
@@ -124,7 +123,8 @@ class PRMPCConfig:
     def for_robot(self, p: SimpleModelParams) -> PRMPCConfig:
         """This config with the robot-derived fields left at ``None`` filled from ``p``: the COP region
         half-sizes min(δ⁺, −δ⁻) and w/2 about the ankle, the nominal step width W."""
+        half_length = min(p.foot_front, -p.foot_back)
         return self.replace(
-            foot_half_length=min(p.foot_front, -p.foot_back) if self.foot_half_length is None else self.foot_half_length,
+            foot_half_length=half_length if self.foot_half_length is None else self.foot_half_length,
             foot_half_width=p.foot_width / 2 if self.foot_half_width is None else self.foot_half_width,
             nominal_step_width=p.stance_width if self.nominal_step_width is None else self.nominal_step_width)

@@ -23,9 +23,9 @@ from baselines.mpc.prediction import predict
 from baselines.mpc.timeline import PhaseKey, build_timeline, first_interval, locate
 from baselines.qp.backends import DaqpSolver
 from baselines.qp.problem import QPProblem, QPStatus
+from humanoid_push_envs.core.errors import ConfigError, NumericalError
 from humanoid_push_envs.dynamics import StateSpace, lipm
 from humanoid_push_envs.models.simple import SimpleModelParams, simple_params
-from humanoid_push_envs.core.errors import ConfigError, NumericalError
 
 
 def lipm_state(com, com_vel, cop) -> np.ndarray:
@@ -166,7 +166,7 @@ class PRMPC:
         lo = np.minimum(left, right) - [self.cfg.foot_half_length, self.cfg.foot_half_width]
         hi = np.maximum(left, right) + [self.cfg.foot_half_length, self.cfg.foot_half_width]
         cop = np.clip(X[:, self.pred.iz], lo, hi)
-        rep = lambda v: np.repeat(np.asarray(v, float)[None], N + 1, axis=0)  # noqa: E731
+        rep = lambda v: np.repeat(np.asarray(v, float)[None], N + 1, axis=0)
         return MPCPlan(elapsed + dt * np.arange(N + 1), rep(X[:, self.pred.ic]), rep(X[:, self.pred.iv]),
                        rep(np.zeros(2)), rep(cop), np.zeros((N, 2)), np.zeros((0, 2)), (), np.zeros(0),
                        PlanStatus.HOLD, qp_status.value, float("inf"))

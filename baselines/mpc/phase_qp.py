@@ -76,7 +76,7 @@ class PhaseQP:
             free = {name: self._state_rows(idx, z0, ax) for name, idx in (("c", pred.ic), ("v", pred.iv),
                                                                         ("z", pred.iz))}
 
-            def seq_terms(coef):  # coef (r, K+2) over seq -> (G part on v, P part on θ)
+            def seq_terms(coef, z0=z0, ax=ax):  # coef (r, K+2) over seq -> (G part on v, P part on θ)
                 G = np.zeros((coef.shape[0], self.nz))
                 G[:, z0 + N * nu:z0 + self.nza] = coef[:, 2:]
                 P = np.zeros((coef.shape[0], lay.size))

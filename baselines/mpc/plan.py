@@ -91,7 +91,7 @@ class MPCPlan:
         k, s = self._segment(t)
         return self.cop[k] + self.cop_rate[min(k, len(self.cop_rate) - 1)] * s
 
-    def shifted(self, t: float) -> "MPCPlan":
+    def shifted(self, t: float) -> MPCPlan:
         """The same plan used from time t on (the PREVIOUS fallback)."""
         return MPCPlan(self.t, self.com, self.com_vel, self.com_acc, self.cop, self.cop_rate, self.footsteps,
                        self.footstep_feet, self.touchdown_times, PlanStatus.PREVIOUS, self.qp_status, self.cost,

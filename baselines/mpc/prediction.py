@@ -15,8 +15,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.linalg import expm
 
-from humanoid_push_envs.dynamics import StateSpace
 from humanoid_push_envs.core.errors import ConfigError
+from humanoid_push_envs.dynamics import StateSpace
 
 
 @dataclass(frozen=True)

@@ -22,10 +22,10 @@ from baselines.mpc.config import PRMPCConfig
 from baselines.mpc.controller import PRMPC, lipm_state
 from baselines.mpc.support import project, signed_distance, support_polygon
 from baselines.simple_models.limits import bisect_velocity
-from humanoid_push_envs.dynamics import lipm
-from humanoid_push_envs.models.simple import SimpleModelParams, simple_params
 from humanoid_push_envs.core.capture import capture_point
 from humanoid_push_envs.core.errors import check_choice, check_range
+from humanoid_push_envs.dynamics import lipm
+from humanoid_push_envs.models.simple import SimpleModelParams, simple_params
 
 
 @dataclass
@@ -123,5 +123,5 @@ def max_impulse(cfg: PRMPCConfig, direction=(1.0, 0.0), params: SimpleModelParam
     d = np.asarray(direction, float) / np.linalg.norm(direction)
     params = simple_params(params)
     mpc, stand = PRMPC(cfg, params=params), PRMPC(cfg.replace(n_steps=0), params=params)
-    ok = lambda v: simulate_push(cfg, v0=v * d, params=params, mpc=mpc, stand=stand, **kw).recovered  # noqa: E731
+    ok = lambda v: simulate_push(cfg, v0=v * d, params=params, mpc=mpc, stand=stand, **kw).recovered
     return params.mass * max_recoverable(ok)

@@ -55,7 +55,7 @@ class QPProblem:
             raise ConfigError(f"QP has l > u in rows {rows}")
 
     @classmethod
-    def trusted(cls, H, f, A, l, u) -> "QPProblem":
+    def trusted(cls, H, f, A, l, u) -> QPProblem:
         """Build without validation, for internal callers whose data are finite and consistent by construction
         (the per-tick QPs of the controllers; validation costs more than a small solve)."""
         p = object.__new__(cls)
@@ -112,7 +112,7 @@ class QPResult:
     def ok(self) -> bool:
         return self.status is QPStatus.SOLVED
 
-    def raise_for_status(self) -> "QPResult":
+    def raise_for_status(self) -> QPResult:
         if not self.ok:
             raise QPSolveError(self)
         return self

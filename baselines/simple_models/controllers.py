@@ -9,10 +9,10 @@ import math
 import numpy as np
 
 from baselines.qp import QPProblem, QPStatus, make_solver
-from humanoid_push_envs.dynamics import lipm_flywheel
-from humanoid_push_envs.models.simple import SimpleModelParams
 from baselines.simple_models.regions import bang_bang_half_period, capture_point
 from humanoid_push_envs.core.errors import check_range
+from humanoid_push_envs.dynamics import lipm_flywheel
+from humanoid_push_envs.models.simple import SimpleModelParams
 
 
 def cop_feedback(p: SimpleModelParams, x: float, xd: float, gain: float = 3.0) -> float:

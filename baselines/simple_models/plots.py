@@ -7,10 +7,10 @@ from pathlib import Path
 import numpy as np
 
 from baselines.simple_models.controllers import FlywheelMPC
-from humanoid_push_envs.models.simple import SimpleModelParams
 from baselines.simple_models.regions import cmp_margin
 from baselines.simple_models.simulate import flywheel_bang_bang_falls, flywheel_mpc_falls
 from baselines.simple_models.stepping import capture_step, hofmann_step, lipm_trajectory
+from humanoid_push_envs.models.simple import SimpleModelParams
 
 
 def _plt():
@@ -103,7 +103,7 @@ def fig_3_13(p: SimpleModelParams, path: Path) -> None:
         y, _ = lipm_trajectory(w, 0.0, 0.0, half, t)
         ax.plot(y, x, "b")
         # Return phase on the new foot until the lateral speed vanishes (Eq. 3.34: the COM stops W/2 away).
-        t_stop = brentq(lambda tt: float(lipm_trajectory(w, s.y2, s.yd2, s.y_step, tt)[1]), 0.0, 5.0)
+        t_stop = brentq(lambda tt, s=s: float(lipm_trajectory(w, s.y2, s.yd2, s.y_step, tt)[1]), 0.0, 5.0)
         t2 = np.linspace(0, t_stop, 100)
         x3, _ = lipm_trajectory(w, s.x2, s.xd2, s.x_step, t2)
         y3, _ = lipm_trajectory(w, s.y2, s.yd2, s.y_step, t2)

@@ -22,7 +22,7 @@ class CapturePointPolicy:
         self.rate, self.dt, self.gain, self.n = max_cop_rate, dt, gain, n_action
 
     @classmethod
-    def from_env(cls, env, gain: float = 3.0) -> "CapturePointPolicy":
+    def from_env(cls, env, gain: float = 3.0) -> CapturePointPolicy:
         u = env.unwrapped
         if not isinstance(u, SimpleModelPushEnv):
             raise ConfigError(f"CapturePointPolicy needs a HumanoidPush LIPM env, got {type(u).__name__}")

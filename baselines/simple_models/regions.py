@@ -15,8 +15,7 @@ import math
 import numpy as np
 
 from humanoid_push_envs.core.capture import capture_point
-from humanoid_push_envs.core.errors import check_choice
-from humanoid_push_envs.dynamics.margins import MARGIN_FORMS, cmp_margin, t_max
+from humanoid_push_envs.dynamics.margins import cmp_margin, t_max
 from humanoid_push_envs.models.simple import SimpleModelParams
 
 

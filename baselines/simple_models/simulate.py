@@ -12,8 +12,7 @@ import math
 import numpy as np
 
 from baselines.simple_models.controllers import BangBangFlywheel, FlywheelMPC, cop_feedback
-from humanoid_push_envs.dynamics import flywheel_limit_clip
-from humanoid_push_envs.dynamics import lipm_flywheel
+from humanoid_push_envs.dynamics import flywheel_limit_clip, lipm_flywheel
 from humanoid_push_envs.models.simple import SimpleModelParams
 
 

@@ -9,8 +9,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import brentq
 
-from humanoid_push_envs.models.simple import SimpleModelParams
 from humanoid_push_envs.core.errors import ConfigError
+from humanoid_push_envs.models.simple import SimpleModelParams
 
 
 def lipm_trajectory(omega: float, x0: float, xd0: float, x_p: float, t):

@@ -19,9 +19,8 @@ import numpy as np
 
 from baselines.qp import QPStatus, make_solver
 from baselines.qp.problem import QPProblem
-from humanoid_push_envs.core.constants import GRAVITY
-from humanoid_push_envs.core.geometry import skew
 from humanoid_push_envs.core.errors import ConfigError, check_range
+from humanoid_push_envs.core.geometry import skew
 
 
 class ContactSolve(enum.Enum):

@@ -26,9 +26,9 @@ import numpy as np
 import pinocchio as pin
 
 from baselines.wbc.dynamics import RobotDynamics
-from humanoid_push_envs.core.geometry import cross, skew
 from humanoid_push_envs.core.constants import GRAVITY
-from humanoid_push_envs.core.errors import ConfigError, NumericalError, check_range
+from humanoid_push_envs.core.errors import NumericalError, check_range
+from humanoid_push_envs.core.geometry import cross, skew
 
 
 @dataclass

@@ -84,10 +84,10 @@ class RobotDynamics:
         self.hands = [self.model.getFrameId(f"{s}_forearm") for s in SIDES]
         self._zero = np.zeros(self.nv)
 
-    def update_mujoco(self, qpos: np.ndarray, qvel: np.ndarray) -> "RobotDynamics":
+    def update_mujoco(self, qpos: np.ndarray, qvel: np.ndarray) -> RobotDynamics:
         return self.update(mujoco_to_pin_q(qpos), mujoco_velocity_to_pin(qpos, qvel))
 
-    def update(self, q: np.ndarray, v: np.ndarray) -> "RobotDynamics":
+    def update(self, q: np.ndarray, v: np.ndarray) -> RobotDynamics:
         m, d = self.model, self.data
         self.q, self.v = np.asarray(q, float), np.asarray(v, float)
         # one pass for M, nle, the joint Jacobians, COM, its velocity and Jacobian, Ag and h

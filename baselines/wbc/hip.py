@@ -22,9 +22,9 @@ from __future__ import annotations
 import numpy as np
 
 from baselines.simple_models.controllers import FlywheelMPC
-from humanoid_push_envs.models.simple import SimpleModelParams
 from humanoid_push_envs.core.capture import lipm_omega
 from humanoid_push_envs.core.errors import check_choice, check_range
+from humanoid_push_envs.models.simple import SimpleModelParams
 
 
 class HipPlanner:

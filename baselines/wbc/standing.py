@@ -27,13 +27,13 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from baselines.wbc.contact_forces import ContactForceConfig, ContactForceSolver
-from humanoid_push_envs.core.capture import capture_point, lipm_omega
-from humanoid_push_envs.core.constants import GRAVITY
 from baselines.wbc.dbfc import DBFC, CopIntegral, task_com_wrench, torso_posture
 from baselines.wbc.dynamics import ModelMismatch, RobotDynamics
 from baselines.wbc.hip import HipStrategy
 from baselines.wbc.state import PrivilegedState, SensorState
 from baselines.wbc.weighted_id import WeightedIDConfig, WeightedInverseDynamics
+from humanoid_push_envs.core.capture import capture_point, lipm_omega
+from humanoid_push_envs.core.constants import GRAVITY
 from humanoid_push_envs.core.errors import ConfigError, check_choice, check_range
 
 HIP_WEIGHTS = {"COM": (1e-2, 1e-2, 1e-2), "ANG": 1e-4, "HIP": 1e-3, "TOR": 1e-4, "COP": 1e-2}
@@ -104,7 +104,7 @@ class StandingBalancePolicy:
         self._started = False
 
     @classmethod
-    def from_env(cls, env, **kwargs) -> "StandingBalancePolicy":
+    def from_env(cls, env, **kwargs) -> StandingBalancePolicy:
         return cls(env, StandingConfig(**kwargs))
 
     def reset(self) -> None:
@@ -187,9 +187,10 @@ class StandingBalancePolicy:
     def _measured_cop(d: RobotDynamics, diag: dict) -> np.ndarray:
         F = diag["contact_forces"]
         fz = max(F[:, 2].sum(), 1e-6)
-        return np.array([(d.foot_pos[:, 0] * F[:, 2] - F[:, 4]).sum(), (d.foot_pos[:, 1] * F[:, 2] + F[:, 3]).sum()]) / fz
+        return np.array([(d.foot_pos[:, 0] * F[:, 2] - F[:, 4]).sum(),
+                         (d.foot_pos[:, 1] * F[:, 2] + F[:, 3]).sum()]) / fz
 
-    __call__ = lambda self, obs: self.predict(obs)[0]  # noqa: E731
+    __call__ = lambda self, obs: self.predict(obs)[0]
 
 
 def ankle(env) -> StandingBalancePolicy:

@@ -25,8 +25,8 @@ import numpy as np
 
 from baselines.qp import QPProblem, make_solver
 from baselines.wbc.contact_forces import ContactForceConfig, ContactForceSolver
-from humanoid_push_envs.core.constants import GRAVITY
 from baselines.wbc.dynamics import RobotDynamics
+from humanoid_push_envs.core.constants import GRAVITY
 from humanoid_push_envs.core.errors import ConfigError
 
 TABLE_7_1 = {"DYN": 1.0, "CON": 1.0, "COM": (0.0, 0.0, 1e-2), "ANG": 1e-4, "HIP": 1e-2, "TOR": 1e-4, "COP": 1e-2}

@@ -15,12 +15,14 @@ import math
 import os
 import sys
 from pathlib import Path
+from typing import Any
 
 import gymnasium as gym
 import numpy as np
 
 import humanoid_push_envs  # noqa: F401  (registers the ids)
 from baselines.pd_hold import JointPDHoldPolicy
+from humanoid_push_envs.core.policy import Policy
 from humanoid_push_envs.models import PRESETS
 
 POLICIES = {"reference": "DBFC-VMC ankle strategy", "pd_hold": "joint-PD hold"}
@@ -31,18 +33,19 @@ def run_episode(model: str, seed: int, duration: float, impulse_range: tuple[flo
     """Run one episode; return the time series and the push records."""
     env = gym.make("HumanoidPush/Stand-v0", model=model, action_mode=action_mode, episode_length_s=duration,
                    push={"impulse_range": impulse_range, "first_time": 1.0, "interval_range": (1.5, 2.5)})
+    pol: Policy
     if policy == "reference":
         from baselines.wbc.standing import ankle
 
-        policy = ankle(env)
+        pol = ankle(env)
     else:
-        policy = JointPDHoldPolicy.from_env(env)
+        pol = JointPDHoldPolicy.from_env(env)
     obs, info = env.reset(seed=seed)
-    series = {k: [] for k in ("t", "com_x", "com_y", "cop_x", "cop_y", "force_x", "force_y")}
+    series: dict[str, list[float]] = {k: [] for k in ("t", "com_x", "com_y", "cop_x", "cop_y", "force_x", "force_y")}
     pushes, outcome = [], {"fell": False, "reason": None, "time": None}
     done = False
     while not done:
-        action, _ = policy.predict(obs)
+        action, _ = pol.predict(obs)
         obs, _, terminated, truncated, info = env.step(action)
         done = terminated or truncated
         series["t"].append(info["time"])
@@ -58,7 +61,8 @@ def run_episode(model: str, seed: int, duration: float, impulse_range: tuple[flo
         if terminated:
             outcome = {"fell": True, "reason": info.get("termination"), "time": info.get("time")}
     env.close()
-    mass = env.unwrapped.desc.total_mass
+    u: Any = env.unwrapped
+    mass = float(u.total_mass)
     return {"model": model, "seed": seed, "mass_kg": mass, "series": series, "pushes": pushes, "outcome": outcome}
 
 

@@ -4,6 +4,7 @@
         --directions 8 --seeds 0 1 2 --impulses 0:60:10 --out runs/eval/pd_hold
     hpe-eval ... --min-success 0.9 --at-impulse 15        # CI gate: success rate >= 0.9 at 15 N·s
     hpe-eval ... --min-max-impulse 20                      # CI gate: max recoverable >= 20 N·s, every direction
+    hpe-eval --config configs/eval/ankle_thesis72.yaml [--seeds 5 6]   # options from YAML; flags override
 
 Exit codes: 0 pass, 1 a gate failed, 2 bad arguments (unknown env, bad policy path, ...).
 """
@@ -15,16 +16,19 @@ import json
 import sys
 from pathlib import Path
 
+from humanoid_push_envs.core.config_files import apply_config_defaults, load_yaml_mapping
 from humanoid_push_envs.core.errors import ConfigError
 from humanoid_push_envs.evaluation.policies import policy_factory
 from humanoid_push_envs.evaluation.protocol import PushScenario, SuccessRule
 from humanoid_push_envs.evaluation.sweep import evaluate
 
 
-def _impulses(text: str | None) -> list[float]:
-    """``"a:b:step"`` (inclusive) or a comma list."""
+def _impulses(text: str | list | None) -> list[float]:
+    """``"a:b:step"`` (inclusive) or a comma list (a YAML list of numbers too)."""
     if not text:
         return []
+    if isinstance(text, list):
+        return [float(v) for v in text]
     if ":" in text:
         a, b, step = (float(v) for v in text.split(":"))
         if step <= 0 or b < a:
@@ -34,7 +38,8 @@ def _impulses(text: str | None) -> list[float]:
     return [float(v) for v in text.split(",")]
 
 
-def _directions(values: list[str]) -> list[float]:
+def _directions(values: list | str | float) -> list[float]:
+    values = [str(v) for v in (values if isinstance(values, list) else [values])]
     if len(values) == 1 and values[0].isdigit() and int(values[0]) in (1, 2, 4, 8, 16):
         n = int(values[0])
         return [360.0 * i / n for i in range(n)]
@@ -44,7 +49,9 @@ def _directions(values: list[str]) -> list[float]:
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="hpe-eval", description=__doc__.splitlines()[0],
                                 formatter_class=argparse.RawDescriptionHelpFormatter, epilog=__doc__)
-    p.add_argument("--policy", required=True, help="module:attribute (factory(env), class with from_env, "
+    p.add_argument("--config", type=Path, default=None,
+                   help="YAML file of these options (keys as the option names, e.g. env_kwargs); flags override it")
+    p.add_argument("--policy", default=None, help="module:attribute (factory(env), class with from_env, "
                                                    "object with predict, or callable)")
     p.add_argument("--env", default="HumanoidPush/Stand-v0")
     p.add_argument("--env-kwargs", default="{}", help="JSON dict of env keyword arguments")
@@ -71,9 +78,14 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     p = build_parser()
-    args = p.parse_args(argv)
     try:
-        env_kwargs = json.loads(args.env_kwargs)
+        pre, _ = p.parse_known_args(argv)
+        if pre.config is not None:
+            apply_config_defaults(p, load_yaml_mapping(pre.config), f"config {pre.config}")
+        args = p.parse_args(argv)
+        if not args.policy:
+            raise ConfigError("a policy is needed: --policy module:attribute (or 'policy:' in --config)")
+        env_kwargs = args.env_kwargs if isinstance(args.env_kwargs, dict) else json.loads(args.env_kwargs)
         if not isinstance(env_kwargs, dict):
             raise ValueError("--env-kwargs must be a JSON object")
         impulses = _impulses(args.impulses)

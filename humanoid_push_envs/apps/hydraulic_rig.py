@@ -36,7 +36,7 @@ def simulate(tau_des_fn, duration: float, tau_max: float = 200.0, inertia: float
                                velocity_compensation=velocity_compensation, dt=control_dt)
     n_sub = int(round(control_dt / physics_dt))
     theta, theta_dot, tau = np.zeros(1), np.zeros(1), np.zeros(1)
-    out = {"t": [], "tau": [], "tau_des": [], "theta_dot": []}
+    out: dict[str, list] = {"t": [], "tau": [], "tau_des": [], "theta_dot": []}
     for k in range(int(round(duration / control_dt))):
         t = k * control_dt
         td = np.array([tau_des_fn(t)])

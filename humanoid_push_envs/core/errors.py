@@ -81,7 +81,7 @@ def check_choice(name: str, value: object, choices: tuple[str, ...]) -> str:
     """Return ``value`` if it is one of ``choices``, else raise :class:`ConfigError` listing them."""
     if value not in choices:
         raise ConfigError(f"{name}={value!r} is not allowed; choose one of {', '.join(map(repr, choices))}")
-    return value  # type: ignore[return-value]
+    return value
 
 
 def config_from_value(cls: type[T], value: Any, name: str) -> T:
@@ -94,7 +94,7 @@ def config_from_value(cls: type[T], value: Any, name: str) -> T:
     if isinstance(value, cls):
         return value
     if isinstance(value, Mapping):
-        names = {f.name for f in dataclasses.fields(cls)}
+        names = {f.name for f in dataclasses.fields(cls)}  # type: ignore[arg-type]
         unknown = set(value) - names
         if unknown:
             raise ConfigError(f"{name} has unknown fields {sorted(unknown)}; allowed {sorted(names)}")
@@ -102,7 +102,8 @@ def config_from_value(cls: type[T], value: Any, name: str) -> T:
     raise ConfigError(f"{name} must be a {cls.__name__} or dict, got {type(value).__name__}")
 
 
-def merge_weights(defaults: Mapping[str, float], overrides: Mapping[str, float] | None, name: str = "reward_weights") -> dict[str, float]:
+def merge_weights(defaults: Mapping[str, float], overrides: Mapping[str, float] | None,
+                  name: str = "reward_weights") -> dict[str, float]:
     """``defaults`` updated by ``overrides``; an unknown term or a non-finite weight raises :class:`ConfigError`."""
     weights = dict(defaults)
     for k, v in (overrides or {}).items():

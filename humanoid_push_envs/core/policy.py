@@ -47,7 +47,7 @@ class CallablePolicy:
 def as_policy(obj: Any) -> Policy:
     """``obj`` itself if it has ``predict``, a :class:`CallablePolicy` if it is a plain callable."""
     if callable(getattr(obj, "predict", None)):
-        return obj  # type: ignore[no-any-return]
+        return obj
     if callable(obj):
         return CallablePolicy(obj)
     raise TypeError(f"{obj!r} is neither a policy with predict(...) nor a callable observation -> action")

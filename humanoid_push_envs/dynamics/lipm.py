@@ -17,12 +17,11 @@ discretization is the zero-order-hold matrix exponential of the augmented matrix
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 from scipy.linalg import block_diag, expm
-
-import math
 
 from humanoid_push_envs.core.errors import ConfigError, check_range
 from humanoid_push_envs.models.simple import SimpleModelParams
@@ -38,7 +37,7 @@ class StateSpace:
     input_names: tuple[str, ...]
     dt: float | None = None
 
-    def discretize(self, dt: float, method: str = "exact") -> "StateSpace":
+    def discretize(self, dt: float, method: str = "exact") -> StateSpace:
         """Zero-order hold: ``"exact"`` (matrix exponential) or ``"euler"`` (A_d = I + A dt, B_d = B dt)."""
         if self.dt is not None:
             raise ConfigError("discretize() needs a continuous model (dt is None)")

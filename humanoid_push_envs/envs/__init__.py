@@ -4,12 +4,12 @@ from __future__ import annotations
 
 from gymnasium.wrappers import TimeLimit
 
+from humanoid_push_envs.core.errors import check_range
 from humanoid_push_envs.envs.base import HumanoidPushEnv
 from humanoid_push_envs.envs.lipm_envs import LIPMEnv, LIPMFlywheelEnv, LIPMStepEnv
 from humanoid_push_envs.envs.lipm_vector import LIPMVectorEnv
 from humanoid_push_envs.envs.stand import StandEnv
 from humanoid_push_envs.envs.walk import WalkEnv
-from humanoid_push_envs.core.errors import check_range
 
 
 def _time_limited(env: HumanoidPushEnv, episode_length_s: float) -> TimeLimit:
@@ -42,5 +42,5 @@ make_lipm = _simple(LIPMEnv, 5.0)
 make_lipm_flywheel = _simple(LIPMFlywheelEnv, 5.0)
 make_lipm_step = _simple(LIPMStepEnv, 5.0)
 
-__all__ = ["HumanoidPushEnv", "LIPMEnv", "LIPMFlywheelEnv", "LIPMStepEnv", "LIPMVectorEnv", "StandEnv", "WalkEnv", "make_lipm",
-           "make_lipm_flywheel", "make_lipm_step", "make_stand", "make_walk"]
+__all__ = ["HumanoidPushEnv", "LIPMEnv", "LIPMFlywheelEnv", "LIPMStepEnv", "LIPMVectorEnv", "StandEnv", "WalkEnv",
+           "make_lipm", "make_lipm_flywheel", "make_lipm_step", "make_stand", "make_walk"]

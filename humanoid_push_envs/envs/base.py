@@ -22,11 +22,17 @@ import mujoco
 import numpy as np
 
 from humanoid_push_envs.actuators import make_actuator
-from humanoid_push_envs.core.errors import (ActionError, ConfigError, PhysicsDivergedError, ResetNeededError,
-                                            check_range, merge_weights)
+from humanoid_push_envs.core.errors import (
+    ActionError,
+    ConfigError,
+    PhysicsDivergedError,
+    ResetNeededError,
+    check_range,
+    merge_weights,
+)
+from humanoid_push_envs.core.geometry import cross
 from humanoid_push_envs.model_error import Latency, ModelErrorConfig, apply_com_offset
 from humanoid_push_envs.models import describe, resolve_params
-from humanoid_push_envs.core.geometry import cross
 from humanoid_push_envs.physics import PhysicsSnapshot, RobotPhysics
 from humanoid_push_envs.pushes import PushConfig, PushScheduler
 from humanoid_push_envs.sensors import ObservationLayout, SensorNoise, SensorReader

@@ -41,7 +41,8 @@ class SimpleModelPushEnv(gym.Env, metaclass=abc.ABCMeta):
         reward_weights: overrides of the named reward terms.
     """
 
-    metadata = {"render_modes": []}
+    metadata: dict = {"render_modes": []}
+    _lim: tuple[tuple[float, float], tuple[float, float]]  # the support's COP bounds, set by each model
     DEFAULT_REWARD_WEIGHTS = {"alive": 1.0, "capture_point": 10.0, "effort": 0.01}
     ACTION_MODES = ("rate", "target")
 

@@ -2,12 +2,11 @@
 
 from __future__ import annotations
 
-
 import numpy as np
 
+from humanoid_push_envs.core.errors import check_range
 from humanoid_push_envs.dynamics import cmp_margin, flywheel_limit_clip, lipm, with_external_acceleration
 from humanoid_push_envs.envs.lipm_base import SimpleModelPushEnv
-from humanoid_push_envs.core.errors import check_range
 
 
 class LIPMEnv(SimpleModelPushEnv):
@@ -142,7 +141,8 @@ def _hull(points: np.ndarray) -> np.ndarray:
     def cross(o, a, b):
         return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
 
-    lower, upper = [], []
+    lower: list[tuple] = []
+    upper: list[tuple] = []
     for pt in pts:
         while len(lower) >= 2 and cross(lower[-2], lower[-1], pt) <= 0:
             lower.pop()

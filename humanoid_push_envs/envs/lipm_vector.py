@@ -19,8 +19,8 @@ from gymnasium.utils import seeding
 from gymnasium.vector import AutoresetMode, VectorEnv
 
 from humanoid_push_envs.core.capture import capture_point
-from humanoid_push_envs.envs.lipm_envs import LIPMEnv
 from humanoid_push_envs.core.errors import ActionError, check_range
+from humanoid_push_envs.envs.lipm_envs import LIPMEnv
 
 
 class LIPMVectorEnv(VectorEnv):

@@ -6,9 +6,9 @@ import math
 
 import numpy as np
 
+from humanoid_push_envs.core.errors import ConfigError, check_range
 from humanoid_push_envs.envs.base import HumanoidPushEnv
 from humanoid_push_envs.physics import PhysicsSnapshot
-from humanoid_push_envs.core.errors import ConfigError, check_range
 
 
 class WalkEnv(HumanoidPushEnv):

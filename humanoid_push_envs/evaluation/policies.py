@@ -90,12 +90,12 @@ def policy_factory(obj: Any) -> PolicyFactory:
         obj = resolve_attribute(obj)
     if inspect.isclass(obj):
         if hasattr(obj, "from_env"):
-            return obj.from_env  # type: ignore[no-any-return]
+            return obj.from_env
         raise ConfigError(f"policy class {obj.__name__} needs a from_env(env) classmethod")
     if hasattr(obj, "from_env") and not hasattr(obj, "predict"):
-        return obj.from_env  # type: ignore[no-any-return]
+        return obj.from_env
     if _is_env_factory(obj):
-        return obj  # type: ignore[no-any-return]
+        return obj
     if hasattr(obj, "predict") or callable(obj):
         policy = as_policy(obj)
         return lambda env: policy

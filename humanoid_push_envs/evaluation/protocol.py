@@ -16,14 +16,14 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass, field
+from typing import Any
 
 import gymnasium as gym
 import numpy as np
 
 import humanoid_push_envs  # noqa: F401  (registers the ids)
-from humanoid_push_envs.core.errors import PolicyError
+from humanoid_push_envs.core.errors import ConfigError, PolicyError, check_choice, check_range
 from humanoid_push_envs.core.policy import Policy, as_policy, reset_policy
-from humanoid_push_envs.core.errors import ConfigError, check_choice, check_range
 from humanoid_push_envs.pushes import PULSE_SHAPES
 
 
@@ -69,6 +69,10 @@ class SuccessRule:
     def __post_init__(self) -> None:
         check_range("recovery_window", self.recovery_window, 0.0, 100.0, lo_open=True)
         check_range("speed_threshold", self.speed_threshold, 0.0, 10.0, lo_open=True)
+
+
+#: The protocol's default success rule (3 s window, 0.1 m/s).
+DEFAULT_RULE = SuccessRule()
 
 
 @dataclass
@@ -124,12 +128,13 @@ def _contact_state(info):
 
 
 def run_trial(scenario: PushScenario, policy_factory, impulse: float, direction_deg: float, seed: int,
-              rule: SuccessRule = SuccessRule()) -> TrialRecord:
+              rule: SuccessRule = DEFAULT_RULE) -> TrialRecord:
     """Run one trial. ``policy_factory(env)`` returns a fresh policy (SB3 ``predict`` or a callable)."""
     length = scenario.settle_time + scenario.duration + rule.recovery_window + 0.05
     env = gym.make(scenario.env_id, **scenario.env_kwargs, push=scenario.push_config(impulse, direction_deg),
                    episode_length_s=length)
-    mass = env.unwrapped.total_mass
+    u: Any = env.unwrapped
+    mass = u.total_mass
     push_start = scenario.settle_time
     push_end = push_start + scenario.duration
     window_end = push_end + rule.recovery_window
@@ -149,7 +154,7 @@ def run_trial(scenario: PushScenario, policy_factory, impulse: float, direction_
     t = 0.0
     while True:
         try:
-            action, state = _act(policy, obs, state, first, env.action_space)
+            action, state = _act(policy, obs, state, first, u.action_space)
         except PolicyError as e:
             reason, detail = "policy_error", str(e)
             break
@@ -180,6 +185,7 @@ def run_trial(scenario: PushScenario, policy_factory, impulse: float, direction_
             break
     env.close()
     ttr = None if slow_since is None or reason is not None else max(0.0, slow_since - push_end)
-    return TrialRecord(target_impulse=impulse, impulse=applied, direction_deg=direction_deg, seed=seed, success=reason is None, reason=reason,
+    return TrialRecord(target_impulse=impulse, impulse=applied, direction_deg=direction_deg, seed=seed,
+                       success=reason is None, reason=reason,
                        detail=detail, delta_v=applied / mass, peak_com_offset=peak, steps_taken=steps,
                        time_to_recover=ttr, end_time=t)

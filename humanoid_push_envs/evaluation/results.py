@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -30,11 +31,12 @@ class EvaluationResult:
 
     @classmethod
     def build(cls, policy, scenario: PushScenario, rule: SuccessRule, impulses, directions, seeds, grid,
-              bisection, maxima, resolution, bisect_success) -> "EvaluationResult":
+              bisection, maxima, resolution, bisect_success) -> EvaluationResult:
         import gymnasium as gym
 
         env = gym.make(scenario.env_id, **scenario.env_kwargs)
-        mass = float(env.unwrapped.total_mass)
+        u: Any = env.unwrapped
+        mass = float(u.total_mass)
         env.close()
         for m in maxima.values():
             m["delta_v"] = m["impulse"] / mass
@@ -94,7 +96,7 @@ class EvaluationResult:
         return path
 
     @classmethod
-    def load(cls, path: str | Path) -> "EvaluationResult":
+    def load(cls, path: str | Path) -> EvaluationResult:
         d = json.loads(Path(path).read_text())
         if d.get("format_version") != FORMAT_VERSION:
             raise ValueError(f"{path}: unsupported results format {d.get('format_version')!r}")

@@ -11,7 +11,7 @@ from concurrent.futures import ProcessPoolExecutor
 
 from humanoid_push_envs.core.errors import ConfigError, check_range
 from humanoid_push_envs.evaluation.policies import policy_factory
-from humanoid_push_envs.evaluation.protocol import PushScenario, SuccessRule, TrialRecord, run_trial
+from humanoid_push_envs.evaluation.protocol import DEFAULT_RULE, PushScenario, SuccessRule, TrialRecord, run_trial
 from humanoid_push_envs.evaluation.results import EvaluationResult
 
 _FACTORIES: dict = {}
@@ -56,7 +56,7 @@ class _Runner:
 
 
 def evaluate(policy, scenario: PushScenario, impulses=(), directions=(0.0,), seeds=(0, 1, 2),
-             rule: SuccessRule = SuccessRule(), bisect: bool = True, resolution: float = 0.5,
+             rule: SuccessRule = DEFAULT_RULE, bisect: bool = True, resolution: float = 0.5,
              max_impulse: float = 200.0, bisect_success: float = 1.0, workers: int | None = None,
              progress: bool = False, policy_name: str | None = None) -> EvaluationResult:
     """Evaluate ``policy`` (a ``"module:attribute"`` string, or a picklable policy/factory object).

@@ -27,8 +27,14 @@ import numpy as np
 from humanoid_push_envs.core.constants import GRAVITY
 from humanoid_push_envs.core.errors import ConfigError
 from humanoid_push_envs.models import anthropometry as anth
-from humanoid_push_envs.models.params import (ARM_KINDS, LEG_KINDS, MIRRORED_KINDS, TORSO_KINDS,
-                                             HumanoidParams, SegmentLengths)
+from humanoid_push_envs.models.params import (
+    ARM_KINDS,
+    LEG_KINDS,
+    MIRRORED_KINDS,
+    TORSO_KINDS,
+    HumanoidParams,
+    SegmentLengths,
+)
 
 _AXES = {"yaw": (0, 0, 1), "roll": (1, 0, 0), "pitch": (0, 1, 0), "knee": (0, 1, 0), "elbow": (0, 1, 0)}
 _BODY_GEOM = dict(contype=2, conaffinity=1, condim=3)  # collides with the floor only, never with itself
@@ -275,7 +281,7 @@ def describe(params: HumanoidParams) -> HumanoidDescription:
     if params.segment_lengths is None:
         spec1, info1 = _build_spec(params, segments_for_height(1.0), 1.0)
         ratio = _home_com(spec1, info1["home_qpos"])[0][2]
-        height = float(params.com_height) / ratio
+        height = float(params.com_height or 0.0) / ratio  # com_height is set on this branch
         seg = segments_for_height(height)
     else:
         seg = params.segment_lengths

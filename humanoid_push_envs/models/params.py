@@ -8,8 +8,8 @@ kg·m², N·m·s/rad.
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Mapping
 from dataclasses import dataclass, field
-from typing import Mapping
 
 from humanoid_push_envs.core.errors import ConfigError, check_range, config_from_value
 
@@ -138,7 +138,7 @@ class HumanoidParams:
         """Horizontal distance from the ankle joint to the heel (m)."""
         return self.foot_length - self.ankle_to_toe
 
-    def replace(self, **changes) -> "HumanoidParams":
+    def replace(self, **changes) -> HumanoidParams:
         """A copy with ``changes`` applied (validated again)."""
         return dataclasses.replace(self, **changes)
 
@@ -152,7 +152,7 @@ class _FrozenJoints(dict):
     def _readonly(self, *args, **kwargs):
         raise TypeError("HumanoidParams.joints is read-only; use params.replace(joints={...})")
 
-    __setitem__ = __delitem__ = update = pop = popitem = clear = setdefault = _readonly  # type: ignore[assignment]
+    __setitem__ = __delitem__ = update = pop = popitem = clear = setdefault = _readonly
 
     def __reduce__(self):
         return (_FrozenJoints, (dict(self),))
@@ -171,7 +171,7 @@ THESIS72 = HumanoidParams(name="thesis72", total_mass=72.0, com_height=1.0, foot
 PRESETS: Mapping[str, HumanoidParams] = {"primus": PRIMUS, "thesis72": THESIS72}
 
 
-def resolve_params(model: "str | HumanoidParams | Mapping") -> HumanoidParams:
+def resolve_params(model: str | HumanoidParams | Mapping) -> HumanoidParams:
     """Turn the env's ``model`` keyword (a preset name, a parameter set, or a dict of fields) into params."""
     if isinstance(model, HumanoidParams):
         return model

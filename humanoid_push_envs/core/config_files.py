@@ -1,0 +1,46 @@
+"""YAML configuration files (the ``configs/`` folder): one loader, one rule for unknown keys.
+
+Every command that takes ``--config FILE`` reads it with :func:`load_yaml_mapping`; a file's keys are the
+command's option names (``env_kwargs`` for ``--env-kwargs``) and become its defaults, so flags given on the
+command line still win (:func:`apply_config_defaults`).
+"""
+
+from __future__ import annotations
+
+import argparse
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from humanoid_push_envs.core.errors import ConfigError
+
+
+def load_yaml_mapping(path: str | Path) -> dict[str, Any]:
+    """The top-level mapping of a YAML file; :class:`ConfigError` for a missing file, a folder, invalid YAML or
+    a document that is not a mapping (a list, a scalar)."""
+    path = Path(path)
+    if not path.exists():
+        raise ConfigError(f"config file {path} does not exist")
+    if not path.is_file():
+        raise ConfigError(f"config path {path} is a {'folder' if path.is_dir() else 'special file'}, not a file")
+    try:
+        data = yaml.safe_load(path.read_text())
+    except yaml.YAMLError as e:
+        raise ConfigError(f"{path} is not valid YAML: {e}") from None
+    if data is None:
+        return {}
+    if not isinstance(data, Mapping):
+        raise ConfigError(f"{path} must hold a mapping of option names to values, got a {type(data).__name__}")
+    return {str(k): v for k, v in data.items()}
+
+
+def apply_config_defaults(parser: argparse.ArgumentParser, config: Mapping[str, Any], source: str) -> None:
+    """Make ``config``'s entries the defaults of ``parser``'s options; an unknown key raises
+    :class:`ConfigError` naming it and the allowed keys."""
+    allowed = sorted(a.dest for a in parser._actions if a.dest not in ("help", "config"))
+    unknown = sorted(set(config) - set(allowed))
+    if unknown:
+        raise ConfigError(f"{source} has unknown keys {unknown}; allowed {allowed}")
+    parser.set_defaults(**dict(config))
