@@ -22,6 +22,17 @@ def _plt():
     return plt
 
 
+def _finish(fig, path: Path, *, grid=None, legend=None) -> None:
+    """Grid/legend on the given axes, tight layout, save at 110 dpi, close (the end of every figure here)."""
+    if grid is not None:
+        grid.grid(alpha=0.3)
+    if legend is not None:
+        legend.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    _plt().close(fig)
+
+
 def _regions(ax, p: SimpleModelParams, xlim=(-0.3, 0.3), with_cmp: bool = False):
     w = p.omega
     x = np.linspace(*xlim, 2)
@@ -50,9 +61,7 @@ def fig_3_4(p: SimpleModelParams, path: Path) -> None:
         ax.plot(x[keep], xd[keep], color="tab:red" if v0 > p.foot_front * p.omega else "k", lw=1)
     ax.set_title("Fig. 3.4: COP balancing, impulses from rest")
     ax.legend(loc="lower left", fontsize=8)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    _finish(fig, path)
 
 
 def _flywheel_fig(p, path: Path, title: str, rollout):
@@ -70,9 +79,7 @@ def _flywheel_fig(p, path: Path, title: str, rollout):
     ax2.grid(alpha=0.3)
     ax.set_title(title)
     ax.legend(loc="lower left", fontsize=8)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    _finish(fig, path)
 
 
 def fig_3_6(p: SimpleModelParams, path: Path) -> None:
@@ -113,11 +120,8 @@ def fig_3_13(p: SimpleModelParams, path: Path) -> None:
     ax.set_xlabel("y (m)")
     ax.set_ylabel("x (m)")
     ax.set_title("Fig. 3.13: LIPM stepping (blue capture step, red return)")
-    ax.grid(alpha=0.3)
     ax.axis("equal")
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    _finish(fig, path, grid=ax)
 
 
 def fig_3_16(p: SimpleModelParams, path: Path) -> None:
@@ -139,11 +143,7 @@ def fig_3_16(p: SimpleModelParams, path: Path) -> None:
     ax.set_xlabel("COM x relative to the stance foot (m)")
     ax.set_ylabel("ẋ / √z")
     ax.set_title("Fig. 3.16: Hofmann step transitions")
-    ax.legend(fontsize=8)
-    ax.grid(alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    _finish(fig, path, grid=ax, legend=ax)
 
 
 def fig_3_17(p: SimpleModelParams, path: Path) -> None:
@@ -163,11 +163,7 @@ def fig_3_17(p: SimpleModelParams, path: Path) -> None:
     ax.set_xlabel("initial COM speed (m/s)")
     ax.set_ylabel("step distance (m)")
     ax.set_title("Fig. 3.17: optimal step distance (Hofmann)")
-    ax.legend(fontsize=8)
-    ax.grid(alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    _finish(fig, path, grid=ax, legend=ax)
 
 
 FIGURES = {"fig3_4": fig_3_4, "fig3_6": fig_3_6, "fig3_8": fig_3_8, "fig3_13": fig_3_13, "fig3_16": fig_3_16,
