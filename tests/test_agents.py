@@ -140,3 +140,23 @@ def test_tiny_sac_run(tmp_path):
     sc = PushScenario(env_id="HumanoidPush/LIPM-v0", env_kwargs={"action_mode": "target"}, settle_time=0.2)
     r = evaluate(str(tmp_path / "sac"), sc, impulses=[5.0], directions=[0.0], seeds=[0], bisect=False, workers=1)
     assert len(r.records) == 1
+
+
+def test_vec_envs_are_closed_when_learning_raises(tmp_path, monkeypatch):
+    """Regression: a failing learn() used to leak the (subprocess) training envs."""
+    from stable_baselines3.common.vec_env import DummyVecEnv
+
+    import agents.train as train_mod
+
+    closed = []
+    real_close = DummyVecEnv.close
+    monkeypatch.setattr(DummyVecEnv, "close", lambda self: (closed.append(self), real_close(self))[1])
+
+    def boom(*args, **kwargs):
+        raise RuntimeError("learning failed")
+
+    monkeypatch.setattr(train_mod, "_model", lambda *a, **k: type("M", (), {"num_timesteps": 0, "learn": boom})())
+    cfg = load_config(_write(tmp_path, {**TINY, "vec_env": "dummy"}))
+    with pytest.raises(RuntimeError, match="learning failed"):
+        train_mod.train(cfg, tmp_path / "run", progress_bar=False)
+    assert len(closed) >= 2  # the training and the evaluation envs

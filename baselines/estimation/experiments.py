@@ -10,10 +10,10 @@ import numpy as np
 from scipy.linalg import solve_discrete_are
 
 from baselines.estimation.kalman import KalmanFilter
-from baselines.estimation.models import build_model
+from baselines.estimation.models import OMEGA_1M, build_model
 
 
-def sinusoid_truth(t: np.ndarray, a: float = 0.01, beta: float = 2 * np.pi, omega: float = np.sqrt(9.81),
+def sinusoid_truth(t: np.ndarray, a: float = 0.01, beta: float = 2 * np.pi, omega: float = OMEGA_1M,
                    ux: float = 0.0) -> dict:
     x = a * np.sin(beta * t)
     xd = a * beta * np.cos(beta * t)
@@ -40,7 +40,7 @@ def run_estimator(process: str, sensors: str, duration: float = 4.0, dx: float =
     return {"t": t, "truth": truth, "estimate": est, "names": model.state_names, "model": model}
 
 
-def lqr_gain(dt: float = 0.0025, omega: float = np.sqrt(9.81), Q=(1e2, 1.0, 1.0), R: float = 1.0) -> np.ndarray:
+def lqr_gain(dt: float = 0.0025, omega: float = OMEGA_1M, Q=(1e2, 1.0, 1.0), R: float = 1.0) -> np.ndarray:
     """Fixed LQR gain K (1 x 3) on the A0/B0 model (Eqs. 6.3-6.4), Q_x = diag(1e2, 1, 1), R_u = 1 (6.4)."""
     m = build_model("A0", "S1", dt=dt, omega=omega)
     P = solve_discrete_are(m.A, m.B, np.diag(Q), np.array([[R]]))
@@ -48,7 +48,7 @@ def lqr_gain(dt: float = 0.0025, omega: float = np.sqrt(9.81), Q=(1e2, 1.0, 1.0)
 
 
 def run_tracking(process: str, sensors: str = "S12", duration: float = 6.0, dx: float = 0.0, ux: float = 0.0,
-                 compensate_force: bool = False, dt: float = 0.0025, omega: float = np.sqrt(9.81)) -> dict:
+                 compensate_force: bool = False, dt: float = 0.0025, omega: float = OMEGA_1M) -> dict:
     """Closed loop of Eq. (6.27): u = ẋ_c^d + K (x^d − x̂) on a true LIPM with a COM offset Δx (output error)
     and an external acceleration u_x; with ``compensate_force`` the desired COP is shifted by û_x/ω² (6.28).
     The desired trajectory is the sinusoid with Δx = u_x = 0 (the modeling error is not known in advance).

@@ -28,7 +28,11 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.linalg import expm
 
+from humanoid_push_envs.core.capture import lipm_omega
 from humanoid_push_envs.core.errors import ConfigError, check_choice, check_range
+
+#: The default LIPM frequency of the estimation experiments, ω = √(g / 1 m) (1/s).
+OMEGA_1M = lipm_omega(1.0)
 
 PROCESS_MODELS = ("A0", "A1", "A2", "A12")
 SENSORS = ("S1", "S2", "S3")
@@ -109,7 +113,7 @@ def sensor_matrix(process: str, sensors: tuple[str, ...], omega: float, mass: fl
     return np.array(rows)
 
 
-def build_model(process: str = "A2", sensors="S12", dt: float = 0.0025, omega: float = np.sqrt(9.81),
+def build_model(process: str = "A2", sensors="S12", dt: float = 0.0025, omega: float = OMEGA_1M,
                 mass: float = 72.0, discretization: str = "euler", process_noise: dict | None = None,
                 output_noise: dict | None = None) -> EstimatorModel:
     """The filter F_{i|j} of Table 6.1 for process model ``process`` and ``sensors``."""

@@ -27,6 +27,7 @@ from baselines.mpc.support import double_support_strip
 from baselines.mpc.timeline import Timeline
 from baselines.qp.parametric import ParametricQP
 from baselines.qp.problem import QPProblem
+from humanoid_push_envs.core.capture import capture_point
 
 
 class ThetaLayout:
@@ -96,8 +97,8 @@ class PhaseQP:
                 ws += [cfg.w_com] * N + [cfg.w_vel] * N
             else:  # Eqs. (4.37)-(4.40): capture point onto the centre of support (+ v_des/ω when walking)
                 Gg, Pg = seq_terms(tl.knot_center)
-                Gs.append(Gc + Gv / omega - Gg)
-                Ps.append(Tc + Tv / omega - Pg - vd / omega)
+                Gs.append(capture_point(Gc, Gv, omega) - Gg)
+                Ps.append(capture_point(Tc, Tv, omega) - Pg - vd / omega)
                 ws += [cfg.w_com] * N
             Gu = np.zeros((N * nu, self.nz))
             Gu[:, z0:z0 + N * nu] = np.eye(N * nu)
@@ -137,8 +138,8 @@ class PhaseQP:
                 ups.append(-step_P + np.where(s > 0, W, -gap) * one)
             if terminal:  # capture point at the horizon end inside the final region (not in the thesis)
                 Gt, Pt = seq_terms(tl.knot_center[-1:])
-                cap_G = (Gc + Gv / omega)[-1:] - (0 if self.exact[-1] else Gt)
-                cap_T = (Tc + Tv / omega)[-1:]
+                cap_G = capture_point(Gc, Gv, omega)[-1:] - (0 if self.exact[-1] else Gt)
+                cap_T = capture_point(Tc, Tv, omega)[-1:]
                 base_lo = lo_ex[-1:] if self.exact[-1] else Pt
                 base_hi = hi_ex[-1:] if self.exact[-1] else Pt
                 rows.append(cap_G)

@@ -22,7 +22,7 @@ from typing import Any
 import numpy as np
 
 from humanoid_push_envs.core.config_files import apply_config_defaults, load_yaml_mapping
-from humanoid_push_envs.core.errors import ConfigError
+from humanoid_push_envs.core.errors import ConfigError, config_from_value
 
 POLICIES = {"zero torque": "baselines.policies:zero_torque", "joint-PD hold": "baselines.policies:pd_hold",
             "DBFC-VMC ankle": "baselines.wbc.standing:ankle", "weighted-ID hip": "baselines.wbc.standing:hip"}
@@ -42,7 +42,8 @@ def stand(strategy: str, seconds: float, state: str, seed: int = 0, pushes: bool
     kwargs = {"model": model, **({} if pushes else {"push": {"enabled": False}}), **(env_kwargs or {})}
     env = gym.make("HumanoidPush/Stand-v0", episode_length_s=seconds, **kwargs)
     kw = {**({"joint_kp_scale": 0.02} if strategy == "hip" else {}), **(controller or {})}
-    pol = StandingBalancePolicy(env, StandingConfig(strategy=strategy, state=state, **kw))
+    pol = StandingBalancePolicy(env, config_from_value(StandingConfig, {"strategy": strategy, "state": state, **kw},
+                                                       "controller"))
     obs, info = env.reset(seed=seed)
     com0, drift, speed, tilt, fell, t = None, 0.0, 0.0, 0.0, False, 0.0
     ticks = []
