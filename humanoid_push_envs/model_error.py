@@ -22,16 +22,13 @@ from dataclasses import dataclass, field
 import mujoco
 import numpy as np
 
-from humanoid_push_envs.core.errors import ConfigError, config_from_value
+from humanoid_push_envs.core.errors import ConfigError, check_vector, config_from_value
 
 OFFSET_CHANNELS = ("joint_pos", "joint_torque", "ft_l", "ft_r")
 
 
 def _vec3(name: str, value) -> tuple[float, float, float]:
-    v = tuple(float(x) for x in value)
-    if len(v) != 3 or not all(np.isfinite(v)):
-        raise ConfigError(f"model_error.{name}={value!r} must be three finite numbers")
-    return v
+    return check_vector(f"model_error.{name}", value, 3)  # type: ignore[return-value]
 
 
 @dataclass(frozen=True)

@@ -15,7 +15,14 @@ from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
-from humanoid_push_envs.core.errors import ConfigError, check_choice, check_range, config_from_value
+from humanoid_push_envs.core.errors import (
+    ConfigError,
+    check_bool,
+    check_choice,
+    check_range,
+    check_vector,
+    config_from_value,
+)
 
 PULSE_SHAPES = ("rect", "half_sine")
 
@@ -62,6 +69,9 @@ class PushConfig:
     max_pushes: int | None = None
 
     def __post_init__(self) -> None:
+        check_bool("push.enabled", self.enabled)
+        if not isinstance(self.body, str):
+            raise ConfigError(f"push.body={self.body!r} must be a body name (a string)")
         object.__setattr__(self, "impulse_range", _pair("push.impulse_range", self.impulse_range, 0.0, 1e4))
         object.__setattr__(self, "interval_range", _pair("push.interval_range", self.interval_range, 0.01, 1e4))
         check_range("push.duration", self.duration, 1e-4, 10.0)
@@ -70,11 +80,9 @@ class PushConfig:
         if self.direction_deg is not None:
             check_range("push.direction_deg", self.direction_deg, -360.0, 360.0)
         if self.point is not None:
-            p = tuple(float(v) for v in self.point)
-            if len(p) != 3 or not all(math.isfinite(v) for v in p):
-                raise ConfigError(f"push.point={self.point!r} must be three finite numbers (m, body frame)")
-            object.__setattr__(self, "point", p)
-        if self.max_pushes is not None and (int(self.max_pushes) != self.max_pushes or self.max_pushes < 0):
+            object.__setattr__(self, "point", check_vector("push.point", self.point, 3, "m, body frame"))
+        if self.max_pushes is not None and (isinstance(self.max_pushes, bool) or not isinstance(
+                self.max_pushes, (int, float)) or int(self.max_pushes) != self.max_pushes or self.max_pushes < 0):
             raise ConfigError(f"push.max_pushes={self.max_pushes!r} must be a non-negative integer or None")
 
     @classmethod

@@ -74,13 +74,16 @@ def test_pickle_round_trip_continues_bitwise(env_id):
     env.reset(seed=4)
     acts = _actions(env, 200, seed=1)
     for a in acts[:100]:
-        env.step(a)
+        if env.step(a)[2]:
+            env.reset(seed=5)
     clone = pickle.loads(pickle.dumps(env))
     for a in acts[100:]:
         o1, r1, t1, _, i1 = env.step(a)
         o2, r2, t2, _, i2 = clone.step(a)
         assert np.array_equal(o1, o2) and r1 == r2 and t1 == t2
         assert i1["push"]["index"] == i2["push"]["index"]
+        if t1:  # a fall ends the episode for both (the simple-model envs then refuse further steps)
+            break
     assert [p.as_dict() for p in env.unwrapped.push_history] == [p.as_dict() for p in clone.unwrapped.push_history]
 
 

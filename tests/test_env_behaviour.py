@@ -75,7 +75,7 @@ def test_invalid_keywords_name_the_field_and_range(kwargs, match):
 def test_invalid_keywords_through_gym_make():
     with pytest.raises(ConfigError, match="episode_length_s"):
         gym.make("HumanoidPush/Stand-v0", episode_length_s=-1)
-    with pytest.raises(TypeError, match="unexpected keyword"):
+    with pytest.raises(ConfigError, match=r"unknown keys \['gravity'\]; allowed \['action_mode'"):
         gym.make("HumanoidPush/Stand-v0", gravity=3)
     with pytest.raises(ConfigError, match=r"command_speed_range\[1\]"):
         gym.make("HumanoidPush/Walk-v0", command_speed_range=(0.5, 0.1))

@@ -77,6 +77,33 @@ def check_range(name: str, value: float, lo: float | None = None, hi: float | No
     return v
 
 
+def check_bool(name: str, value: object) -> bool:
+    """Return ``value`` if it is ``True`` or ``False`` (not a truthy string such as ``"no"``), else raise."""
+    if isinstance(value, bool):
+        return value
+    if type(value).__name__ == "bool_":  # numpy.bool_
+        return bool(value)
+    raise ConfigError(f"{name}={value!r} must be true or false")
+
+
+def check_vector(name: str, value: object, n: int, unit: str = "") -> tuple[float, ...]:
+    """Return ``value`` as ``n`` finite floats (a list, tuple or array of length n), else raise naming the field."""
+    try:
+        v = tuple(float(x) for x in value)  # type: ignore[attr-defined]
+    except (TypeError, ValueError):
+        v = ()
+    if len(v) != n or not all(x == x and abs(x) != float("inf") for x in v):
+        raise ConfigError(f"{name}={value!r} must be {n} finite numbers{f' ({unit})' if unit else ''}")
+    return v
+
+
+def check_keys(name: str, given: Mapping[str, Any], allowed: Any) -> None:
+    """Raise :class:`ConfigError` when ``given`` has keys outside ``allowed``, naming both."""
+    unknown = set(given) - set(allowed)
+    if unknown:
+        raise ConfigError(f"{name} has unknown keys {sorted(unknown)}; allowed {sorted(allowed)}")
+
+
 def check_choice(name: str, value: object, choices: tuple[str, ...]) -> str:
     """Return ``value`` if it is one of ``choices``, else raise :class:`ConfigError` listing them."""
     if value not in choices:
@@ -94,10 +121,15 @@ def config_from_value(cls: type[T], value: Any, name: str) -> T:
     if isinstance(value, cls):
         return value
     if isinstance(value, Mapping):
-        names = {f.name for f in dataclasses.fields(cls)}  # type: ignore[arg-type]
+        fields = dataclasses.fields(cls)  # type: ignore[arg-type]
+        names = {f.name for f in fields}
         unknown = set(value) - names
         if unknown:
             raise ConfigError(f"{name} has unknown fields {sorted(unknown)}; allowed {sorted(names)}")
+        missing = [f.name for f in fields if f.name not in value and f.init and f.default is dataclasses.MISSING
+                   and f.default_factory is dataclasses.MISSING]
+        if missing:
+            raise ConfigError(f"{name} is missing the required fields {missing}")
         return cls(**value)
     raise ConfigError(f"{name} must be a {cls.__name__} or dict, got {type(value).__name__}")
 

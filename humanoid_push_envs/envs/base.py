@@ -13,6 +13,7 @@ as ``mj_step``, with the position and velocity quantities left up to date for th
 from __future__ import annotations
 
 import abc
+import copy
 import dataclasses
 import math
 from typing import Any
@@ -23,22 +24,25 @@ import numpy as np
 
 from humanoid_push_envs.actuators import make_actuator
 from humanoid_push_envs.core.errors import (
-    ActionError,
     ConfigError,
     PhysicsDivergedError,
     ResetNeededError,
+    check_keys,
     check_range,
     merge_weights,
 )
 from humanoid_push_envs.core.geometry import cross
+from humanoid_push_envs.envs.actions import validate_action
 from humanoid_push_envs.model_error import Latency, ModelErrorConfig, apply_com_offset
 from humanoid_push_envs.models import describe, resolve_params
 from humanoid_push_envs.physics import PhysicsSnapshot, RobotPhysics
 from humanoid_push_envs.pushes import PushConfig, PushScheduler
 from humanoid_push_envs.sensors import ObservationLayout, SensorNoise, SensorReader
 
+#: MuJoCo's warnings that mean it reset the data (bad position, velocity, acceleration) or zeroed the controls
+#: (bad control): each ends the episode as diverged, also when it fires in the first substep of an episode.
 _DIVERGENCE_WARNINGS = (mujoco.mjtWarning.mjWARN_BADQACC, mujoco.mjtWarning.mjWARN_BADQPOS,
-                        mujoco.mjtWarning.mjWARN_BADQVEL)
+                        mujoco.mjtWarning.mjWARN_BADQVEL, mujoco.mjtWarning.mjWARN_BADCTRL)
 
 
 class HumanoidPushEnv(gym.Env, metaclass=abc.ABCMeta):
@@ -64,6 +68,8 @@ class HumanoidPushEnv(gym.Env, metaclass=abc.ABCMeta):
 
     metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 50}
     DEFAULT_REWARD_WEIGHTS: dict[str, float] = {}
+    #: The keys ``reset(options=...)`` accepts (a misspelt one is an error, never ignored).
+    RESET_OPTIONS: tuple[str, ...] = ()
 
     def __init__(self, model: Any = "primus", control_dt: float = 0.0025, physics_dt: float = 0.00125,
                  action_mode: str = "torque", actuator_options: dict | None = None, push: Any = None,
@@ -184,6 +190,7 @@ class HumanoidPushEnv(gym.Env, metaclass=abc.ABCMeta):
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=seed)
         options = dict(options or {})
+        check_keys("reset options", options, self.RESET_OPTIONS)
         self._needs_reset = False
         m, d, rng = self.model, self.data, self.np_random
         mujoco.mj_resetData(m, d)
@@ -208,7 +215,7 @@ class HumanoidPushEnv(gym.Env, metaclass=abc.ABCMeta):
             raise PhysicsDivergedError("the episode ended because the physics diverged; call reset()")
         if self._needs_reset:
             raise ResetNeededError("step() before reset(): call env.reset() to start an episode")
-        a, clipped = self._validate_action(action)
+        a, clipped = validate_action(action, self.action_space.shape, self.joint_names)
         m, d, push, act = self.model, self.data, self._push, self._actuator
         act.set_action(a)
         dt = m.opt.timestep
@@ -219,6 +226,7 @@ class HumanoidPushEnv(gym.Env, metaclass=abc.ABCMeta):
         if not per_substep:
             act.apply(m, d)
         t_end = d.time + (self.n_substeps - 0.5) * dt
+        warned = self._warning_counts()
         for _ in range(self.n_substeps):
             if push.active or d.time + dt > push.next_start:
                 force, done = push.force(d.time, dt, self.physics.heading, self.np_random)
@@ -239,8 +247,8 @@ class HumanoidPushEnv(gym.Env, metaclass=abc.ABCMeta):
         # MuJoCo resets the data (time included) when it meets a non-finite or huge position, velocity or
         # acceleration, and mj_step1 has just checked positions and velocities: a time that went backwards is
         # the cheap, exact signal of that; the warning counters say which check fired.
-        if d.time < t_end:
-            return self._diverged_step()
+        if d.time < t_end or self._warning_counts() != warned:
+            return self._diverged_step(warned)
         obs = self._observe()
         if self._latency.steps:
             obs = self._latency.push(obs).copy()
@@ -257,29 +265,19 @@ class HumanoidPushEnv(gym.Env, metaclass=abc.ABCMeta):
             self.render()
         return obs, float(sum(terms.values())), reason is not None, False, info
 
-    def _validate_action(self, action) -> tuple[np.ndarray, bool]:
-        """The action as float64, clipped to [-1, 1], and whether clipping changed it; errors on bad input."""
-        a = np.array(action, dtype=np.float64)
-        if a.shape != self.action_space.shape:
-            raise ActionError(f"action has shape {a.shape}; expected {self.action_space.shape} for the joints "
-                              f"{self.joint_names}")
-        peak = float(np.abs(a).max())  # NaN and inf propagate through abs and max
-        if not math.isfinite(peak):
-            bad = [self.joint_names[i] for i in np.flatnonzero(~np.isfinite(a))]
-            raise ActionError(f"action contains NaN or inf for joints {bad}; MuJoCo would silently zero every "
-                              "control, so the step was refused")
-        if peak > 1.0:
-            np.clip(a, -1.0, 1.0, out=a)
-            return a, True
-        return a, False
-
-    def _diverged_step(self):
-        self._diverged = True
-        terms = {k: 0.0 for k in self.DEFAULT_REWARD_WEIGHTS}
+    def _warning_counts(self) -> tuple[int, ...]:
         w = self.data.warning
-        fired = [mujoco.mjtWarning(i).name for i in _DIVERGENCE_WARNINGS if w[i].number > 0]
-        info = {"physics_diverged": True, "termination": "physics_diverged", "mujoco_warnings": fired,
-                "reward_terms": terms, "time": float("nan"), "push": self._push.state(None, np.zeros(3))}
+        return tuple(int(w[i].number) for i in _DIVERGENCE_WARNINGS)
+
+    def _diverged_step(self, before: tuple[int, ...]):
+        """End the episode: the last finite observation, and the last finite step's info with the flags set."""
+        self._diverged = True
+        now = self._warning_counts()
+        fired = [mujoco.mjtWarning(i).name for i, a, b in zip(_DIVERGENCE_WARNINGS, before, now) if b > a]
+        info = copy.deepcopy(self._last_info)  # never shares containers with the info of the step before
+        info.update(physics_diverged=True, termination="physics_diverged", mujoco_warnings=fired,
+                    reward_terms={k: 0.0 for k in self.DEFAULT_REWARD_WEIGHTS}, action_clipped=False)
+        info.pop("push_finished", None)
         return self._last_obs.copy(), 0.0, True, False, info
 
     # --- observation and info -----------------------------------------------------------------------
@@ -305,6 +303,7 @@ class HumanoidPushEnv(gym.Env, metaclass=abc.ABCMeta):
         info["model_error"] = {**me, "sensor_noise": dict(me["sensor_noise"]),
                                "sensor_offsets": dict(me["sensor_offsets"])}
         info["physics_diverged"] = False
+        self._last_info = info  # the last finite state's info, reused if the next step diverges
         return info
 
     def _fall_reason(self, snap: PhysicsSnapshot) -> str | None:

@@ -18,10 +18,28 @@ import gymnasium as gym
 import numpy as np
 
 from humanoid_push_envs.core.capture import capture_point
-from humanoid_push_envs.core.errors import ActionError, ConfigError, check_choice, check_range, merge_weights
+from humanoid_push_envs.core.errors import (
+    ActionError,
+    ConfigError,
+    ResetNeededError,
+    check_choice,
+    check_keys,
+    check_range,
+    check_vector,
+    merge_weights,
+)
+from humanoid_push_envs.envs.actions import validate_action
 from humanoid_push_envs.models.simple import SimpleModelParams, simple_params
 from humanoid_push_envs.pushes import PushConfig, PushScheduler
 from humanoid_push_envs.sensors import ObservationLayout
+
+
+def _com_state(value: Any) -> tuple[float, float, float, float]:
+    """Validate ``reset(options={"state": ...})``: four finite numbers, |x|, |y| ≤ 10 m, |ẋ|, |ẏ| ≤ 100 m/s."""
+    x, y, vx, vy = check_vector("options['state'] (x, y, ẋ, ẏ)", value, 4, "m, m, m/s, m/s")
+    for name, v, bound in (("x", x, 10.0), ("y", y, 10.0), ("ẋ", vx, 100.0), ("ẏ", vy, 100.0)):
+        check_range(f"options['state'].{name}", v, -bound, bound)
+    return x, y, vx, vy
 
 
 class SimpleModelPushEnv(gym.Env, metaclass=abc.ABCMeta):
@@ -45,6 +63,8 @@ class SimpleModelPushEnv(gym.Env, metaclass=abc.ABCMeta):
     _lim: tuple[tuple[float, float], tuple[float, float]]  # the support's COP bounds, set by each model
     DEFAULT_REWARD_WEIGHTS = {"alive": 1.0, "capture_point": 10.0, "effort": 0.01}
     ACTION_MODES = ("rate", "target")
+    #: ``reset(options={"state": (x, y, ẋ, ẏ)})`` starts from that COM state (m, m/s), e.g. just after an impulse.
+    RESET_OPTIONS: tuple[str, ...] = ("state",)
 
     def __init__(self, model: Any = "primus", control_dt: float = 0.01, action_mode: str = "rate",
                  max_cop_rate: float = 2.0, push=None, reset_noise_scale: float = 0.0,
@@ -66,6 +86,7 @@ class SimpleModelPushEnv(gym.Env, metaclass=abc.ABCMeta):
         self.observation_space = gym.spaces.Box(-np.inf, np.inf, (self.obs_layout.size,), np.float32)
         self.action_space = gym.spaces.Box(-1.0, 1.0, (self._action_size(),), np.float32)
         self._time = 0.0
+        self._episode = False
 
     @property
     def total_mass(self) -> float:
@@ -123,9 +144,14 @@ class SimpleModelPushEnv(gym.Env, metaclass=abc.ABCMeta):
     # --- gymnasium API ------------------------------------------------------------------------------------
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=seed)
+        options = dict(options or {})
+        check_keys("reset options", options, self.RESET_OPTIONS)
+        if "state" in options:
+            options["state"] = _com_state(options["state"])
         self._time = 0.0
         self._push.reset()
-        self._reset_state(self.np_random, dict(options or {}))
+        self._reset_state(self.np_random, options)
+        self._episode = True
         return self._obs(), self._info(None, {})
 
 
@@ -134,13 +160,11 @@ class SimpleModelPushEnv(gym.Env, metaclass=abc.ABCMeta):
 
         Plain floats, not an array: on 2-6 numbers Python arithmetic is several times faster than numpy.
         """
-        if type(action) is np.ndarray and action.shape == self.action_space.shape:
+        if type(action) is np.ndarray and action.shape == self.action_space.shape and action.dtype.kind == "f":
             vals = action.tolist()
-        else:
-            arr = np.asarray(action, dtype=np.float64)
-            if arr.shape != self.action_space.shape:
-                raise ActionError(f"action has shape {arr.shape}; expected {self.action_space.shape}")
-            vals = arr.tolist()
+        else:  # anything else goes through the project's one action rule (complex, tensors, shapes)
+            a, clipped = validate_action(action, self.action_space.shape or ())
+            return a.tolist(), clipped
         clipped = False
         for i, v in enumerate(vals):
             if not math.isfinite(v):
@@ -152,6 +176,8 @@ class SimpleModelPushEnv(gym.Env, metaclass=abc.ABCMeta):
         return vals, clipped
 
     def step(self, action):
+        if not self._episode:
+            raise ResetNeededError("no episode: call reset() first (after a fall, the episode has ended)")
         a, clipped = self._validate(action)
         dt = self.control_dt
         push = self._push
@@ -176,6 +202,7 @@ class SimpleModelPushEnv(gym.Env, metaclass=abc.ABCMeta):
             info["push_finished"] = finished.as_dict()
         if reason is not None:
             info["termination"] = reason
+            self._episode = False  # a fall ends the episode: further steps are refused until reset()
         return self._obs(), terms["alive"] + terms["capture_point"] + terms["effort"], reason is not None, \
             False, info
 

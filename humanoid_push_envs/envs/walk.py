@@ -24,6 +24,7 @@ class WalkEnv(HumanoidPushEnv):
     ``effort`` = -w·mean(a²).
     """
 
+    RESET_OPTIONS = ("command_speed",)
     DEFAULT_REWARD_WEIGHTS = {"alive": 0.5, "velocity_tracking": 1.0, "lateral_velocity": 0.5, "upright": 1.0,
                               "effort": 0.01}
 

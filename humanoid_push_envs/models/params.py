@@ -11,7 +11,7 @@ import dataclasses
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 
-from humanoid_push_envs.core.errors import ConfigError, check_range, config_from_value
+from humanoid_push_envs.core.errors import ConfigError, check_keys, check_range, check_vector, config_from_value
 
 #: Actuated joint kinds, in the order the builder creates them on each side.
 LEG_KINDS = ("hip_yaw", "hip_roll", "hip_pitch", "knee", "ankle_pitch", "ankle_roll")
@@ -20,6 +20,10 @@ ARM_KINDS = ("shoulder_pitch", "shoulder_roll", "elbow")
 JOINT_KINDS = LEG_KINDS + TORSO_KINDS + ARM_KINDS
 #: Kinds whose range is mirrored (lo, hi) -> (-hi, -lo) on the right side.
 MIRRORED_KINDS = frozenset({"hip_yaw", "hip_roll", "ankle_roll", "shoulder_roll"})
+
+
+#: Largest joint torque limit accepted (N·m): several times a large hydraulic humanoid's strongest joint.
+MAX_JOINT_TORQUE = 2000.0
 
 
 @dataclass(frozen=True)
@@ -32,13 +36,14 @@ class JointSpec:
     damping: float = 1.0  # N·m·s/rad, viscous joint damping
 
     def __post_init__(self) -> None:
-        lo, hi = (float(v) for v in self.range)
+        lo, hi = check_vector("JointSpec.range", self.range, 2, "rad")
         if not lo < hi:
             raise ConfigError(f"JointSpec.range={self.range!r} must satisfy lo < hi")
         object.__setattr__(self, "range", (lo, hi))
-        check_range("JointSpec.torque_limit", self.torque_limit, 0.0, None, lo_open=True)
-        check_range("JointSpec.armature", self.armature, 0.0, None)
-        check_range("JointSpec.damping", self.damping, 0.0, None)
+        # Physical bounds: beyond them MuJoCo's integration blows up on the first step (a 1e9 N·m limit did).
+        check_range("JointSpec.torque_limit", self.torque_limit, 0.0, MAX_JOINT_TORQUE, lo_open=True)
+        check_range("JointSpec.armature", self.armature, 0.0, 10.0)
+        check_range("JointSpec.damping", self.damping, 0.0, 1e3)
 
 
 DEFAULT_JOINTS: Mapping[str, JointSpec] = {
@@ -103,6 +108,15 @@ class HumanoidParams:
     joints: Mapping[str, JointSpec] = field(default_factory=lambda: dict(DEFAULT_JOINTS))
 
     def __post_init__(self) -> None:
+        if isinstance(self.segment_lengths, Mapping):  # the plain (JSON/YAML) form
+            object.__setattr__(self, "segment_lengths",
+                               config_from_value(SegmentLengths, self.segment_lengths, "model.segment_lengths"))
+        elif self.segment_lengths is not None and not isinstance(self.segment_lengths, SegmentLengths):
+            raise ConfigError(f"model.segment_lengths must be a SegmentLengths or a dict of its fields, got "
+                              f"{type(self.segment_lengths).__name__}")
+        if not isinstance(self.joints, Mapping):
+            raise ConfigError(f"model.joints must map joint kinds to JointSpec or dicts, got "
+                              f"{type(self.joints).__name__}")
         check_range("total_mass", self.total_mass, 1.0, 500.0)
         if self.com_height is None and self.segment_lengths is None:
             raise ConfigError("com_height may be None only when segment_lengths are given")
@@ -120,10 +134,16 @@ class HumanoidParams:
         unknown = set(self.joints) - set(JOINT_KINDS)
         if unknown:
             raise ConfigError(f"joints has unknown kinds {sorted(unknown)}; allowed {list(JOINT_KINDS)}")
-        merged = {**DEFAULT_JOINTS, **self.joints}
-        for kind, spec in merged.items():
+        merged = {**DEFAULT_JOINTS}
+        for kind, spec in self.joints.items():
+            if isinstance(spec, Mapping):  # the plain form; unset fields keep the default joint's values
+                base = dataclasses.asdict(DEFAULT_JOINTS[kind])
+                check_keys(f"model.joints[{kind!r}]", spec, base)
+                spec = JointSpec(**{**base, **spec})
             if not isinstance(spec, JointSpec):
-                raise ConfigError(f"joints[{kind!r}] must be a JointSpec, got {type(spec).__name__}")
+                raise ConfigError(f"model.joints[{kind!r}] must be a JointSpec or a dict of its fields, got "
+                                  f"{type(spec).__name__}")
+            merged[kind] = spec
         # Stored as a sorted tuple so that the dataclass stays hashable (the builder caches on it).
         object.__setattr__(self, "joints", _FrozenJoints(merged))
         a = self.knee_bend / 2
