@@ -13,9 +13,8 @@ import typing
 from dataclasses import dataclass, field
 from pathlib import Path
 
-import yaml
-
-from humanoid_push_envs.core.errors import ConfigError
+from humanoid_push_envs.core.config_files import load_yaml_mapping
+from humanoid_push_envs.core.errors import ConfigError, check_choice
 
 ALGOS = ("PPO", "SAC")
 
@@ -28,6 +27,7 @@ def algorithm(name: str) -> type:
 
     return getattr(stable_baselines3, name)
 VEC_ENVS = ("dummy", "subproc")
+DEVICES = ("cpu", "cuda", "auto")
 
 
 @dataclass
@@ -85,7 +85,11 @@ class TrainConfig:
                 raise ConfigError(f"{name}={getattr(self, name)} must be >= 1")
         if self.eval.freq < 1 or self.eval.n_episodes < 1:
             raise ConfigError("eval.freq and eval.n_episodes must be >= 1")
+        check_choice("device", self.device, DEVICES)
         cls = algorithm(self.algo)
+        policies = sorted(getattr(cls, "policy_aliases", {}))
+        if policies and self.policy not in policies:
+            raise ConfigError(f"policy={self.policy!r} is not a {self.algo} policy; choose one of {policies}")
         allowed = set(inspect.signature(cls.__init__).parameters) - {"self", "policy", "env", "seed", "device",
                                                                      "tensorboard_log", "policy_kwargs", "verbose",
                                                                      "_init_setup_model"}
@@ -136,14 +140,7 @@ def from_dict(cls, data, path: str = ""):
 
 
 def load_config(path: str | Path, overrides: dict | None = None) -> TrainConfig:
-    """Read a YAML training config (``overrides`` replace top-level keys)."""
-    path = Path(path)
-    try:
-        data = yaml.safe_load(path.read_text())
-    except FileNotFoundError:
-        raise ConfigError(f"config file {path} does not exist") from None
-    except yaml.YAMLError as e:
-        raise ConfigError(f"{path} is not valid YAML: {e}") from None
-    data = dict(data or {})
+    """Read a YAML training config (``overrides`` replace top-level keys); every error names the file or key."""
+    data = load_yaml_mapping(path)
     data.update(overrides or {})
     return from_dict(TrainConfig, data)

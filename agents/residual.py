@@ -16,6 +16,7 @@ import numpy as np
 
 from humanoid_push_envs.core.errors import ConfigError, PolicyError, check_range
 from humanoid_push_envs.core.policy import as_policy, reset_policy
+from humanoid_push_envs.envs.actions import validate_action
 from humanoid_push_envs.evaluation.policies import policy_factory
 
 
@@ -48,6 +49,9 @@ class ResidualActionWrapper(gym.Wrapper):
                                                     np.concatenate([o.high, space.high]).astype(np.float32),
                                                     dtype=np.float32)
         self._base_action = np.zeros(space.shape)
+        inner = env.get_wrapper_attr("obs_layout")
+        #: The observation's groups: the wrapped env's, then ``base_action`` when it is observed.
+        self.obs_layout = inner.extended("base_action", space.shape[0]) if base_in_obs else inner
         self._state = None
         self._first = True
 
@@ -73,16 +77,21 @@ class ResidualActionWrapper(gym.Wrapper):
         obs, info = self.env.reset(**kwargs)
         return self._obs(obs), info
 
+    def _residual(self, residual) -> np.ndarray:
+        """The residual, checked by the envs' action rule (shape, real, finite) and clipped to ±clip."""
+        r, _ = validate_action(residual, self.action_space.shape, low=-self.clip, high=self.clip)
+        return r
+
     def combine(self, residual) -> np.ndarray:
         """base + scale · clip(residual, ±clip), for the current base action."""
-        r = np.clip(np.asarray(residual, dtype=np.float64), -self.clip, self.clip)
-        return self._base_action + self.scale * r
+        return self._base_action + self.scale * self._residual(residual)
 
     def step(self, residual):
-        applied = self.combine(residual)
+        r = self._residual(residual)
         base = self._base_action.copy()
+        applied = base + self.scale * r
         obs, reward, terminated, truncated, info = self.env.step(applied)
-        info["base_action"], info["residual_action"], info["applied_action"] = base, np.asarray(residual), applied
+        info["base_action"], info["residual_action"], info["applied_action"] = base, r, applied
         return self._obs(obs), reward, terminated, truncated, info
 
 

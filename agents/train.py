@@ -46,8 +46,33 @@ def make_vec_env(cfg: TrainConfig, n_envs: int, seed: int, monitor_dir: Path | N
 
 
 def _model(cfg: TrainConfig, venv, tb_dir: Path):
-    return algorithm(cfg.algo)(cfg.policy, venv, seed=cfg.seed, device=cfg.device, tensorboard_log=str(tb_dir),
-               policy_kwargs=cfg.policy_kwargs or None, verbose=0, **cfg.hyperparameters)
+    try:  # the values of the user's hyperparameters meet SB3's own checks here
+        return algorithm(cfg.algo)(cfg.policy, venv, seed=cfg.seed, device=cfg.device, tensorboard_log=str(tb_dir),
+                                   policy_kwargs=cfg.policy_kwargs or None, verbose=0, **cfg.hyperparameters)
+    except (TypeError, ValueError, AssertionError) as e:
+        raise ConfigError(f"{cfg.algo} rejected the config's hyperparameters/policy_kwargs: {type(e).__name__}: "
+                          f"{e}") from None
+
+
+def resume_point(run: Path) -> tuple[Path, Path | None]:
+    """(model, normalization) to continue ``run`` from: its ``model.zip``, else its newest checkpoint."""
+    if (run / MODEL_FILE).exists():
+        return run / MODEL_FILE, (run / VECNORM_FILE) if (run / VECNORM_FILE).exists() else None
+    ckpts = sorted((run / "checkpoints").glob("model_*_steps.zip"), key=lambda p: int(p.stem.split("_")[1]))
+    if not ckpts:
+        raise ConfigError(f"{run} has neither {MODEL_FILE} nor a checkpoint in {run / 'checkpoints'}: nothing to "
+                          "resume (the run stopped before its first checkpoint; train it again)")
+    steps = ckpts[-1].stem.split("_")[1]
+    vec = run / "checkpoints" / f"model_vecnormalize_{steps}_steps.pkl"
+    return ckpts[-1], vec if vec.exists() else None
+
+
+def _save(model, venv, out: Path) -> None:
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    model.save(out / MODEL_FILE)
+    if isinstance(venv, VecNormalize):
+        venv.save(str(out / VECNORM_FILE))
 
 
 def train(cfg: TrainConfig, out: str | Path, resume: bool = False, extra_timesteps: int | None = None,
@@ -78,16 +103,19 @@ def _train(cfg: TrainConfig, out: Path, venv, eval_env, resume: bool, extra_time
     from stable_baselines3.common.vec_env import VecNormalize
 
     n = cfg.normalize
+    model_file, vec_file = resume_point(out) if resume else (None, None)
     if n.observations or n.rewards:
         if resume:
-            venv = VecNormalize.load(str(out / VECNORM_FILE), venv)
+            if vec_file is None:
+                raise ConfigError(f"{out} has no saved normalization ({VECNORM_FILE}) to resume with")
+            venv = VecNormalize.load(str(vec_file), venv)
         else:
             venv = VecNormalize(venv, norm_obs=n.observations, norm_reward=n.rewards, clip_obs=n.clip_obs,
                                 gamma=cfg.hyperparameters.get("gamma", 0.99))
         eval_env = VecNormalize(eval_env, norm_obs=n.observations, norm_reward=False, clip_obs=n.clip_obs,
                                 training=False)
     if resume:
-        model = algorithm(cfg.algo).load(out / MODEL_FILE, env=venv, device=cfg.device)
+        model = algorithm(cfg.algo).load(model_file, env=venv, device=cfg.device)
         model.tensorboard_log = str(out / "tb")
     else:
         model = _model(cfg, venv, out / "tb")
@@ -102,12 +130,14 @@ def _train(cfg: TrainConfig, out: Path, venv, eval_env, resume: bool, extra_time
     ])
     t0 = time.perf_counter()
     start = model.num_timesteps
-    model.learn(steps, callback=callbacks, progress_bar=progress_bar, reset_num_timesteps=not resume,
-                tb_log_name=cfg.algo)
+    try:
+        model.learn(steps, callback=callbacks, progress_bar=progress_bar, reset_num_timesteps=not resume,
+                    tb_log_name=cfg.algo)
+    except KeyboardInterrupt:  # Ctrl-C (or SIGTERM, which the CLI turns into one): keep a resumable run
+        _save(model, venv, out)
+        raise
     wall = time.perf_counter() - t0
-    model.save(out / MODEL_FILE)
-    if isinstance(venv, VecNormalize):
-        venv.save(str(out / VECNORM_FILE))
+    _save(model, venv, out)
     metrics = {"timesteps": int(model.num_timesteps), "steps_this_run": int(model.num_timesteps - start),
                "wall_time_s": wall, "env_steps_per_s": (model.num_timesteps - start) / wall, "n_envs": cfg.n_envs}
     prev = json.loads((out / "metrics.json").read_text()) if resume and (out / "metrics.json").exists() else {}
@@ -119,6 +149,8 @@ def _train(cfg: TrainConfig, out: Path, venv, eval_env, resume: bool, extra_time
 
 def resume(run: str | Path, extra_timesteps: int, progress_bar: bool = True) -> dict:
     run = Path(run)
+    if not (run / CONFIG_FILE).exists():
+        raise ConfigError(f"{run} is not a training run folder (no {CONFIG_FILE})")
     return train(load_config(run / CONFIG_FILE), run, resume=True, extra_timesteps=extra_timesteps,
                  progress_bar=progress_bar)
 

@@ -38,35 +38,8 @@ def capture_point(env):
     return CapturePointPolicy.from_env(env)
 
 
-class AdaptedPolicy:
-    """A torque-space policy driving a ``action_mode="hydraulic"`` env through the action adapter.
-
-    ``torque_policy`` outputs torque-mode actions (a ∈ [-1, 1]^n, τ = a τ_max); ``predict`` returns valve commands.
-    """
-
-    def __init__(self, env, torque_policy):
-        from humanoid_push_envs.adapter import HydraulicAdapter
-
-        u = env.unwrapped
-        self.policy, self.layout, self.limits = torque_policy, u.obs_layout, u.desc.torque_limits
-        self.adapter = HydraulicAdapter(u.desc, getattr(u.actuator, "params", None), dt=u.control_dt)
-
-    def reset(self):
-        self.adapter.reset()
-        if hasattr(self.policy, "reset"):
-            self.policy.reset()
-
-    def predict(self, observation, state=None, episode_start=None, deterministic=True):
-        a, state = self.policy.predict(observation, state, episode_start, deterministic)
-        cmd = self.adapter.command_from_observation(np.clip(a, -1, 1) * self.limits, observation, self.layout)
-        return cmd.valve.astype(np.float32), state
-
-
-def pd_hold_hydraulic(env) -> AdaptedPolicy:
+def pd_hold_hydraulic(env):
     """The joint-PD hold (torque mode) through the hydraulic action adapter."""
-    from baselines.pd_hold import JointPDHoldPolicy
+    from humanoid_push_envs.adapter import adapted
 
-    u = env.unwrapped
-    torque_view = JointPDHoldPolicy(u.desc.home_qpos[7:], u.desc.torque_limits, u.obs_layout["joint_pos"],
-                                    u.obs_layout["joint_vel"], u.control_dt)
-    return AdaptedPolicy(env, torque_view)
+    return adapted(pd_hold)(env)

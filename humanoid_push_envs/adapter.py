@@ -9,6 +9,12 @@ For every joint, from the measured angle θ, speed θ̇ and load u (the joint lo
 
 :class:`HydraulicAdapter` is standalone and emits a :class:`ValveCommand` record (what a robot interface would
 send); :class:`HydraulicActionWrapper` lets any torque-space policy drive a ``action_mode="hydraulic"`` env.
+
+**Any torque-mode policy through the adapter** — a reference policy, a saved SB3 agent, a residual agent:
+:func:`adapted` turns its factory into one for the hydraulic env. The inner policy is built on a
+:class:`TorqueModeView` of the *same* live env (it reads the same state, the same observations; only
+``action_mode`` reads ``"torque"``), and :class:`AdaptedPolicy` turns its torques into valve commands. This
+is what ``hpe-eval --adapter hydraulic`` and ``evaluate(..., adapter="hydraulic")`` do.
 """
 
 from __future__ import annotations
@@ -138,3 +144,68 @@ class HydraulicActionWrapper(gym.ActionWrapper):
         self._obs = obs
         info["valve_command"] = self.last_command
         return obs, r, term, trunc, info
+
+
+class TorqueModeView:
+    """The same live env as a torque-mode policy should see it: ``action_mode`` is ``"torque"``; every other
+    attribute (model description, observation layout, physics, MuJoCo data, spaces) is the env's own.
+    ``unwrapped`` is the view itself, so policies that read ``env.unwrapped.*`` see the same."""
+
+    action_mode = "torque"
+
+    def __init__(self, env: gym.Env):
+        self._view_of = env.unwrapped
+        self.action_space, self.observation_space = env.action_space, env.observation_space
+
+    @property
+    def unwrapped(self) -> TorqueModeView:
+        return self
+
+    def __getattr__(self, name: str) -> Any:
+        return getattr(self._view_of, name)
+
+
+class AdaptedPolicy:
+    """A torque-space policy driving a ``action_mode="hydraulic"`` env through the action adapter.
+
+    ``torque_policy`` outputs torque-mode actions (a ∈ [-1, 1]^n, τ = a τ_max); ``predict`` returns valve commands.
+    """
+
+    def __init__(self, env, torque_policy, **adapter_options):
+        from humanoid_push_envs.core.policy import as_policy
+
+        u = env.unwrapped
+        if getattr(u, "action_mode", None) != "hydraulic":
+            raise ConfigError("the hydraulic adapter needs an env made with action_mode='hydraulic', got "
+                              f"{getattr(u, 'action_mode', None)!r}")
+        self.policy, self.layout, self.limits = as_policy(torque_policy), u.obs_layout, u.desc.torque_limits
+        self.adapter = HydraulicAdapter(u.desc, getattr(u.actuator, "params", None), dt=u.control_dt,
+                                        **adapter_options)
+        self.last_command: ValveCommand | None = None
+
+    def reset(self) -> None:
+        from humanoid_push_envs.core.policy import reset_policy
+
+        self.adapter.reset()
+        reset_policy(self.policy)
+
+    def predict(self, observation, state=None, episode_start=None, deterministic=True):
+        a, state = self.policy.predict(observation, state, episode_start, deterministic)
+        cmd = self.adapter.command_from_observation(np.clip(a, -1, 1) * self.limits, observation, self.layout)
+        self.last_command = cmd
+        return cmd.valve.astype(np.float32), state
+
+
+def adapted(factory, **adapter_options):
+    """``factory(env) -> torque-mode policy`` turned into ``factory(hydraulic env) -> valve-command policy``."""
+
+    def make(env):
+        return AdaptedPolicy(env, factory(TorqueModeView(env)), **adapter_options)
+
+    make.__doc__ = f"{getattr(factory, '__name__', factory)!s} through the hydraulic action adapter"
+    return make
+
+
+#: Action adapters by name (``evaluate(..., adapter=NAME)``, ``hpe-eval --adapter NAME``): factory -> factory,
+#: and the ``action_mode`` the env must be made with.
+ADAPTERS: dict[str, tuple[Any, str]] = {"hydraulic": (adapted, "hydraulic")}

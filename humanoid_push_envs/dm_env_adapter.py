@@ -30,7 +30,11 @@ class DmEnvAdapter(dm_env.Environment):
 
     def __init__(self, env, seed: int | None = None):
         self._env = env
-        self._layout = env.unwrapped.obs_layout
+        # The outermost layout: a wrapper that extends the observation (Residual-v0's base action) says so.
+        self._layout = env.get_wrapper_attr("obs_layout")
+        if self._layout.size != env.observation_space.shape[0]:
+            raise ValueError(f"obs_layout covers {self._layout.size} entries but the observation has "
+                             f"{env.observation_space.shape[0]}: a wrapper changed it without saying how")
         self._seed = seed
         self._needs_reset = True
         self.last_info: dict = {}

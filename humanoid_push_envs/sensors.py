@@ -87,6 +87,10 @@ class ObservationLayout:
     def names(self) -> tuple[str, ...]:
         return tuple(self._slices)
 
+    def extended(self, name: str, size: int) -> ObservationLayout:
+        """This layout with one more group of ``size`` entries appended (e.g. a wrapper's extra observation)."""
+        return ObservationLayout([*((n, s.stop - s.start) for n, s in self._slices.items()), (name, size)])
+
     def get(self, obs: np.ndarray, name: str) -> np.ndarray:
         """The ``name`` group of one observation (or the last axis of a batch)."""
         return obs[..., self[name]]

@@ -86,7 +86,8 @@ class StandingBalancePolicy:
         self.cfg = cfg
         if getattr(u, "action_mode", "torque") != "torque":
             raise ConfigError("StandingBalancePolicy outputs torque-mode actions; make the env with "
-                              "action_mode='torque' (or wrap it with AdaptedPolicy for 'hydraulic')")
+                              "action_mode='torque'; for 'hydraulic' use humanoid_push_envs.adapter.adapted(factory) "
+                              "or hpe-eval --adapter hydraulic")
         self.desc, self.dt = u.desc, u.control_dt
         self.limits = np.asarray(u.desc.torque_limits, float)
         self.home = np.asarray(u.desc.home_qpos[7:], float)

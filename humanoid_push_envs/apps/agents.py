@@ -8,10 +8,15 @@
 from __future__ import annotations
 
 import argparse
+import signal
 import sys
 from pathlib import Path
 
 from humanoid_push_envs.core.errors import ConfigError
+
+
+def _terminate(signum, frame):
+    raise KeyboardInterrupt(f"signal {signum}")
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -33,6 +38,7 @@ def main(argv: list[str] | None = None) -> int:
         args, rest = p.parse_known_args(argv)
     else:
         args, rest = p.parse_args(argv), []
+    signal.signal(signal.SIGTERM, _terminate)
     try:
         if args.cmd == "train":
             from agents.config import load_config
@@ -60,6 +66,11 @@ def main(argv: list[str] | None = None) -> int:
     except ConfigError as err:
         print(f"hpe-agents: error: {err}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt:
+        where = getattr(args, "out", None) or getattr(args, "run", None)
+        print(f"hpe-agents: interrupted; the model and normalization so far are saved in {where}: continue with "
+              f"hpe-agents resume {where} --timesteps N", file=sys.stderr)
+        return 130
     print(f"{m['steps_this_run']} steps in {m['wall_time_s']:.1f} s: {m['env_steps_per_s']:.0f} env steps/s "
           f"with {m['n_envs']} envs")
     return 0

@@ -6,21 +6,33 @@
     hpe-eval ... --min-max-impulse 20                      # CI gate: max recoverable >= 20 N·s, every direction
     hpe-eval --config configs/eval/ankle_thesis72.yaml [--seeds 5 6]   # options from YAML; flags override
 
-Exit codes: 0 pass, 1 a gate failed, 2 bad arguments (unknown env, bad policy path, ...).
+With ``--out DIR`` every finished trial is journaled in ``DIR/trials.jsonl`` as it finishes; after an
+interruption (Ctrl-C, SIGTERM, a worker that died) ``--resume`` continues without re-running finished trials.
+
+Exit codes: 0 pass, 1 a gate failed, 2 bad arguments (unknown env, bad policy path, bad YAML, ...), 3 the
+policy failed or timed out on every trial (nothing was measured), 130 interrupted (the journal keeps what finished).
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import signal
 import sys
 from pathlib import Path
 
 from humanoid_push_envs.core.config_files import apply_config_defaults, load_yaml_mapping
 from humanoid_push_envs.core.errors import ConfigError
-from humanoid_push_envs.evaluation.policies import policy_factory
 from humanoid_push_envs.evaluation.protocol import PushScenario, SuccessRule
+from humanoid_push_envs.evaluation.runner import TIMEOUT_REASON, SweepAborted
 from humanoid_push_envs.evaluation.sweep import evaluate
+
+#: The journal's file name in ``--out``.
+JOURNAL_FILE = "trials.jsonl"
+
+
+def _terminate(signum, frame):
+    raise KeyboardInterrupt(f"signal {signum}")
 
 
 def _impulses(text: str | list | None) -> list[float]:
@@ -55,6 +67,8 @@ def build_parser() -> argparse.ArgumentParser:
                                                    "object with predict, or callable)")
     p.add_argument("--env", default="HumanoidPush/Stand-v0")
     p.add_argument("--env-kwargs", default="{}", help="JSON dict of env keyword arguments")
+    p.add_argument("--adapter", default=None, choices=("hydraulic",),
+                   help="run a torque-mode policy through this action adapter (sets the env's action_mode)")
     p.add_argument("--impulses", default="", help="grid, 'low:high:step' or 'a,b,c' (N·s)")
     p.add_argument("--directions", nargs="+", default=["0"],
                    help="degrees (0 forward, 90 left), or a count 1/2/4/8/16 of evenly spaced ones")
@@ -73,6 +87,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--at-impulse", type=float, default=None)
     p.add_argument("--min-max-impulse", type=float, default=None, help="gate: every direction's maximum (N·s)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.add_argument("--trial-timeout", type=float, default=None,
+                   help="wall-time limit of one trial (s); a trial over it is a failure with reason 'timeout'")
+    p.add_argument("--resume", action="store_true", help="continue the sweep journaled in --out/trials.jsonl")
     return p
 
 
@@ -94,16 +111,32 @@ def main(argv: list[str] | None = None) -> int:
             raise ValueError("--min-success and --at-impulse go together")
         if args.at_impulse is not None and args.at_impulse not in impulses:
             impulses = sorted(set(impulses) | {args.at_impulse})
+        if args.adapter is not None:
+            env_kwargs.setdefault("action_mode", args.adapter)
         scenario = PushScenario(env_id=args.env, env_kwargs=env_kwargs, duration=args.duration, shape=args.shape,
                                 settle_time=args.settle_time)
         rule = SuccessRule(args.recovery_window, args.speed_threshold)
-        policy_factory(args.policy)  # fail fast on a bad path, before any worker starts
+        if args.resume and args.out is None:
+            raise ConfigError("--resume needs --out (the folder whose trials.jsonl to continue)")
+        journal = args.out / JOURNAL_FILE if args.out is not None else None
+        signal.signal(signal.SIGTERM, _terminate)  # SIGTERM unwinds like Ctrl-C: workers stopped, journal kept
         result = evaluate(args.policy, scenario, impulses, directions, args.seeds, rule, bisect=not args.no_bisect,
                           resolution=args.resolution, max_impulse=args.max_impulse, workers=args.workers,
-                          progress=not args.quiet)
+                          progress=not args.quiet, adapter=args.adapter, journal=journal, resume=args.resume,
+                          trial_timeout=args.trial_timeout)
     except (ConfigError, ValueError) as e:
         print(f"hpe-eval: error: {e}", file=sys.stderr)
         return 2
+    except (KeyboardInterrupt, SweepAborted) as e:
+        kept = f"; finished trials are kept in {journal}, continue with --resume" if journal else \
+            " (no --out: nothing was journaled)"
+        print(f"hpe-eval: interrupted{f' ({e})' if str(e) else ''}{kept}", file=sys.stderr)
+        return 130
+    records = result.records + result.bisection_records
+    if records and all(r.reason in ("policy_error", TIMEOUT_REASON) for r in records):
+        print(f"hpe-eval: error: the policy failed (or timed out) on every trial, e.g. {records[0].detail}",
+              file=sys.stderr)
+        return 3
     print(result.table())
     if args.out:
         path = result.save(args.out / "results.json")

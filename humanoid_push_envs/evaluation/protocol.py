@@ -24,6 +24,7 @@ import numpy as np
 import humanoid_push_envs  # noqa: F401  (registers the ids)
 from humanoid_push_envs.core.errors import ConfigError, PolicyError, check_choice, check_range
 from humanoid_push_envs.core.policy import Policy, as_policy, reset_policy
+from humanoid_push_envs.evaluation.steps import StepCounter
 from humanoid_push_envs.pushes import PULSE_SHAPES
 
 
@@ -88,7 +89,7 @@ class TrialRecord:
     detail: str | None  # env termination reason or the policy error
     delta_v: float  # m/s, impulse / mass
     peak_com_offset: float  # m, largest horizontal COM distance from its position at the push start
-    steps_taken: int  # foot touchdowns after the push start
+    steps_taken: int  # steps after the push start: lift-off and landing >= 2 cm away (evaluation.steps)
     time_to_recover: float | None  # s after the push end until the COM speed stays under the threshold
     end_time: float  # s of simulated time
 
@@ -108,23 +109,6 @@ def _act(policy: Policy, obs, state, first: bool, space: gym.spaces.Box):
     if not np.all(np.isfinite(action)):
         raise PolicyError("action contains NaN or inf")
     return action, state
-
-
-def _touchdowns(prev, info) -> int:
-    if "foot_contact" in info:
-        cur = info["foot_contact"]
-        return 0 if prev is None else int(np.sum(cur & ~prev))
-    if "swing_foot" in info:
-        return int(prev is not None and prev is not False and info["swing_foot"] is None)
-    return 0
-
-
-def _contact_state(info):
-    if "foot_contact" in info:
-        return info["foot_contact"].copy()
-    if "swing_foot" in info:
-        return info["swing_foot"] is not None
-    return None
 
 
 def run_trial(scenario: PushScenario, policy_factory, impulse: float, direction_deg: float, seed: int,
@@ -147,7 +131,7 @@ def run_trial(scenario: PushScenario, policy_factory, impulse: float, direction_
     obs, info = env.reset(seed=seed)
     state, first = None, True
     com0 = None
-    peak, steps, contact = 0.0, 0, None
+    peak, steps = 0.0, StepCounter()
     slow_since = None
     applied = impulse
     reason = detail = None
@@ -170,8 +154,7 @@ def run_trial(scenario: PushScenario, policy_factory, impulse: float, direction_
             if com0 is None:
                 com0 = info["com_pos"][:2].copy()
             peak = max(peak, float(np.hypot(*(info["com_pos"][:2] - com0))))
-            steps += _touchdowns(contact, info)
-            contact = _contact_state(info)
+            steps.update(info)
         if terminated:
             reason = "fall" if t >= push_start else "fall_before_push"
             detail = info.get("termination")
@@ -187,5 +170,5 @@ def run_trial(scenario: PushScenario, policy_factory, impulse: float, direction_
     ttr = None if slow_since is None or reason is not None else max(0.0, slow_since - push_end)
     return TrialRecord(target_impulse=impulse, impulse=applied, direction_deg=direction_deg, seed=seed,
                        success=reason is None, reason=reason,
-                       detail=detail, delta_v=applied / mass, peak_com_offset=peak, steps_taken=steps,
+                       detail=detail, delta_v=applied / mass, peak_com_offset=peak, steps_taken=steps.count,
                        time_to_recover=ttr, end_time=t)

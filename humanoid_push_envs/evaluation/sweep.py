@@ -1,64 +1,29 @@
 """Sweeps of the protocol: impulse x direction x seed grids, and the maximum recoverable impulse per
 direction by bracketing and bisection. Trials run in worker processes (spawned, one trial per task, results
-in submission order), so a parallel sweep returns exactly what a serial one does for the same seeds."""
+in submission order), so a parallel sweep returns exactly what a serial one does for the same seeds; the
+trial execution (journal, resume, timeout, shutdown) is :mod:`humanoid_push_envs.evaluation.runner`'s."""
 
 from __future__ import annotations
 
-import multiprocessing
+import dataclasses
 import os
-import pickle
-from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
 
-from humanoid_push_envs.core.errors import ConfigError, check_range
-from humanoid_push_envs.evaluation.policies import policy_factory
-from humanoid_push_envs.evaluation.protocol import DEFAULT_RULE, PushScenario, SuccessRule, TrialRecord, run_trial
+import gymnasium as gym
+
+from humanoid_push_envs.adapter import ADAPTERS
+from humanoid_push_envs.core.errors import ConfigError, check_choice, check_range
+from humanoid_push_envs.evaluation.protocol import DEFAULT_RULE, PushScenario, SuccessRule, TrialRecord
 from humanoid_push_envs.evaluation.results import EvaluationResult
-
-_FACTORIES: dict = {}
-
-
-def _task(args) -> dict:
-    policy, scenario, impulse, direction, seed, rule = args
-    key = policy if isinstance(policy, str) else id(policy)
-    if key not in _FACTORIES:
-        _FACTORIES[key] = policy_factory(policy)
-    return run_trial(scenario, _FACTORIES[key], impulse, direction, seed, rule).as_dict()
-
-
-class _Runner:
-    """Runs batches of trials serially or on a process pool that lives for the whole sweep."""
-
-    def __init__(self, policy, workers: int, progress):
-        self.policy, self.workers, self.progress = policy, workers, progress
-        self.pool = None
-        if workers > 1:
-            if not isinstance(policy, str):
-                try:
-                    pickle.dumps(policy)
-                except Exception as e:
-                    raise ConfigError(f"the policy object cannot be sent to worker processes ({e}); pass a "
-                                      "'module:attribute' string or workers=1") from None
-            self.pool = ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn"))
-
-    def run(self, tasks: list) -> list[TrialRecord]:
-        args = [(self.policy, *t) for t in tasks]
-        it = self.pool.map(_task, args, chunksize=1) if self.pool else map(_task, args)
-        out = []
-        for rec in it:
-            out.append(TrialRecord(**rec))
-            if self.progress is not None:
-                self.progress.update(1)
-        return out
-
-    def close(self):
-        if self.pool:
-            self.pool.shutdown()
+from humanoid_push_envs.evaluation.runner import Journal, Runner, resolve_factory
 
 
 def evaluate(policy, scenario: PushScenario, impulses=(), directions=(0.0,), seeds=(0, 1, 2),
              rule: SuccessRule = DEFAULT_RULE, bisect: bool = True, resolution: float = 0.5,
              max_impulse: float = 200.0, bisect_success: float = 1.0, workers: int | None = None,
-             progress: bool = False, policy_name: str | None = None) -> EvaluationResult:
+             progress: bool = False, policy_name: str | None = None, adapter: str | None = None,
+             journal: str | Path | None = None, resume: bool = False,
+             trial_timeout: float | None = None) -> EvaluationResult:
     """Evaluate ``policy`` (a ``"module:attribute"`` string, or a picklable policy/factory object).
 
     Args:
@@ -69,7 +34,19 @@ def evaluate(policy, scenario: PushScenario, impulses=(), directions=(0.0,), see
             over ``seeds`` is at least ``bisect_success``, bracketed by doubling from 10 N·s up to
             ``max_impulse`` and then bisected to ``resolution`` N·s.
         workers: worker processes (default: all cores; 1 runs in this process).
+        adapter: ``"hydraulic"`` runs a torque-mode policy through the hydraulic action adapter
+            (:func:`humanoid_push_envs.adapter.adapted`); the scenario's env must then be made with
+            ``action_mode="hydraulic"``.
+        journal: a ``trials.jsonl`` path: every finished trial is appended there as it finishes.
+        resume: continue the sweep journaled at ``journal`` (same settings): finished trials are not re-run.
+        trial_timeout: wall-time limit of one trial (s); a trial over it fails with ``reason="timeout"``.
     """
+    if adapter is not None:
+        check_choice("adapter", adapter, tuple(ADAPTERS))
+        mode = ADAPTERS[adapter][1]
+        if scenario.env_kwargs.get("action_mode") != mode:
+            raise ConfigError(f"adapter={adapter!r} needs env_kwargs action_mode={mode!r}, got "
+                              f"{scenario.env_kwargs.get('action_mode', 'torque')!r}")
     check_range("resolution", resolution, 1e-3, 100.0)
     check_range("max_impulse", max_impulse, resolution, 1e5)
     check_range("bisect_success", bisect_success, 0.0, 1.0, lo_open=True)
@@ -83,18 +60,41 @@ def evaluate(policy, scenario: PushScenario, impulses=(), directions=(0.0,), see
         from tqdm import tqdm
 
         bar = tqdm(total=len(impulses) * len(directions) * len(seeds), unit="trial", desc="push trials")
-    runner = _Runner(policy, workers, bar)
+    if trial_timeout is not None:
+        check_range("trial_timeout", trial_timeout, 0.0, 1e6, lo_open=True)
+    if resume and journal is None:
+        raise ConfigError("resume needs the journal of the sweep to continue (journal=..., hpe-eval --out)")
+    resolve_factory(policy, adapter)  # fail fast on a bad reference or env, before any worker starts
+    _check_env(scenario)
+    header = {"policy": policy if isinstance(policy, str) else repr(policy), "adapter": adapter,
+              "scenario": scenario.as_dict(), "rule": dataclasses.asdict(rule), "impulses": impulses,
+              "directions": directions, "seeds": seeds, "bisect": bisect, "resolution": resolution,
+              "max_impulse": max_impulse, "bisect_success": bisect_success, "trial_timeout": trial_timeout}
+    jour = Journal(journal, header, resume) if journal is not None else None
+    runner = Runner(policy, workers, bar, adapter, trial_timeout, jour)
+    interrupted = True
     try:
         grid = runner.run([(scenario, j, d, s, rule) for j in impulses for d in directions for s in seeds])
         maxima, bisect_records = (_bisect(runner, scenario, directions, seeds, rule, resolution, max_impulse,
                                           bisect_success, bar) if bisect else ({}, []))
+        interrupted = False
     finally:
-        runner.close()
+        runner.close(terminate=interrupted)
         if bar is not None:
             bar.close()
     name = policy_name or (policy if isinstance(policy, str) else type(policy).__name__)
+    if adapter is not None and policy_name is None:
+        name = f"{name} (through the {adapter} adapter)"
     return EvaluationResult.build(name, scenario, rule, impulses, directions, seeds, grid, bisect_records, maxima,
                                   resolution, bisect_success)
+
+
+def _check_env(scenario: PushScenario) -> None:
+    """Make the scenario's env once here, so that bad env keywords fail before any trial, naming the field."""
+    try:
+        gym.make(scenario.env_id, **scenario.env_kwargs).close()
+    except gym.error.Error as e:
+        raise ConfigError(f"env {scenario.env_id!r} with env_kwargs {scenario.env_kwargs}: {e}") from None
 
 
 def _bisect(runner, scenario, directions, seeds, rule, resolution, max_impulse, need, bar):
