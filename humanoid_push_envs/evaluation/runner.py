@@ -1,7 +1,8 @@
 """Running the trials of a sweep: in this process or in spawned workers, journaled, resumable, time-limited.
 
 * **Journal** (``trials.jsonl``): each finished trial is appended as one JSON line the moment it finishes, after
-  a header line with the sweep's protocol settings. An interrupted sweep (Ctrl-C, SIGTERM, a worker that died)
+  a header line with the sweep's protocol settings (a new sweep into the same file starts it afresh). An
+  interrupted sweep (Ctrl-C, SIGTERM, a worker that died)
   keeps every finished trial; resuming with the same settings re-runs none of them, and a trial asked for twice
   (a bisection probe on a grid impulse) is run and counted once.
 * **Timeout**: a trial running longer than ``trial_timeout`` seconds of wall time is stopped (``SIGALRM`` in the
@@ -97,10 +98,9 @@ class Journal:
         self.path = Path(path)
         self.records: dict[str, dict] = {}
         header = json.loads(json.dumps(header, default=str))  # as it reads back
-        if self.path.exists() and self.path.stat().st_size > 0:
-            if not resume:
-                raise ConfigError(f"{self.path} already holds a sweep's trials; resume it (--resume) or use "
-                                  "another output folder")
+        if resume:
+            if not self.path.exists() or self.path.stat().st_size == 0:
+                raise ConfigError(f"cannot resume: {self.path} does not exist or is empty")
             lines = self.path.read_text().splitlines()
             stored = json.loads(lines[0])["header"]
             if stored != header:
@@ -113,7 +113,7 @@ class Journal:
                     continue
                 self.records[entry["key"]] = entry["record"]
             self._file = self.path.open("a")
-        else:
+        else:  # a new sweep starts a new journal (as results.json is rewritten); --resume continues one
             self.path.parent.mkdir(parents=True, exist_ok=True)
             self._file = self.path.open("w")
             self._write({"header": header})
@@ -184,10 +184,12 @@ class Runner:
     def close(self, terminate: bool = False) -> None:
         """Shut the pool down; ``terminate`` also stops running workers (an interruption)."""
         if self.pool is not None:
+            workers = list((getattr(self.pool, "_processes", None) or {}).values())  # no public API before 3.14
             self.pool.shutdown(wait=not terminate, cancel_futures=True)
             if terminate:
-                for p in list(getattr(self.pool, "_processes", {}).values()):  # no public API before 3.14
+                for p in workers:
                     p.terminate()
+                for p in workers:
                     p.join(5)
             self.pool = None
         if self.journal is not None:
