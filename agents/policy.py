@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from agents.config import algorithm, load_config
+from hpe_agents.config import algorithm, load_config
 from humanoid_push_envs.core.errors import ConfigError
 from humanoid_push_envs.core.policy import as_policy, reset_policy
 from humanoid_push_envs.evaluation.policies import policy_factory
@@ -47,7 +47,7 @@ class SB3Policy:
 
 
 class ResidualPolicy:
-    """base + scale · clip(agent residual) on the base env's observation (see agents.residual)."""
+    """base + scale · clip(agent residual) on the base env's observation (see hpe_agents.residual)."""
 
     def __init__(self, base, agent: SB3Policy, scale: float, clip: float, base_in_obs: bool):
         self.base, self.agent, self.scale, self.clip, self.base_in_obs = as_policy(base), agent, scale, clip, \

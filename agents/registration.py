@@ -5,9 +5,9 @@ from __future__ import annotations
 
 import gymnasium as gym
 
-#: Wrapper ids (not tested as plain envs: they take another id, see :mod:`agents.residual`).
+#: Wrapper ids (not tested as plain envs: they take another id, see :mod:`hpe_agents.residual`).
 WRAPPER_IDS: dict[str, str] = {
-    "HumanoidPush/Residual-v0": "agents.residual:make_residual_env",
+    "HumanoidPush/Residual-v0": "hpe_agents.residual:make_residual_env",
 }
 
 

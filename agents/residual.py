@@ -6,7 +6,7 @@ by the evaluation's policy rules. The env still clips the sum to its action boun
 ``info["action_clipped"]``). Reachable from ``gym.make``::
 
     gym.make("HumanoidPush/Residual-v0", env_id="HumanoidPush/Stand-v0",
-             base_policy="baselines.policies:pd_hold", residual_scale=0.2, action_mode="pd")
+             base_policy="hpe_baselines.policies:pd_hold", residual_scale=0.2, action_mode="pd")
 """
 
 from __future__ import annotations
@@ -95,7 +95,7 @@ class ResidualActionWrapper(gym.Wrapper):
         return self._obs(obs), reward, terminated, truncated, info
 
 
-def make_residual_env(env_id: str = "HumanoidPush/Stand-v0", base_policy: str = "baselines.policies:pd_hold",
+def make_residual_env(env_id: str = "HumanoidPush/Stand-v0", base_policy: str = "hpe_baselines.policies:pd_hold",
                       residual_scale: float = 0.2, residual_clip: float = 1.0, base_in_obs: bool = True,
                       **env_kwargs) -> ResidualActionWrapper:
     """Factory behind ``HumanoidPush/Residual-v0``: ``gym.make(env_id, **env_kwargs)`` wrapped for residual RL."""

@@ -16,8 +16,8 @@ import numpy as np
 import yaml
 
 import humanoid_push_envs  # noqa: F401
-from agents.config import TrainConfig, algorithm, load_config
-from agents.policy import CONFIG_FILE, MODEL_FILE, VECNORM_FILE
+from hpe_agents.config import TrainConfig, algorithm, load_config
+from hpe_agents.policy import CONFIG_FILE, MODEL_FILE, VECNORM_FILE
 from humanoid_push_envs.core.errors import ConfigError
 
 

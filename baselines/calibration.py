@@ -12,7 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-from baselines.robot_model import RobotModel
+from hpe_baselines.robot_model import RobotModel
 from humanoid_push_envs.core.constants import GRAVITY
 from humanoid_push_envs.core.errors import ConfigError
 

@@ -1,14 +1,14 @@
 """Reference policies by name, as factories ``f(env) -> policy`` for the evaluation protocol.
 
-    hpe-eval --policy baselines.policies:pd_hold ...
-    hpe-eval --policy baselines.policies:zero_torque ...
+    hpe-eval --policy hpe_baselines.policies:pd_hold ...
+    hpe-eval --policy hpe_baselines.policies:zero_torque ...
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from baselines.pd_hold import JointPDHoldPolicy
+from hpe_baselines.pd_hold import JointPDHoldPolicy
 
 
 class ZeroPolicy:
@@ -33,7 +33,7 @@ def pd_hold(env) -> JointPDHoldPolicy:
 
 def capture_point(env):
     """The analytic ankle-strategy controller of the LIPM envs (capture-point COP feedback)."""
-    from baselines.simple_models.policies import CapturePointPolicy
+    from hpe_baselines.simple_models.policies import CapturePointPolicy
 
     return CapturePointPolicy.from_env(env)
 

@@ -16,9 +16,9 @@ import time
 
 import numpy as np
 
-from baselines.mpc import PRMPC, PRMPCConfig
-from baselines.mpc.simulate import simulate_push
-from baselines.qp import solve_qp
+from hpe_baselines.mpc import PRMPC, PRMPCConfig
+from hpe_baselines.mpc.simulate import simulate_push
+from hpe_baselines.qp import solve_qp
 
 LEFT, RIGHT = np.array([0.0, 0.125]), np.array([0.0, -0.125])
 

@@ -13,8 +13,8 @@ from pathlib import Path
 
 import numpy as np
 
-from agents.config import load_config
-from agents.train import make_vec_env, train
+from hpe_agents.config import load_config
+from hpe_agents.train import make_vec_env, train
 
 CONFIGS = ["configs/agents/ppo_lipm.yaml", "configs/agents/ppo_stand_pd.yaml"]
 

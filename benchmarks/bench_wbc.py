@@ -18,8 +18,8 @@ import gymnasium as gym
 import numpy as np
 
 import humanoid_push_envs  # noqa: F401
-from baselines.pd_hold import JointPDHoldPolicy
-from baselines.wbc.standing import StandingBalancePolicy, StandingConfig
+from hpe_baselines.pd_hold import JointPDHoldPolicy
+from hpe_baselines.wbc.standing import StandingBalancePolicy, StandingConfig
 
 
 def _env():

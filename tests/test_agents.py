@@ -9,9 +9,9 @@ import yaml
 
 pytest.importorskip("stable_baselines3")
 
-from agents.config import load_config
-from agents.residual import ResidualActionWrapper
-from agents.train import resume, train
+from hpe_agents.config import load_config
+from hpe_agents.residual import ResidualActionWrapper
+from hpe_agents.train import resume, train
 from humanoid_push_envs.apps.agents import main as agents_main
 from humanoid_push_envs.core.errors import ConfigError
 from humanoid_push_envs.evaluation import PushScenario, evaluate
@@ -120,8 +120,9 @@ def test_residual_applies_exactly_base_plus_scaled_residual():
 
 
 def test_residual_env_through_gym_make_with_a_reference_policy():
-    env = gym.make("HumanoidPush/Residual-v0", env_id="HumanoidPush/Stand-v0", base_policy="baselines.policies:pd_hold",
-                   residual_scale=0.1, action_mode="torque", push={"enabled": False})
+    env = gym.make("HumanoidPush/Residual-v0", env_id="HumanoidPush/Stand-v0",
+                   base_policy="hpe_baselines.policies:pd_hold", residual_scale=0.1, action_mode="torque",
+                   push={"enabled": False})
     obs, _ = env.reset(seed=0)
     assert obs.shape[0] == gym.make("HumanoidPush/Stand-v0").observation_space.shape[0] + 21
     for _ in range(100):  # zero residual: the PD hold alone stands
@@ -146,7 +147,7 @@ def test_vec_envs_are_closed_when_learning_raises(tmp_path, monkeypatch):
     """Regression: a failing learn() used to leak the (subprocess) training envs."""
     from stable_baselines3.common.vec_env import DummyVecEnv
 
-    import agents.train as train_mod
+    import hpe_agents.train as train_mod
 
     closed = []
     real_close = DummyVecEnv.close

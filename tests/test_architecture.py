@@ -6,6 +6,7 @@ a lint error or a type error fails the suite like any other defect.
 
 from __future__ import annotations
 
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -39,18 +40,27 @@ def test_ruff_is_clean():
 
 
 @pytest.mark.slow
-def test_mypy_is_clean():
-    r = _run("mypy", "--no-incremental")
+def test_mypy_is_clean(tmp_path):
+    """mypy on the three installed packages; their names point at the repo's folders through links, since mypy
+    cannot follow setuptools' editable import hook (hpe_baselines -> baselines/, hpe_agents -> agents/)."""
+    for name, folder in (("humanoid_push_envs", "humanoid_push_envs"), ("hpe_baselines", "baselines"),
+                         ("hpe_agents", "agents")):
+        (tmp_path / name).symlink_to(ROOT / folder, target_is_directory=True)
+    exe = BIN / "mypy"
+    r = subprocess.run([str(exe), "--no-incremental", "--config-file", str(ROOT / "pyproject.toml"),
+                        "-p", "humanoid_push_envs", "-p", "hpe_baselines", "-p", "hpe_agents"], cwd=tmp_path,
+                       capture_output=True, text=True, timeout=300, check=False,
+                       env={**os.environ, "MYPYPATH": str(tmp_path)})
     assert r.returncode == 0, r.stdout + r.stderr
 
 
 def test_env_package_imports_no_controller_or_agent_module():
     """Importing the env package (and making every env) loads neither baselines nor agents code: the residual
-    ids come from the agents' entry point, which imports only agents.registration."""
+    ids come from the agents' entry point, which imports only hpe_agents.registration."""
     code = ("import sys, gymnasium as gym, humanoid_push_envs\n"
             "for i in humanoid_push_envs.ENV_IDS: gym.make(i).reset(seed=0)\n"
-            "bad = sorted(m for m in sys.modules if m.startswith('baselines') or "
-            "(m.startswith('agents') and m not in ('agents', 'agents.registration')))\n"
+            "bad = sorted(m for m in sys.modules if m.split('.')[0] in ('baselines', 'agents', 'hpe_baselines') or "
+            "(m.startswith('hpe_agents') and m not in ('hpe_agents', 'hpe_agents.registration')))\n"
             "print(bad); sys.exit(1 if bad else 0)\n")
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120, check=False)
     assert r.returncode == 0, r.stdout + r.stderr
@@ -63,7 +73,7 @@ def test_error_hierarchy_separates_configuration_runtime_and_policy_errors():
         assert issubclass(cls, E.HumanoidPushError)
     assert issubclass(E.ConfigError, ValueError) and not issubclass(E.NumericalError, ValueError)
     assert issubclass(E.PhysicsDivergedError, E.ResetNeededError)
-    from baselines.qp import QPSolveError
+    from hpe_baselines.qp import QPSolveError
 
     assert issubclass(QPSolveError, E.NumericalError)
 
@@ -83,7 +93,7 @@ def test_residual_id_and_saved_run_source_come_from_entry_points():
     from humanoid_push_envs.evaluation.policies import policy_sources
 
     assert "HumanoidPush/Residual-v0" in gym.registry
-    assert gym.registry["HumanoidPush/Residual-v0"].entry_point == "agents.residual:make_residual_env"
+    assert gym.registry["HumanoidPush/Residual-v0"].entry_point == "hpe_agents.residual:make_residual_env"
     assert "sb3_run" in policy_sources()
 
 
@@ -94,7 +104,7 @@ def test_policy_reference_errors_name_the_problem(tmp_path):
     with pytest.raises(ConfigError, match="no file or folder"):
         policy_factory(str(tmp_path / "missing_run"))
     with pytest.raises(ConfigError, match="has no attribute"):
-        policy_factory("baselines.policies:nope")
+        policy_factory("hpe_baselines.policies:nope")
 
 
 def test_one_policy_protocol_for_callables_and_predictors():
@@ -104,7 +114,7 @@ def test_one_policy_protocol_for_callables_and_predictors():
     assert isinstance(wrapped, CallablePolicy) and isinstance(wrapped, Policy)
     a, state = wrapped.predict(np.ones(3), state="s")
     assert np.all(a == 2) and state == "s"
-    from baselines.pd_hold import JointPDHoldPolicy
+    from hpe_baselines.pd_hold import JointPDHoldPolicy
 
     env = gym.make("HumanoidPush/Stand-v0")
     pol = JointPDHoldPolicy.from_env(env)

@@ -5,13 +5,13 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from baselines.calibration import (
+from hpe_baselines.calibration import (
     FootPoseSample,
     calibrate_dynamic_offsets,
     calibrate_joint_offsets,
     dynamic_offset_system,
 )
-from baselines.robot_model import RobotModel
+from hpe_baselines.robot_model import RobotModel
 from humanoid_push_envs.core.errors import ConfigError
 from humanoid_push_envs.envs import StandEnv
 

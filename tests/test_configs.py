@@ -31,7 +31,7 @@ def test_eval_config_runs_and_flags_override(tmp_path, capsys):
 
 @pytest.mark.parametrize("content,match", [
     ("- 1\n- 2\n", "mapping"),
-    ("policy: baselines.policies:pd_hold\npolcy: x\n", "unknown keys \\['polcy'\\]"),
+    ("policy: hpe_baselines.policies:pd_hold\npolcy: x\n", "unknown keys \\['polcy'\\]"),
     ("policy: [unclosed\n", "not valid YAML"),
 ])
 def test_bad_eval_configs_exit_2_naming_the_problem(tmp_path, capsys, content, match):

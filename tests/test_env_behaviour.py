@@ -12,7 +12,7 @@ import mujoco
 import numpy as np
 import pytest
 
-from baselines.pd_hold import JointPDHoldPolicy
+from hpe_baselines.pd_hold import JointPDHoldPolicy
 from humanoid_push_envs.actuators import PDActuator, action_modes
 from humanoid_push_envs.core.errors import ActionError, ConfigError, PhysicsDivergedError
 from humanoid_push_envs.envs import StandEnv, WalkEnv

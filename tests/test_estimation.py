@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from baselines.estimation import KalmanFilter, build_model, observability_rank
-from baselines.estimation.experiments import run_estimator, run_tracking
-from baselines.estimation.feet import IX, IXL, IY, IYL, lipm_walk, make_feet_ekf, measure
+from hpe_baselines.estimation import KalmanFilter, build_model, observability_rank
+from hpe_baselines.estimation.experiments import run_estimator, run_tracking
+from hpe_baselines.estimation.feet import IX, IXL, IY, IYL, lipm_walk, make_feet_ekf, measure
 from humanoid_push_envs.core.errors import ConfigError
 
 FIG_6_2 = {"A0": (3, 3, 3), "A1": (3, 4, 4), "A2": (3, 4, 4), "A12": (3, 4, 4)}

@@ -7,7 +7,7 @@ import json
 import numpy as np
 import pytest
 
-from baselines.simple_models.regions import ankle_limit_pulse
+from hpe_baselines.simple_models.regions import ankle_limit_pulse
 from humanoid_push_envs.apps.evaluate import main as cli_main
 from humanoid_push_envs.core.errors import ConfigError
 from humanoid_push_envs.evaluation import EvaluationResult, PushScenario, SuccessRule, evaluate, run_trial
@@ -25,7 +25,7 @@ LIPM = PushScenario(env_id="HumanoidPush/LIPM-v0",
 def test_capture_point_controller_reaches_the_capture_point_bound():
     """Known answer: forward/backward the ankle bound m ω δ (22.55 N·s), sideways m ω (W/2 + w/2) (39.46 N·s),
     within the bisection resolution (the 1 ms pulse and 2 ms control period cost < 0.3 N·s)."""
-    res = evaluate("baselines.policies:capture_point", LIPM, directions=[0, 90, 180], seeds=[0], workers=1,
+    res = evaluate("hpe_baselines.policies:capture_point", LIPM, directions=[0, 90, 180], seeds=[0], workers=1,
                    resolution=0.5)
     p = THESIS72
     assert abs(res.maxima[0.0]["impulse"] - p.mass * p.omega * p.foot_front) <= 0.5
@@ -42,12 +42,12 @@ def test_finite_pulse_ankle_bound_closed_form():
     assert ankle_limit_pulse(p, 0.1) > ankle_limit_pulse(p, 0.05) > ankle_limit_pulse(p, 0.0)
     # A feedback controller cannot beat the bound of a COP already at the toe when the pulse starts.
     sc = PushScenario(env_id=LIPM.env_id, env_kwargs=LIPM.env_kwargs, duration=0.1, settle_time=0.1)
-    r = run_trial(sc, policy_factory("baselines.policies:capture_point"), ankle_limit_pulse(p, 0.1) + 0.3, 0.0, 0)
+    r = run_trial(sc, policy_factory("hpe_baselines.policies:capture_point"), ankle_limit_pulse(p, 0.1) + 0.3, 0.0, 0)
     assert not r.success and r.reason == "fall"
 
 
 def test_trial_record_summary_and_success_rule():
-    f = policy_factory("baselines.policies:capture_point")
+    f = policy_factory("hpe_baselines.policies:capture_point")
     ok = run_trial(LIPM, f, 15.0, 0.0, 0)
     assert ok.success and ok.reason is None and ok.impulse == pytest.approx(15.0)
     assert 0 < ok.peak_com_offset < 0.1 and ok.time_to_recover is not None and ok.time_to_recover < 3.0
@@ -83,9 +83,9 @@ def test_determinism_parallel_equals_serial_and_json_round_trip(tmp_path):
                                                                   {"joint_pos": 1e-3}}, settle_time=0.3)
     rule = SuccessRule(recovery_window=0.7)
     kw = dict(impulses=[5.0, 25.0], directions=[0.0, 90.0], seeds=[0, 1], rule=rule, bisect=False)
-    serial = evaluate("baselines.policies:pd_hold", sc, workers=1, **kw)
-    again = evaluate("baselines.policies:pd_hold", sc, workers=1, **kw)
-    parallel = evaluate("baselines.policies:pd_hold", sc, workers=2, **kw)
+    serial = evaluate("hpe_baselines.policies:pd_hold", sc, workers=1, **kw)
+    again = evaluate("hpe_baselines.policies:pd_hold", sc, workers=1, **kw)
+    parallel = evaluate("hpe_baselines.policies:pd_hold", sc, workers=2, **kw)
     assert serial == again == parallel
     assert serial.table() == parallel.table()
     assert serial.curve(0.0)[0] == (5.0, 1.0) and serial.curve(0.0)[1] == (25.0, 0.0)
@@ -103,15 +103,15 @@ def test_errors_for_bad_env_and_policy_paths():
     with pytest.raises(ConfigError, match="cannot import module"):
         policy_factory("no_such_module:policy")
     with pytest.raises(ConfigError, match="has no attribute"):
-        policy_factory("baselines.policies:nope")
+        policy_factory("hpe_baselines.policies:nope")
     with pytest.raises(ConfigError, match="module:attribute"):
-        policy_factory("baselines.policies")
+        policy_factory("hpe_baselines.policies")
     with pytest.raises(ConfigError, match="must not set 'push'"):
         PushScenario(env_kwargs={"push": {}})
 
 
 def _cli(tmp_path, *extra):
-    return cli_main(["--policy", "baselines.policies:capture_point", "--env", LIPM.env_id, "--env-kwargs",
+    return cli_main(["--policy", "hpe_baselines.policies:capture_point", "--env", LIPM.env_id, "--env-kwargs",
                      json.dumps(LIPM.env_kwargs), "--duration", "0.001", "--settle-time", "0.1", "--seeds", "0",
                      "--workers", "1", "--quiet", "--out", str(tmp_path), *extra])
 
@@ -127,4 +127,4 @@ def test_cli_exit_codes(tmp_path, capsys):
     assert _cli(tmp_path, "--directions", "0", "--min-max-impulse", "20") == 0
     assert cli_main(["--policy", "nope:nothing", "--quiet"]) == 2
     assert "cannot import module" in capsys.readouterr().err
-    assert cli_main(["--policy", "baselines.policies:pd_hold", "--env", "HumanoidPush/Fly-v0", "--quiet"]) == 2
+    assert cli_main(["--policy", "hpe_baselines.policies:pd_hold", "--env", "HumanoidPush/Fly-v0", "--quiet"]) == 2

@@ -74,8 +74,8 @@ def test_validate_action_never_aliases_or_changes_the_input():
 @pytest.mark.parametrize("action,match", [(np.full(21, np.inf), "NaN or inf"), (0.3, "shape"),
                                           (np.zeros(22), "shape"), (np.zeros(21) * 1j, "complex")])
 def test_residual_env_validates_its_action(action, match):
-    env = gym.make("HumanoidPush/Residual-v0", env_id="HumanoidPush/Stand-v0", base_policy="baselines.policies:pd_hold",
-                   action_mode="pd")
+    env = gym.make("HumanoidPush/Residual-v0", env_id="HumanoidPush/Stand-v0",
+                   base_policy="hpe_baselines.policies:pd_hold", action_mode="pd")
     env.reset(seed=0)
     with pytest.raises(ActionError, match=match):
         env.step(action)
@@ -111,8 +111,8 @@ def test_dm_env_adapter_exposes_the_residual_base_action():
     pytest.importorskip("dm_env")
     from humanoid_push_envs.dm_env_adapter import DmEnvAdapter
 
-    env = gym.make("HumanoidPush/Residual-v0", env_id="HumanoidPush/Stand-v0", base_policy="baselines.policies:pd_hold",
-                   action_mode="pd")
+    env = gym.make("HumanoidPush/Residual-v0", env_id="HumanoidPush/Stand-v0",
+                   base_policy="hpe_baselines.policies:pd_hold", action_mode="pd")
     ts = DmEnvAdapter(env, seed=0).reset()
     assert sum(v.size for v in ts.observation.values()) == env.observation_space.shape[0] == 106
     assert ts.observation["base_action"].shape == (21,)

@@ -24,7 +24,7 @@ THESIS72_HYDRAULIC = PushScenario(env_kwargs={"model": "thesis72", "action_mode"
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("policy", ["baselines.wbc.standing:ankle", "baselines.policies:pd_hold"])
+@pytest.mark.parametrize("policy", ["hpe_baselines.wbc.standing:ankle", "hpe_baselines.policies:pd_hold"])
 def test_reference_policies_run_through_the_hydraulic_adapter(policy):
     from humanoid_push_envs.adapter import adapted
     from humanoid_push_envs.evaluation.policies import policy_factory
@@ -37,7 +37,7 @@ def test_adapter_needs_the_hydraulic_env():
     from humanoid_push_envs.core.errors import ConfigError
 
     with pytest.raises(ConfigError, match="action_mode='hydraulic'"):
-        evaluate("baselines.policies:pd_hold", PushScenario(env_kwargs={"model": "thesis72"}), seeds=[0],
+        evaluate("hpe_baselines.policies:pd_hold", PushScenario(env_kwargs={"model": "thesis72"}), seeds=[0],
                  workers=1, bisect=False, impulses=[5.0], adapter="hydraulic")
 
 
@@ -76,12 +76,13 @@ def test_resume_refuses_other_settings(tmp_path):
     from humanoid_push_envs.core.errors import ConfigError
 
     j = tmp_path / "t.jsonl"
-    evaluate("baselines.policies:capture_point", LIPM, impulses=[5.0], seeds=[0], workers=1, bisect=False, journal=j)
+    evaluate("hpe_baselines.policies:capture_point", LIPM, impulses=[5.0], seeds=[0], workers=1, bisect=False,
+             journal=j)
     with pytest.raises(ConfigError, match=r"differ in \['seeds'\]"):
-        evaluate("baselines.policies:capture_point", LIPM, impulses=[5.0], seeds=[1], workers=1, bisect=False,
+        evaluate("hpe_baselines.policies:capture_point", LIPM, impulses=[5.0], seeds=[1], workers=1, bisect=False,
                  journal=j, resume=True)
     with pytest.raises(ConfigError, match="does not exist"):
-        evaluate("baselines.policies:capture_point", LIPM, impulses=[5.0], seeds=[0], workers=1, bisect=False,
+        evaluate("hpe_baselines.policies:capture_point", LIPM, impulses=[5.0], seeds=[0], workers=1, bisect=False,
                  journal=tmp_path / "none.jsonl", resume=True)
 
 
@@ -131,8 +132,8 @@ def _cmdline(pid: int) -> str:
 
 
 @pytest.mark.parametrize("argv,code,message", [
-    (["--policy", "baselines.policies:pd_hold", "--env-kwargs", '{"modle": 1}'], 2, "unknown keys"),
-    (["--policy", "baselines.policies:pd_hold", "--env", "HumanoidPush/Nope-v0"], 2, "not registered"),
+    (["--policy", "hpe_baselines.policies:pd_hold", "--env-kwargs", '{"modle": 1}'], 2, "unknown keys"),
+    (["--policy", "hpe_baselines.policies:pd_hold", "--env", "HumanoidPush/Nope-v0"], 2, "not registered"),
     (["--policy", "runs/no/such/run"], 2, "no file or folder"),
     (["--policy", "tests.helpers.policies:broken", "--env", "HumanoidPush/LIPM-v0", "--seeds", "0",
       "--impulses", "5", "--no-bisect"], 3, "failed (or timed out) on every trial"),
@@ -157,7 +158,7 @@ def test_steps_are_landings_elsewhere_not_contact_chatter():
 
 def test_recovered_standing_trial_takes_no_step():
     rec = run_trial(PushScenario(env_kwargs={"model": "thesis72"}), __import__(
-        "baselines.policies", fromlist=["pd_hold"]).pd_hold, 5.0, 0.0, 0)
+        "hpe_baselines.policies", fromlist=["pd_hold"]).pd_hold, 5.0, 0.0, 0)
     assert rec.success and rec.steps_taken == 0
 
 
@@ -208,14 +209,14 @@ def test_resume_from_the_newest_checkpoint_or_say_what_is_missing(tmp_path, caps
 @pytest.mark.parametrize("residual", [False, True])
 def test_saved_and_residual_agents_run_through_the_hydraulic_adapter(tmp_path, residual):
     pytest.importorskip("stable_baselines3")
-    from agents.config import load_config
-    from agents.train import train
+    from hpe_agents.config import load_config
+    from hpe_agents.train import train
 
     cfg = {"algo": "PPO", "env": {"id": "HumanoidPush/Stand-v0", "kwargs": {"model": "thesis72"}},
            "total_timesteps": 64, "n_envs": 1, "hyperparameters": {"n_steps": 32, "batch_size": 32, "n_epochs": 1},
            "policy_kwargs": {"net_arch": [8]}, "eval": {"freq": 64, "n_episodes": 1}, "checkpoint_freq": 64}
     if residual:
-        cfg["residual"] = {"base_policy": "baselines.policies:pd_hold", "scale": 0.05}
+        cfg["residual"] = {"base_policy": "hpe_baselines.policies:pd_hold", "scale": 0.05}
     path = tmp_path / "c.yaml"
     import yaml
 
@@ -232,8 +233,8 @@ def test_interrupted_training_saves_a_resumable_run(tmp_path, monkeypatch):
     import yaml
     from stable_baselines3 import PPO
 
-    from agents.config import load_config
-    from agents.train import train
+    from hpe_agents.config import load_config
+    from hpe_agents.train import train
 
     def interrupted(self, *args, **kwargs):
         raise KeyboardInterrupt

@@ -55,7 +55,7 @@ def test_adapter_errors_and_clipping_flags():
 def test_hydraulic_env_passes_the_checkers_and_stands_through_the_adapter():
     from gymnasium.utils.env_checker import check_env
 
-    from baselines.pd_hold import JointPDHoldPolicy
+    from hpe_baselines.pd_hold import JointPDHoldPolicy
 
     env = gym.make("HumanoidPush/Stand-v0", model="thesis72", action_mode="hydraulic", push={"enabled": False})
     with strict_warnings():

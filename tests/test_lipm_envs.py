@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from baselines.simple_models.controllers import cop_feedback
-from baselines.simple_models.regions import cmp_margin
+from hpe_baselines.simple_models.controllers import cop_feedback
+from hpe_baselines.simple_models.regions import cmp_margin
 from humanoid_push_envs.core.errors import ActionError, ConfigError
 from humanoid_push_envs.envs import LIPMEnv, LIPMFlywheelEnv, LIPMStepEnv
 from humanoid_push_envs.models import simple_params
@@ -99,7 +99,7 @@ def test_flywheel_env_extends_the_recoverable_region():
     env = LIPMFlywheelEnv(model="thesis72", action_mode="target", max_cop_rate=100.0, push=_forward_push(J))
     obs, _ = env.reset(seed=0)
     assert LIPMEnv(model="thesis72", push=_forward_push(J))._fall_reason((J / 72 / p.omega + 1e-9, 0.0)) is not None
-    from baselines.simple_models.controllers import BangBangFlywheel
+    from hpe_baselines.simple_models.controllers import BangBangFlywheel
 
     ctrl, t0 = BangBangFlywheel(p), None
     for k in range(400):

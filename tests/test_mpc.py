@@ -3,11 +3,11 @@
 import numpy as np
 import pytest
 
-from baselines.mpc import PRMPC, PlanStatus, PRMPCConfig, lipm_state
-from baselines.mpc.prediction import predict
-from baselines.mpc.support import double_support_strip, signed_distance, support_polygon
-from baselines.mpc.timeline import build_timeline, locate
-from baselines.qp import QPStatus, solve_qp
+from hpe_baselines.mpc import PRMPC, PlanStatus, PRMPCConfig, lipm_state
+from hpe_baselines.mpc.prediction import predict
+from hpe_baselines.mpc.support import double_support_strip, signed_distance, support_polygon
+from hpe_baselines.mpc.timeline import build_timeline, locate
+from hpe_baselines.qp import QPStatus, solve_qp
 from humanoid_push_envs.core.errors import ConfigError, NumericalError
 from humanoid_push_envs.dynamics import lipm
 from humanoid_push_envs.models.simple import simple_params

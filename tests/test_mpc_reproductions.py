@@ -3,9 +3,9 @@
 import numpy as np
 import pytest
 
-from baselines.mpc import PRMPCConfig
-from baselines.mpc import examples as ex
-from baselines.mpc.simulate import max_impulse, simulate_push
+from hpe_baselines.mpc import PRMPCConfig
+from hpe_baselines.mpc import examples as ex
+from hpe_baselines.mpc.simulate import max_impulse, simulate_push
 from humanoid_push_envs.models.simple import simple_params
 
 THESIS72 = simple_params("thesis72")

@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from baselines.qp import QPProblem, QPSolveError, QPStatus, make_solver, solve_qp
-from baselines.simple_models.controllers import FlywheelMPC
+from hpe_baselines.qp import QPProblem, QPSolveError, QPStatus, make_solver, solve_qp
+from hpe_baselines.simple_models.controllers import FlywheelMPC
 from humanoid_push_envs.core.errors import ConfigError
 from humanoid_push_envs.models import simple_params
 

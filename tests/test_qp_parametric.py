@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-from baselines.qp import QPStatus, solve_qp
-from baselines.qp.parametric import ParametricQP
+from hpe_baselines.qp import QPStatus, solve_qp
+from hpe_baselines.qp.parametric import ParametricQP
 from humanoid_push_envs.core.errors import ConfigError
 
 

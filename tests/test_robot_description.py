@@ -6,7 +6,7 @@ import gymnasium as gym
 import numpy as np
 import pytest
 
-from baselines.mpc import PRMPC, PRMPCConfig
+from hpe_baselines.mpc import PRMPC, PRMPCConfig
 from humanoid_push_envs.core import GRAVITY, capture_point, lipm_omega
 from humanoid_push_envs.models import PRIMUS, THESIS72, SimpleModelParams, describe, simple_params
 
@@ -69,7 +69,7 @@ def test_capture_point_one_formula_two_uses():
 
 
 def test_soft_qp_retry_goes_through_the_qp_layer():
-    from baselines.qp import DaqpSolver, QPProblem, QPStatus
+    from hpe_baselines.qp import DaqpSolver, QPProblem, QPStatus
 
     # x ≥ 1 and x ≤ -1 cannot both hold: hard, infeasible; soft, a compromise near 0.
     p = QPProblem(np.eye(1), np.zeros(1), np.array([[1.0], [1.0]]), np.array([1.0, -np.inf]), np.array([np.inf, -1.0]))

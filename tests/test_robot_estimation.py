@@ -6,9 +6,9 @@ import gymnasium as gym
 import numpy as np
 import pytest
 
-from baselines.estimation.compare import compare
-from baselines.estimation.robot import StateEstimator, truth_in_support_frame
-from baselines.pd_hold import JointPDHoldPolicy
+from hpe_baselines.estimation.compare import compare
+from hpe_baselines.estimation.robot import StateEstimator, truth_in_support_frame
+from hpe_baselines.pd_hold import JointPDHoldPolicy
 
 
 def _run(steps, estimator_args=("A2", "S12"), **env_kwargs):

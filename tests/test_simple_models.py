@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from baselines.simple_models import capture_step, cop_stable, hofmann_step, push_limits
-from baselines.simple_models.regions import bang_bang_half_period
-from baselines.simple_models.stepping import lipm_trajectory, max_velocity_one_step
+from hpe_baselines.simple_models import capture_step, cop_stable, hofmann_step, push_limits
+from hpe_baselines.simple_models.regions import bang_bang_half_period
+from hpe_baselines.simple_models.stepping import lipm_trajectory, max_velocity_one_step
 from humanoid_push_envs.core.errors import ConfigError
 from humanoid_push_envs.dynamics import cmp_margin, lipm, lipm_flywheel, lipm_force, t_max
 from humanoid_push_envs.models import SimpleModelParams, simple_params

@@ -7,9 +7,14 @@ import json
 import numpy as np
 import pytest
 
-from baselines.simple_models.controllers import FlywheelMPC
-from baselines.simple_models.regions import cmp_stable, cop_stable
-from baselines.simple_models.simulate import agreement, flywheel_bang_bang_falls, flywheel_mpc_falls, pendulum_pd_falls
+from hpe_baselines.simple_models.controllers import FlywheelMPC
+from hpe_baselines.simple_models.regions import cmp_stable, cop_stable
+from hpe_baselines.simple_models.simulate import (
+    agreement,
+    flywheel_bang_bang_falls,
+    flywheel_mpc_falls,
+    pendulum_pd_falls,
+)
 from humanoid_push_envs.apps.simple_models import main as cli_main
 from humanoid_push_envs.models import simple_params
 

@@ -5,13 +5,13 @@ import numpy as np
 import pytest
 
 import humanoid_push_envs  # noqa: F401
-from baselines.robot_model import mujoco_to_pin_q
-from baselines.wbc.contact_forces import ContactForceConfig, ContactForceSolver, ContactSolve
-from baselines.wbc.dbfc import DBFC, CopIntegral, lift_task, task_com_wrench, torso_posture
-from baselines.wbc.dynamics import RobotDynamics
-from baselines.wbc.ik import FeatureTarget, InverseKinematics
-from baselines.wbc.swing import SwingTrajectory
-from baselines.wbc.weighted_id import WeightedInverseDynamics
+from hpe_baselines.robot_model import mujoco_to_pin_q
+from hpe_baselines.wbc.contact_forces import ContactForceConfig, ContactForceSolver, ContactSolve
+from hpe_baselines.wbc.dbfc import DBFC, CopIntegral, lift_task, task_com_wrench, torso_posture
+from hpe_baselines.wbc.dynamics import RobotDynamics
+from hpe_baselines.wbc.ik import FeatureTarget, InverseKinematics
+from hpe_baselines.wbc.swing import SwingTrajectory
+from hpe_baselines.wbc.weighted_id import WeightedInverseDynamics
 from humanoid_push_envs.core.constants import GRAVITY
 from humanoid_push_envs.core.errors import ConfigError
 
@@ -174,7 +174,7 @@ def test_swing_trajectory_boundaries_clearance_and_derivatives(kind):
 
 
 def test_weighted_id_soft_dynamics_rows_agree_with_hard(standing):
-    from baselines.wbc.weighted_id import WeightedIDConfig
+    from hpe_baselines.wbc.weighted_id import WeightedIDConfig
 
     u, dyn = standing
     args = (np.array([-0.2, 0.1, 0.0]), np.zeros(3), dyn.foot_pos[:, :2].mean(axis=0) + [0.02, 0.0], np.zeros(3))

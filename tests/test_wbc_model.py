@@ -7,8 +7,8 @@ import pinocchio as pin
 import pytest
 
 import humanoid_push_envs  # noqa: F401
-from baselines.robot_model import mujoco_to_pin_q
-from baselines.wbc.dynamics import ModelMismatch, RobotDynamics, mujoco_velocity_to_pin
+from hpe_baselines.robot_model import mujoco_to_pin_q
+from hpe_baselines.wbc.dynamics import ModelMismatch, RobotDynamics, mujoco_velocity_to_pin
 from humanoid_push_envs.core.errors import ConfigError
 
 

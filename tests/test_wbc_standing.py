@@ -5,8 +5,8 @@ import numpy as np
 import pytest
 
 import humanoid_push_envs  # noqa: F401
-from baselines.wbc.dynamics import ModelMismatch
-from baselines.wbc.standing import StandingBalancePolicy, StandingConfig
+from hpe_baselines.wbc.dynamics import ModelMismatch
+from hpe_baselines.wbc.standing import StandingBalancePolicy, StandingConfig
 from humanoid_push_envs.core.errors import ConfigError
 
 

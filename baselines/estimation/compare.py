@@ -1,7 +1,7 @@
 """Estimator comparison on the simulated humanoid (like thesis Fig. 6.12): RMS COM position and velocity
 errors of several F_{i|j} against the simulator's truth, with pushes, a hose force and a COM offset.
 
-    python -m baselines.estimation.compare --seconds 10 --seed 0 [--json runs/estimation.json]
+    python -m hpe_baselines.estimation.compare --seconds 10 --seed 0 [--json runs/estimation.json]
 
 The robot (thesis72) stands under the joint-PD hold with noisy sensors (:data:`SENSOR_NOISE`); every
 estimator reads the same observation stream and uses joint angles, IMU orientation and foot F/T only (never
@@ -18,9 +18,9 @@ import gymnasium as gym
 import numpy as np
 
 import humanoid_push_envs  # noqa: F401
-from baselines.estimation.models import PROCESS_NOISE_DX_SLOW
-from baselines.estimation.robot import StateEstimator, truth_in_support_frame
-from baselines.pd_hold import JointPDHoldPolicy
+from hpe_baselines.estimation.models import PROCESS_NOISE_DX_SLOW
+from hpe_baselines.estimation.robot import StateEstimator, truth_in_support_frame
+from hpe_baselines.pd_hold import JointPDHoldPolicy
 
 #: Sensor noise (std): potentiometers 0.5 mrad, IMU orientation 1e-3 per quaternion component, foot F/T 2 N and
 #: 0.2 N·m.

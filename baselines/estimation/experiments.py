@@ -9,8 +9,8 @@ from __future__ import annotations
 import numpy as np
 from scipy.linalg import solve_discrete_are
 
-from baselines.estimation.kalman import KalmanFilter
-from baselines.estimation.models import OMEGA_1M, build_model
+from hpe_baselines.estimation.kalman import KalmanFilter
+from hpe_baselines.estimation.models import OMEGA_1M, build_model
 
 
 def sinusoid_truth(t: np.ndarray, a: float = 0.01, beta: float = 2 * np.pi, omega: float = OMEGA_1M,

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from baselines.estimation.kalman import ExtendedKalmanFilter
+from hpe_baselines.estimation.kalman import ExtendedKalmanFilter
 from humanoid_push_envs.core.capture import capture_point
 
 N = 15

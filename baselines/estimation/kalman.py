@@ -6,7 +6,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-from baselines.estimation.models import EstimatorModel
+from hpe_baselines.estimation.models import EstimatorModel
 from humanoid_push_envs.core.errors import ConfigError, NumericalError
 
 

@@ -5,7 +5,7 @@ Kalman filter F_{i|j} per horizontal axis.
 Frame: the *support frame* has its origin at the mid-point of the two sole centres (from kinematics,
 whether or not a foot is loaded) and world-aligned axes (the IMU gives the orientation). Standing, it is
 fixed to the ground; the thesis references the left foot instead (Eq. 6.32), which differs only by a
-constant. (A walking estimator needs the feet EKF of 6.6 instead, :mod:`baselines.estimation.feet`.) The
+constant. (A walking estimator needs the feet EKF of 6.6 instead, :mod:`hpe_baselines.estimation.feet`.) The
 filters take u = 0 (the COP as a random walk, its rate unmeasured).
 """
 
@@ -15,9 +15,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from baselines.estimation.kalman import KalmanFilter
-from baselines.estimation.models import build_model
-from baselines.robot_model import RobotModel
+from hpe_baselines.estimation.kalman import KalmanFilter
+from hpe_baselines.estimation.models import build_model
+from hpe_baselines.robot_model import RobotModel
 from humanoid_push_envs.core.capture import lipm_omega
 from humanoid_push_envs.core.constants import GRAVITY
 

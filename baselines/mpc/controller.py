@@ -6,7 +6,7 @@
 
 ``elapsed`` is the time since the start of the manoeuvre (the start of the shift phase); together with the
 fixed timings it says how many footsteps are left and where the phase boundaries fall. Each distinct
-discretized phase gets one :class:`~baselines.mpc.phase_qp.PhaseQP` (H factorized once, X_t-factored f and
+discretized phase gets one :class:`~hpe_baselines.mpc.phase_qp.PhaseQP` (H factorized once, X_t-factored f and
 bounds, a warm-started persistent DAQP model), built on first use or by :meth:`PRMPC.precompute`.
 """
 
@@ -16,13 +16,13 @@ import time
 
 import numpy as np
 
-from baselines.mpc.config import PRMPCConfig
-from baselines.mpc.phase_qp import PhaseQP
-from baselines.mpc.plan import MPCPlan, PlanStatus
-from baselines.mpc.prediction import predict
-from baselines.mpc.timeline import PhaseKey, build_timeline, first_interval, locate
-from baselines.qp.backends import DaqpSolver
-from baselines.qp.problem import QPProblem, QPStatus
+from hpe_baselines.mpc.config import PRMPCConfig
+from hpe_baselines.mpc.phase_qp import PhaseQP
+from hpe_baselines.mpc.plan import MPCPlan, PlanStatus
+from hpe_baselines.mpc.prediction import predict
+from hpe_baselines.mpc.timeline import PhaseKey, build_timeline, first_interval, locate
+from hpe_baselines.qp.backends import DaqpSolver
+from hpe_baselines.qp.problem import QPProblem, QPStatus
 from humanoid_push_envs.core.errors import ConfigError, NumericalError
 from humanoid_push_envs.dynamics import StateSpace, lipm
 from humanoid_push_envs.models.simple import SimpleModelParams, simple_params

@@ -8,10 +8,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from baselines.mpc.config import PRMPCConfig
-from baselines.mpc.controller import PRMPC, lipm_state
-from baselines.mpc.multi_strategy import MultiStrategyPRMPC
-from baselines.mpc.simulate import max_impulse, max_recoverable, simulate_push
+from hpe_baselines.mpc.config import PRMPCConfig
+from hpe_baselines.mpc.controller import PRMPC, lipm_state
+from hpe_baselines.mpc.multi_strategy import MultiStrategyPRMPC
+from hpe_baselines.mpc.simulate import max_impulse, max_recoverable, simulate_push
 from humanoid_push_envs.dynamics import lipm_force
 from humanoid_push_envs.models.simple import SimpleModelParams, simple_params
 

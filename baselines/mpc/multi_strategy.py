@@ -10,9 +10,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from baselines.mpc.config import PRMPCConfig
-from baselines.mpc.controller import PRMPC, lipm_state
-from baselines.mpc.plan import MPCPlan
+from hpe_baselines.mpc.config import PRMPCConfig
+from hpe_baselines.mpc.controller import PRMPC, lipm_state
+from hpe_baselines.mpc.plan import MPCPlan
 from humanoid_push_envs.models.simple import SimpleModelParams
 
 STRATEGIES = {"NS": (0, "right"), "LS1": (1, "left"), "RS1": (1, "right"), "LS2": (2, "left"), "RS2": (2, "right")}

@@ -21,12 +21,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from baselines.mpc.config import PRMPCConfig
-from baselines.mpc.prediction import Prediction
-from baselines.mpc.support import double_support_strip
-from baselines.mpc.timeline import Timeline
-from baselines.qp.parametric import ParametricQP
-from baselines.qp.problem import QPProblem
+from hpe_baselines.mpc.config import PRMPCConfig
+from hpe_baselines.mpc.prediction import Prediction
+from hpe_baselines.mpc.support import double_support_strip
+from hpe_baselines.mpc.timeline import Timeline
+from hpe_baselines.qp.parametric import ParametricQP
+from hpe_baselines.qp.problem import QPProblem
 from humanoid_push_envs.core.capture import capture_point
 
 

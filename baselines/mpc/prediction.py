@@ -3,7 +3,7 @@
     X̄ = Ā X_t + B̄ Ū + Ē w̄
 
 per axis, for any continuous linear model ẋ = A x + B u + b_err w whose states include the COM position
-``x``, velocity ``xd`` and COP ``xc`` (names as in :mod:`baselines.simple_models.lipm`). ``w`` is the
+``x``, velocity ``xd`` and COP ``xc`` (names as in :mod:`hpe_baselines.simple_models.lipm`). ``w`` is the
 disturbance of Perturbed PR-MPC: an acceleration (external force / mass, m/s²) entering the COM velocity row
 unless ``b_err`` says otherwise; α of Eq. (4.41) scales it. Discretization is exact (zero-order hold).
 """

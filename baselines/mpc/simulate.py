@@ -18,10 +18,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from baselines.mpc.config import PRMPCConfig
-from baselines.mpc.controller import PRMPC, lipm_state
-from baselines.mpc.support import project, signed_distance, support_polygon
-from baselines.simple_models.limits import bisect_velocity
+from hpe_baselines.mpc.config import PRMPCConfig
+from hpe_baselines.mpc.controller import PRMPC, lipm_state
+from hpe_baselines.mpc.support import project, signed_distance, support_polygon
+from hpe_baselines.simple_models.limits import bisect_velocity
 from humanoid_push_envs.core.capture import capture_point
 from humanoid_push_envs.core.errors import check_choice, check_range
 from humanoid_push_envs.dynamics import lipm

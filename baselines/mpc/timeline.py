@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from baselines.mpc.config import PRMPCConfig
+from hpe_baselines.mpc.config import PRMPCConfig
 
 _EPS = 1e-9
 

@@ -1,7 +1,7 @@
 """One small QP interface (H, f, A, l, u -> x, status, objective) with several solver backends."""
 
-from baselines.qp.backends import BACKENDS, DEFAULT_BACKEND, DaqpSolver, OsqpSolver, make_solver, solve_qp
-from baselines.qp.problem import QPProblem, QPResult, QPSolveError, QPStatus
+from hpe_baselines.qp.backends import BACKENDS, DEFAULT_BACKEND, DaqpSolver, OsqpSolver, make_solver, solve_qp
+from hpe_baselines.qp.problem import QPProblem, QPResult, QPSolveError, QPStatus
 
 __all__ = ["BACKENDS", "DEFAULT_BACKEND", "DaqpSolver", "OsqpSolver", "QPProblem", "QPResult", "QPSolveError",
            "QPStatus", "make_solver", "solve_qp"]

@@ -12,7 +12,7 @@ import time
 
 import numpy as np
 
-from baselines.qp.problem import QPProblem, QPResult, QPStatus
+from hpe_baselines.qp.problem import QPProblem, QPResult, QPStatus
 from humanoid_push_envs.core.errors import ConfigError
 
 _DAQP_STATUS = {1: QPStatus.SOLVED, 2: QPStatus.SOLVED, -1: QPStatus.PRIMAL_INFEASIBLE,

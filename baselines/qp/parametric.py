@@ -13,8 +13,8 @@ import time
 
 import numpy as np
 
-from baselines.qp.backends import _DAQP_STATUS, DEFAULT_BACKEND, OsqpSolver
-from baselines.qp.problem import QPProblem, QPResult, QPStatus
+from hpe_baselines.qp.backends import _DAQP_STATUS, DEFAULT_BACKEND, OsqpSolver
+from hpe_baselines.qp.problem import QPProblem, QPResult, QPStatus
 from humanoid_push_envs.core.errors import ConfigError
 
 _BIG = 1e30  # DAQP's "no bound"

@@ -5,7 +5,7 @@ The models themselves (LIPM, LIPM + force, LIPM + flywheel) are the environment 
 (:func:`humanoid_push_envs.models.simple_params`).
 """
 
-from baselines.simple_models.regions import cmp_stable, cop_stable, push_limits
-from baselines.simple_models.stepping import capture_step, hofmann_step
+from hpe_baselines.simple_models.regions import cmp_stable, cop_stable, push_limits
+from hpe_baselines.simple_models.stepping import capture_step, hofmann_step
 
 __all__ = ["capture_step", "cmp_stable", "cop_stable", "hofmann_step", "push_limits"]

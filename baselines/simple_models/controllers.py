@@ -8,8 +8,8 @@ import math
 
 import numpy as np
 
-from baselines.qp import QPProblem, QPStatus, make_solver
-from baselines.simple_models.regions import bang_bang_half_period, capture_point
+from hpe_baselines.qp import QPProblem, QPStatus, make_solver
+from hpe_baselines.simple_models.regions import bang_bang_half_period, capture_point
 from humanoid_push_envs.core.errors import check_range
 from humanoid_push_envs.dynamics import lipm_flywheel
 from humanoid_push_envs.models.simple import SimpleModelParams

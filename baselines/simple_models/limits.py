@@ -2,10 +2,10 @@
 
 from __future__ import annotations
 
-from baselines.simple_models.controllers import FlywheelMPC
-from baselines.simple_models.regions import cmp_margin
-from baselines.simple_models.simulate import flywheel_mpc_falls
-from baselines.simple_models.stepping import hofmann_step, max_velocity_one_step
+from hpe_baselines.simple_models.controllers import FlywheelMPC
+from hpe_baselines.simple_models.regions import cmp_margin
+from hpe_baselines.simple_models.simulate import flywheel_mpc_falls
+from hpe_baselines.simple_models.stepping import hofmann_step, max_velocity_one_step
 from humanoid_push_envs.models.simple import SimpleModelParams
 
 #: Table 4.1, "Model" column (N·s), thesis72. The step rows there come from PR-MPC (thesis ch. 4).

@@ -6,10 +6,10 @@ from pathlib import Path
 
 import numpy as np
 
-from baselines.simple_models.controllers import FlywheelMPC
-from baselines.simple_models.regions import cmp_margin
-from baselines.simple_models.simulate import flywheel_bang_bang_falls, flywheel_mpc_falls
-from baselines.simple_models.stepping import capture_step, hofmann_step, lipm_trajectory
+from hpe_baselines.simple_models.controllers import FlywheelMPC
+from hpe_baselines.simple_models.regions import cmp_margin
+from hpe_baselines.simple_models.simulate import flywheel_bang_bang_falls, flywheel_mpc_falls
+from hpe_baselines.simple_models.stepping import capture_step, hofmann_step, lipm_trajectory
 from humanoid_push_envs.models.simple import SimpleModelParams
 
 

@@ -11,7 +11,7 @@ import math
 
 import numpy as np
 
-from baselines.simple_models.controllers import BangBangFlywheel, FlywheelMPC, cop_feedback
+from hpe_baselines.simple_models.controllers import BangBangFlywheel, FlywheelMPC, cop_feedback
 from humanoid_push_envs.dynamics import flywheel_limit_clip, lipm_flywheel
 from humanoid_push_envs.models.simple import SimpleModelParams
 

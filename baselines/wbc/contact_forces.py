@@ -17,8 +17,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from baselines.qp import QPStatus, make_solver
-from baselines.qp.problem import QPProblem
+from hpe_baselines.qp import QPStatus, make_solver
+from hpe_baselines.qp.problem import QPProblem
 from humanoid_push_envs.core.errors import ConfigError, check_range
 from humanoid_push_envs.core.geometry import skew
 

@@ -1,6 +1,6 @@
 """Dynamic Balance Force Control (thesis 5.4-5.5): full-body torques from contact wrenches, with VMC tasks.
 
-With the contact wrenches F* fixed (from :mod:`baselines.wbc.contact_forces`), Eq. (5.18)
+With the contact wrenches F* fixed (from :mod:`hpe_baselines.wbc.contact_forces`), Eq. (5.18)
 
     [M  −S] [q̈]   [−N + JᵀF* + Σ J_taskᵀ W_task]
     [J   0] [τ] = [P̈_des − J̇q̇               ]          (G z = f, Eq. 5.21 / 5.34)
@@ -25,7 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-from baselines.wbc.dynamics import RobotDynamics
+from hpe_baselines.wbc.dynamics import RobotDynamics
 from humanoid_push_envs.core.constants import GRAVITY
 from humanoid_push_envs.core.errors import NumericalError, check_range
 from humanoid_push_envs.core.geometry import cross, skew

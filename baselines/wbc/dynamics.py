@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-from baselines.robot_model import SIDES, RobotModel, mujoco_to_pin_q
+from hpe_baselines.robot_model import SIDES, RobotModel, mujoco_to_pin_q
 from humanoid_push_envs.core.errors import check_range
 from humanoid_push_envs.models import HumanoidDescription
 

@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from baselines.simple_models.controllers import FlywheelMPC
+from hpe_baselines.simple_models.controllers import FlywheelMPC
 from humanoid_push_envs.core.capture import lipm_omega
 from humanoid_push_envs.core.errors import check_choice, check_range
 from humanoid_push_envs.models.simple import SimpleModelParams
@@ -66,7 +66,7 @@ class HipStrategy:
     """Objectives (C̈_des, Ḣ_des, COP_des, torso ω̇_des) of Eq. (7.10) for the hip strategy, world frame.
 
     Args:
-        policy_cfg: the :class:`~baselines.wbc.standing.StandingConfig` (gains, contact limits, ``hip_plan``,
+        policy_cfg: the :class:`~hpe_baselines.wbc.standing.StandingConfig` (gains, contact limits, ``hip_plan``,
             ``flywheel`` kwargs of :class:`HipPlanner`).
         feedback: the policy's capture-point feedback, ``(com, com_vel, target, height) -> (C̈_des, COP_des)``.
     """

@@ -19,8 +19,8 @@ from dataclasses import dataclass, field
 import numpy as np
 import pinocchio as pin
 
-from baselines.qp import QPProblem, QPSolveError, make_solver
-from baselines.robot_model import RobotModel
+from hpe_baselines.qp import QPProblem, QPSolveError, make_solver
+from hpe_baselines.robot_model import RobotModel
 from humanoid_push_envs.core.errors import ConfigError, check_range
 from humanoid_push_envs.models import HumanoidDescription
 

@@ -9,7 +9,7 @@
 * ``strategy="ankle"``: Ḣ_des = −K_H H (the dissipating form of 5.7), contact QP (5.3-5.12), torso posture
   task (5.25-5.27), DBFC (5.18-5.19).
 * ``strategy="hip"``: the weighted-objective inverse dynamics of Eqs. (7.10)-(7.12), fed by the momentum
-  plan of :mod:`baselines.wbc.hip` — by default the LIPM + flywheel MPC (3.27-3.28, Table 4.1's τ_max = 40
+  plan of :mod:`hpe_baselines.wbc.hip` — by default the LIPM + flywheel MPC (3.27-3.28, Table 4.1's τ_max = 40
   N·m, I = 4 kg·m², θ_max = 0.5 rad) whose COP, CMP shift and flywheel torque become the COP, COM and
   angular-momentum objectives (Fig. 5.16). Table 7.1's weights, except that the COM x/y weights are not zero:
   with zero weights nothing asks for more horizontal force than the ankle strategy's (see README).
@@ -26,12 +26,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from baselines.wbc.contact_forces import ContactForceConfig, ContactForceSolver
-from baselines.wbc.dbfc import DBFC, CopIntegral, task_com_wrench, torso_posture
-from baselines.wbc.dynamics import ModelMismatch, RobotDynamics
-from baselines.wbc.hip import HipStrategy
-from baselines.wbc.state import PrivilegedState, SensorState
-from baselines.wbc.weighted_id import WeightedIDConfig, WeightedInverseDynamics
+from hpe_baselines.wbc.contact_forces import ContactForceConfig, ContactForceSolver
+from hpe_baselines.wbc.dbfc import DBFC, CopIntegral, task_com_wrench, torso_posture
+from hpe_baselines.wbc.dynamics import ModelMismatch, RobotDynamics
+from hpe_baselines.wbc.hip import HipStrategy
+from hpe_baselines.wbc.state import PrivilegedState, SensorState
+from hpe_baselines.wbc.weighted_id import WeightedIDConfig, WeightedInverseDynamics
 from humanoid_push_envs.core.capture import capture_point, lipm_omega
 from humanoid_push_envs.core.constants import GRAVITY
 from humanoid_push_envs.core.errors import ConfigError, check_choice, check_range
@@ -59,7 +59,7 @@ class StandingConfig:
     mismatch: ModelMismatch | None = None
     contact: ContactForceConfig | None = None  # None: the env model's feet (half length and width), μ = 0.8
     hip_weights: dict = field(default_factory=lambda: dict(HIP_WEIGHTS))
-    hip_plan: str = "flywheel"  # baselines.wbc.hip: "flywheel" (3.27-3.28 MPC) or "capture_point"
+    hip_plan: str = "flywheel"  # hpe_baselines.wbc.hip: "flywheel" (3.27-3.28 MPC) or "capture_point"
     flywheel: dict = field(default_factory=dict)  # HipPlanner kwargs: inertia, tau_max, theta_max, horizon, ...
 
     def __post_init__(self) -> None:

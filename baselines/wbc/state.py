@@ -6,7 +6,7 @@ Both return Pinocchio (q, v) and the horizontal COM state the balance feedback u
 * :class:`SensorState`: joint angles and speeds, IMU orientation and gyro (what the robot has). The pelvis
   is put at the origin (Eq. 6.29); its linear velocity comes from the feet, which are assumed not to slip
   (least squares of J_feet v = 0 over the base velocity); the COM position and velocity fed back are the
-  Kalman-filtered ones of :class:`baselines.estimation.robot.StateEstimator` (F_{12|2}), shifted from its
+  Kalman-filtered ones of :class:`hpe_baselines.estimation.robot.StateEstimator` (F_{12|2}), shifted from its
   support frame into this one.
 """
 
@@ -16,7 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from baselines.wbc.dynamics import RobotDynamics, mujoco_to_pin_q, mujoco_velocity_to_pin
+from hpe_baselines.wbc.dynamics import RobotDynamics, mujoco_to_pin_q, mujoco_velocity_to_pin
 
 
 @dataclass
@@ -45,7 +45,7 @@ class SensorState:
     name = "estimated"
 
     def __init__(self, env, **estimator_kwargs):
-        from baselines.estimation.robot import StateEstimator
+        from hpe_baselines.estimation.robot import StateEstimator
 
         u = env.unwrapped
         self.layout, self.dt = u.obs_layout, u.control_dt

@@ -23,9 +23,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from baselines.qp import QPProblem, make_solver
-from baselines.wbc.contact_forces import ContactForceConfig, ContactForceSolver
-from baselines.wbc.dynamics import RobotDynamics
+from hpe_baselines.qp import QPProblem, make_solver
+from hpe_baselines.wbc.contact_forces import ContactForceConfig, ContactForceSolver
+from hpe_baselines.wbc.dynamics import RobotDynamics
 from humanoid_push_envs.core.constants import GRAVITY
 from humanoid_push_envs.core.errors import ConfigError
 

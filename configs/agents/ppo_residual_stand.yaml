@@ -6,7 +6,7 @@ env:
     model: thesis72
     push: {impulse_range: [5.0, 25.0], first_time: 1.0, interval_range: [1.5, 2.5]}
     episode_length_s: 6.0
-residual: {base_policy: "baselines.policies:pd_hold", scale: 0.2, clip: 1.0, base_in_obs: true}
+residual: {base_policy: "hpe_baselines.policies:pd_hold", scale: 0.2, clip: 1.0, base_in_obs: true}
 n_envs: 2
 vec_env: subproc
 seed: 0

@@ -1,6 +1,6 @@
 """``hpe-agents``: train, resume and evaluate stable-baselines3 agents.
 
-    hpe-agents train configs/agents/ppo_lipm.yaml --out runs/agents/ppo_lipm
+    hpe-agents train ppo_lipm --out runs/agents/ppo_lipm      # a shipped config by name, or a YAML path
     hpe-agents resume runs/agents/ppo_lipm --timesteps 100000
     hpe-agents evaluate runs/agents/ppo_lipm --directions 8 --seeds 0 1 2     (any hpe-eval option)
 """
@@ -24,7 +24,7 @@ def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(prog="hpe-agents", description=__doc__.splitlines()[0])
     sub = p.add_subparsers(dest="cmd", required=True)
     t = sub.add_parser("train")
-    t.add_argument("config", type=Path)
+    t.add_argument("config", help="a YAML file, or the name of a shipped config (ppo_lipm, ppo_stand_pd, ...)")
     t.add_argument("--out", type=Path, required=True)
     t.add_argument("--timesteps", type=int, default=None, help="override total_timesteps")
     t.add_argument("--no-progress", action="store_true")
@@ -41,20 +41,22 @@ def main(argv: list[str] | None = None) -> int:
     signal.signal(signal.SIGTERM, _terminate)
     try:
         if args.cmd == "train":
-            from agents.config import load_config
-            from agents.train import train
+            from hpe_agents.config import load_config
+            from hpe_agents.train import train
+            from humanoid_push_envs.core.config_files import find_config
 
-            cfg = load_config(args.config, {"total_timesteps": args.timesteps} if args.timesteps else None)
+            cfg = load_config(find_config(args.config, "agents"),
+                              {"total_timesteps": args.timesteps} if args.timesteps else None)
             m = train(cfg, args.out, progress_bar=not args.no_progress)
         elif args.cmd == "resume":
-            from agents.train import resume
+            from hpe_agents.train import resume
 
             m = resume(args.run, args.timesteps, progress_bar=not args.no_progress)
         else:
             import json
 
-            from agents.config import load_config
-            from agents.policy import CONFIG_FILE, run_dir_of
+            from hpe_agents.config import load_config
+            from hpe_agents.policy import CONFIG_FILE, run_dir_of
             from humanoid_push_envs.apps.evaluate import main as eval_main
 
             run = run_dir_of(args.run)

@@ -1,6 +1,6 @@
 """The main job of the quick start: one ``HumanoidPush/Stand-v0`` episode under random pushes.
 
-The reference policy (DBFC-VMC standing balance, ankle strategy: ``baselines.wbc.standing``) or the joint-PD
+The reference policy (DBFC-VMC standing balance, ankle strategy: ``hpe_baselines.wbc.standing``) or the joint-PD
 hold stands the robot; each push is printed (impulse in N·s, Δv in m/s, direction), then whether the robot
 fell; a plot of COM, COP and push force over time and a JSON summary go to ``--out``.
 
@@ -21,7 +21,7 @@ import gymnasium as gym
 import numpy as np
 
 import humanoid_push_envs  # noqa: F401  (registers the ids)
-from baselines.pd_hold import JointPDHoldPolicy
+from hpe_baselines.pd_hold import JointPDHoldPolicy
 from humanoid_push_envs.core.policy import Policy
 from humanoid_push_envs.models import PRESETS
 
@@ -35,7 +35,7 @@ def run_episode(model: str, seed: int, duration: float, impulse_range: tuple[flo
                    push={"impulse_range": impulse_range, "first_time": 1.0, "interval_range": (1.5, 2.5)})
     pol: Policy
     if policy == "reference":
-        from baselines.wbc.standing import ankle
+        from hpe_baselines.wbc.standing import ankle
 
         pol = ankle(env)
     else:

@@ -1,6 +1,6 @@
 """``hpe-eval``: evaluate a policy with the push-recovery protocol; exit non-zero when it falls short.
 
-    hpe-eval --policy baselines.policies:pd_hold --env HumanoidPush/Stand-v0 --env-kwargs '{"model": "thesis72"}' \\
+    hpe-eval --policy hpe_baselines.policies:pd_hold --env HumanoidPush/Stand-v0 --env-kwargs '{"model": "thesis72"}' \\
         --directions 8 --seeds 0 1 2 --impulses 0:60:10 --out runs/eval/pd_hold
     hpe-eval ... --min-success 0.9 --at-impulse 15        # CI gate: success rate >= 0.9 at 15 N·s
     hpe-eval ... --min-max-impulse 20                      # CI gate: max recoverable >= 20 N·s, every direction
@@ -21,7 +21,7 @@ import signal
 import sys
 from pathlib import Path
 
-from humanoid_push_envs.core.config_files import apply_config_defaults, load_yaml_mapping
+from humanoid_push_envs.core.config_files import apply_config_defaults, find_config, load_yaml_mapping
 from humanoid_push_envs.core.errors import ConfigError
 from humanoid_push_envs.evaluation.protocol import PushScenario, SuccessRule
 from humanoid_push_envs.evaluation.runner import TIMEOUT_REASON, SweepAborted
@@ -61,8 +61,9 @@ def _directions(values: list | str | float) -> list[float]:
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="hpe-eval", description=__doc__.splitlines()[0],
                                 formatter_class=argparse.RawDescriptionHelpFormatter, epilog=__doc__)
-    p.add_argument("--config", type=Path, default=None,
-                   help="YAML file of these options (keys as the option names, e.g. env_kwargs); flags override it")
+    p.add_argument("--config", default=None,
+                   help="YAML file or shipped config name (ankle_thesis72) of these options (keys as the option "
+                        "names, e.g. env_kwargs); flags override it")
     p.add_argument("--policy", default=None, help="module:attribute (factory(env), class with from_env, "
                                                    "object with predict, or callable)")
     p.add_argument("--env", default="HumanoidPush/Stand-v0")
@@ -98,7 +99,8 @@ def main(argv: list[str] | None = None) -> int:
     try:
         pre, _ = p.parse_known_args(argv)
         if pre.config is not None:
-            apply_config_defaults(p, load_yaml_mapping(pre.config), f"config {pre.config}")
+            path = find_config(pre.config, "eval")
+            apply_config_defaults(p, load_yaml_mapping(path), f"config {path}")
         args = p.parse_args(argv)
         if not args.policy:
             raise ConfigError("a policy is needed: --policy module:attribute (or 'policy:' in --config)")

@@ -83,7 +83,7 @@ def joint_rigs(model: str = "thesis72") -> list[tuple[str, float, float]]:
     the mass matrix at the home pose (the rest of the body locked)."""
     import pinocchio as pin
 
-    from baselines.robot_model import RobotModel, mujoco_to_pin_q
+    from hpe_baselines.robot_model import RobotModel, mujoco_to_pin_q
     from humanoid_push_envs.models import describe, resolve_params
 
     desc = describe(resolve_params(model))

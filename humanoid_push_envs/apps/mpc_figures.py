@@ -1,4 +1,4 @@
-"""Figures of thesis ch. 4 from :mod:`baselines.mpc.examples`, and the ``hpe-mpc`` command line.
+"""Figures of thesis ch. 4 from :mod:`hpe_baselines.mpc.examples`, and the ``hpe-mpc`` command line.
 
     hpe-mpc figures --out runs/ch4      # Figs. 4.4, 4.5, 4.9, 4.11, 4.12, 4.13, 4.16 (+ JSON of the numbers)
     hpe-mpc table                       # Table 4.1's model column, 1- and 2-step, both replanning modes
@@ -13,10 +13,10 @@ from pathlib import Path
 
 import numpy as np
 
-from baselines.mpc import examples as ex
-from baselines.mpc.config import PRMPCConfig
-from baselines.mpc.controller import PRMPC, lipm_state
-from baselines.simple_models.plots import _plt, _regions
+from hpe_baselines.mpc import examples as ex
+from hpe_baselines.mpc.config import PRMPCConfig
+from hpe_baselines.mpc.controller import PRMPC, lipm_state
+from hpe_baselines.simple_models.plots import _plt, _regions
 
 _COLORS = {"NS": "tab:green", "LS1": "tab:blue", "RS1": "tab:orange", "LS2": "tab:purple", "RS2": "tab:red"}
 

@@ -11,8 +11,8 @@ import json
 import sys
 from pathlib import Path
 
-from baselines.simple_models.limits import strategy_table
-from baselines.simple_models.plots import write_all
+from hpe_baselines.simple_models.limits import strategy_table
+from hpe_baselines.simple_models.plots import write_all
 from humanoid_push_envs.core.errors import ConfigError
 from humanoid_push_envs.models import PRESETS, SimpleModelParams, simple_params
 

@@ -4,7 +4,7 @@
     hpe-wbc stand --config configs/controllers/ankle_estimated.yaml   # options from YAML; flags override
     hpe-wbc table [--directions 1|8] [--seeds 0 1 2] [--workers 2] [--out runs/wbc] [--model thesis72]
 
-``stand`` takes the standing controller's settings (:class:`baselines.wbc.standing.StandingConfig` fields) as
+``stand`` takes the standing controller's settings (:class:`hpe_baselines.wbc.standing.StandingConfig` fields) as
 ``--controller '{"k_xi": 1.5}'`` (or a ``controller:`` mapping in the YAML) and env keywords as ``--env-kwargs``.
 
 ``table`` runs the push-recovery evaluation (thesis72 Stand-v0, pushes at mid torso for 0.1 s) for the
@@ -21,11 +21,11 @@ from typing import Any
 
 import numpy as np
 
-from humanoid_push_envs.core.config_files import apply_config_defaults, load_yaml_mapping
+from humanoid_push_envs.core.config_files import apply_config_defaults, find_config, load_yaml_mapping
 from humanoid_push_envs.core.errors import ConfigError, config_from_value
 
-POLICIES = {"zero torque": "baselines.policies:zero_torque", "joint-PD hold": "baselines.policies:pd_hold",
-            "DBFC-VMC ankle": "baselines.wbc.standing:ankle", "weighted-ID hip": "baselines.wbc.standing:hip"}
+POLICIES = {"zero torque": "hpe_baselines.policies:zero_torque", "joint-PD hold": "hpe_baselines.policies:pd_hold",
+            "DBFC-VMC ankle": "hpe_baselines.wbc.standing:ankle", "weighted-ID hip": "hpe_baselines.wbc.standing:hip"}
 THESIS = {"DBFC-VMC ankle": "18 (model 22)", "weighted-ID hip": "27 (model 31)"}
 
 
@@ -37,7 +37,7 @@ def stand(strategy: str, seconds: float, state: str, seed: int = 0, pushes: bool
     import gymnasium as gym
 
     import humanoid_push_envs  # noqa: F401
-    from baselines.wbc.standing import StandingBalancePolicy, StandingConfig
+    from hpe_baselines.wbc.standing import StandingBalancePolicy, StandingConfig
 
     kwargs = {"model": model, **({} if pushes else {"push": {"enabled": False}}), **(env_kwargs or {})}
     env = gym.make("HumanoidPush/Stand-v0", episode_length_s=seconds, **kwargs)
@@ -107,13 +107,14 @@ def main(argv: list[str] | None = None) -> int:
     tp.add_argument("--out", type=Path, default=None)
     for p in (sp, tp):
         p.add_argument("--model", default="thesis72", help="robot preset (or a dict of HumanoidParams in YAML)")
-        p.add_argument("--config", type=Path, default=None, help="YAML file of these options; flags override it")
+        p.add_argument("--config", default=None, help="YAML file (or a shipped config's name) of these options; flags "
+                                                  "override it")
     sp.add_argument("--env-kwargs", type=_json_dict, default={}, help="further env keywords, JSON object")
     try:
         pre, _ = ap.parse_known_args(argv)
         if pre.config is not None:
-            apply_config_defaults(sp if pre.cmd == "stand" else tp, load_yaml_mapping(pre.config),
-                                  f"config {pre.config}")
+            path = find_config(pre.config, "controllers" if pre.cmd == "stand" else "eval")
+            apply_config_defaults(sp if pre.cmd == "stand" else tp, load_yaml_mapping(path), f"config {path}")
         args = ap.parse_args(argv)
         if args.cmd == "stand":
             print(json.dumps(stand(args.strategy, args.seconds, args.state, seed=args.seed, pushes=args.pushes,

@@ -16,6 +16,31 @@ import yaml
 
 from humanoid_push_envs.core.errors import ConfigError
 
+#: The folders of the shipped configs (package ``humanoid_push_envs.configs``, the repo's ``configs/``).
+CONFIG_KINDS = ("agents", "controllers", "envs", "eval")
+
+
+def shipped_configs(kind: str) -> dict[str, Path]:
+    """The shipped YAML files of one kind, by stem (``{"ppo_lipm": .../agents/ppo_lipm.yaml, ...}``)."""
+    from importlib.resources import files
+
+    if kind not in CONFIG_KINDS:
+        raise ConfigError(f"config kind {kind!r} is unknown; choose one of {CONFIG_KINDS}")
+    folder = files("humanoid_push_envs.configs").joinpath(kind)
+    return {p.name[:-5]: Path(str(p)) for p in folder.iterdir() if p.name.endswith(".yaml")}
+
+
+def find_config(name_or_path: str | Path, kind: str) -> Path:
+    """A config file: an existing path as it is, else the shipped config of that stem (``ppo_lipm``)."""
+    path = Path(name_or_path)
+    if path.exists() or path.suffix in (".yaml", ".yml") or len(path.parts) > 1:
+        return path  # a path: load_yaml_mapping says what is wrong with it
+    shipped = shipped_configs(kind)
+    if str(name_or_path) not in shipped:
+        raise ConfigError(f"config {str(name_or_path)!r} is neither a file nor a shipped {kind} config; shipped: "
+                          f"{sorted(shipped)}")
+    return shipped[str(name_or_path)]
+
 
 def load_yaml_mapping(path: str | Path) -> dict[str, Any]:
     """The top-level mapping of a YAML file; :class:`ConfigError` for a missing file, a folder, invalid YAML or

@@ -8,7 +8,7 @@ Three families, so that a caller can tell bad input from a failure at run time::
     ├── ResetNeededError (RuntimeError) stepping an env that has no episode (never reset, or ended by divergence)
     │   └── PhysicsDivergedError        the episode ended because the simulation diverged
     ├── NumericalError (RuntimeError)   a computation met NaN/inf or an unsolvable problem at run time
-    │   └── (baselines.qp) QPSolveError
+    │   └── (hpe_baselines.qp) QPSolveError
     └── PolicyError (RuntimeError)      a policy raised or returned an invalid action during an evaluation
 
 This module is the neutral core: it imports nothing of the project.

@@ -1,7 +1,7 @@
 """Linear state-space forms of the lumped-mass models (thesis 3.2), continuous and exactly discretized.
 
 These are the simple-model *dynamics* (environment layer): the LIPM envs integrate them, and the controllers
-(``baselines.simple_models``, ``baselines.mpc``) predict with them.
+(``hpe_baselines.simple_models``, ``hpe_baselines.mpc``) predict with them.
 
 Every model keeps the COP as a state and takes its rate as the input (Eqs. 3.6, 3.9, 3.12), except the
 optimal-control form of the flywheel model (Eq. 3.27), whose input is the COP itself. Per axis:
