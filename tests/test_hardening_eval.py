@@ -94,7 +94,8 @@ def test_trial_timeout_is_a_failed_record():
 
 
 @pytest.mark.slow
-def test_sigterm_stops_the_sweep_and_its_workers(tmp_path):
+@pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGINT])
+def test_signals_stop_the_sweep_and_its_workers(tmp_path, sig):
     cmd = [sys.executable, "-m", "humanoid_push_envs.apps.evaluate", "--policy", "tests.helpers.policies:sleepy",
            "--env", "HumanoidPush/LIPM-v0", "--directions", "4", "--seeds", "0", "1", "--impulses", "5",
            "--no-bisect", "--workers", "2", "--quiet", "--out", str(tmp_path)]
@@ -112,7 +113,7 @@ def test_sigterm_stops_the_sweep_and_its_workers(tmp_path):
                                                text=True).stdout.split()]
     workers = [c for c in children if "spawn_main" in _cmdline(c)]
     assert workers, [_cmdline(c) for c in children]
-    proc.send_signal(signal.SIGTERM)
+    proc.send_signal(sig)
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == 130, err
     assert "--resume" in err
