@@ -28,7 +28,7 @@ def test_simple_model_follows_the_robot_params():
     assert p.foot_back == pytest.approx(-PRIMUS.ankle_to_heel)
     tweaked = simple_params({"total_mass": 80.0, "flywheel_torque_limit": 30.0})
     assert tweaked.mass == 80.0 and tweaked.tau_max == 30.0
-    explicit = SimpleModelParams(mass=50.0)
+    explicit = simple_params("thesis72").replace(mass=50.0)
     assert simple_params(explicit) is explicit
 
 

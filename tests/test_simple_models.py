@@ -13,7 +13,7 @@ from hpe_baselines.simple_models.regions import bang_bang_half_period
 from hpe_baselines.simple_models.stepping import lipm_trajectory, max_velocity_one_step
 from humanoid_push_envs.core.errors import ConfigError
 from humanoid_push_envs.dynamics import cmp_margin, lipm, lipm_flywheel, lipm_force, t_max
-from humanoid_push_envs.models import SimpleModelParams, simple_params
+from humanoid_push_envs.models import simple_params
 
 p = simple_params("thesis72")
 
@@ -138,6 +138,6 @@ def test_hofmann_optimal_step_satisfies_3_38_and_3_39():
 
 def test_parameter_validation_names_field():
     with pytest.raises(ConfigError, match=r"foot_back=0.1 is out of range"):
-        SimpleModelParams(foot_back=0.1)
+        p.replace(foot_back=0.1)
     with pytest.raises(ConfigError, match="com_height"):
-        SimpleModelParams(com_height=0)
+        p.replace(com_height=0)

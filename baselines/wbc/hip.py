@@ -29,9 +29,11 @@ from humanoid_push_envs.models.simple import SimpleModelParams
 
 class HipPlanner:
     def __init__(self, mass: float, com_height: float, half_support: tuple[tuple[float, float], tuple[float, float]],
-                 inertia: float = 4.0, tau_max: float = 40.0, theta_max: float = 0.5, horizon: float = 0.6,
+                 inertia: float, tau_max: float, theta_max: float, horizon: float = 0.6,
                  dt: float = 0.04, plan_every: int = 4, Q=(1e3, 10.0, 10.0, 1.0), R=(1e-2, 1e-5)):
         """half_support: ((back, front) along x, (right, left) along y) of the support about its centre (m).
+        inertia, tau_max, theta_max: the flywheel (kg·m², N·m, rad); :class:`HipStrategy` takes them from the
+        robot description (``HumanoidParams.flywheel_*``, Table 4.1's for the presets).
         Q, R: the MPC weights on [x, θ, ẋ, θ̇] and [δ, τ]; the default penalizes the upper-body angle less than
         the thesis's 3.28 example (1e3 each), so the momentum budget up to θ_max is actually used."""
         self.plan_every = int(check_range("plan_every", plan_every, 1, 100))
@@ -39,7 +41,8 @@ class HipPlanner:
         self.mpc = []
         for lo, hi in half_support:
             p = SimpleModelParams(mass=mass, com_height=com_height, foot_front=hi, foot_back=lo,
-                                  flywheel_inertia=inertia, tau_max=tau_max, theta_max=theta_max)
+                                  foot_width=abs(hi - lo), stance_width=0.0, flywheel_inertia=inertia,
+                                  tau_max=tau_max, theta_max=theta_max)  # one axis: width and stance unused
             self.params.append(p)
             self.mpc.append(FlywheelMPC(p, horizon=horizon, dt=dt, Q=Q, R=R))
         self._tick = 0
@@ -71,8 +74,8 @@ class HipStrategy:
         feedback: the policy's capture-point feedback, ``(com, com_vel, target, height) -> (C̈_des, COP_des)``.
     """
 
-    def __init__(self, policy_cfg, feedback):
-        self.cfg = policy_cfg
+    def __init__(self, policy_cfg, feedback, robot):
+        self.cfg, self.robot = policy_cfg, robot  # robot: the HumanoidParams (flywheel limits)
         self.plan_kind = check_choice("hip_plan", policy_cfg.hip_plan, ("flywheel", "capture_point"))
         self.feedback = feedback
         self.planner: HipPlanner | None = None
@@ -106,7 +109,10 @@ class HipStrategy:
         if self.planner is None:
             half_y = 0.5 * abs(d.foot_pos[0, 1] - d.foot_pos[1, 1]) + c.contact.foot_half_width
             hl = c.contact.foot_half_length
-            self.planner = HipPlanner(d.mass, z0, ((-hl, hl), (-half_y, half_y)), **c.flywheel)
+            p = self.robot  # the robot description's flywheel, unless the config's ``flywheel`` overrides it
+            fw = {"inertia": p.flywheel_inertia, "tau_max": p.flywheel_torque_limit,
+                  "theta_max": p.flywheel_angle_limit, **c.flywheel}
+            self.planner = HipPlanner(d.mass, z0, ((-hl, hl), (-half_y, half_y)), **fw)
         inertia = self.planner.params[0].flywheel_inertia
         rate = np.array([d.h[4], -d.h[3]]) / inertia  # the flywheel's rate: centroidal momentum / I
         delta, tau = self.planner.plan(com[:2] - feet_center, com_vel[:2], theta, rate)

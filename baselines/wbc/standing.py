@@ -9,9 +9,10 @@
 * ``strategy="ankle"``: Ḣ_des = −K_H H (the dissipating form of 5.7), contact QP (5.3-5.12), torso posture
   task (5.25-5.27), DBFC (5.18-5.19).
 * ``strategy="hip"``: the weighted-objective inverse dynamics of Eqs. (7.10)-(7.12), fed by the momentum
-  plan of :mod:`hpe_baselines.wbc.hip` — by default the LIPM + flywheel MPC (3.27-3.28, Table 4.1's τ_max = 40
-  N·m, I = 4 kg·m², θ_max = 0.5 rad) whose COP, CMP shift and flywheel torque become the COP, COM and
-  angular-momentum objectives (Fig. 5.16). Table 7.1's weights, except that the COM x/y weights are not zero:
+  plan of :mod:`hpe_baselines.wbc.hip` — by default the LIPM + flywheel MPC (3.27-3.28) with the robot
+  description's flywheel (``HumanoidParams.flywheel_*``: Table 4.1's τ_max = 40 N·m, I = 4 kg·m², θ_max = 0.5 rad
+  for the presets), whose COP, CMP shift and flywheel torque become the COP, COM and angular-momentum
+  objectives (Fig. 5.16). Table 7.1's weights, except that the COM x/y weights are not zero:
   with zero weights nothing asks for more horizontal force than the ankle strategy's (see README).
 
 ``predict`` has the stable-baselines3 signature and returns a ``"torque"``-mode action (τ / τ_max).
@@ -97,7 +98,7 @@ class StandingBalancePolicy:
         self.dbfc = DBFC(self.dyn)
         self.wid = WeightedInverseDynamics(self.dyn, self.limits, WeightedIDConfig(
             weights=cfg.hip_weights, contact=cfg.contact)) if cfg.strategy == "hip" else None
-        self.hip = HipStrategy(cfg, self.com_feedback) if cfg.strategy == "hip" else None
+        self.hip = HipStrategy(cfg, self.com_feedback, u.desc.params) if cfg.strategy == "hip" else None
         self.source = PrivilegedState(env) if cfg.state == "privileged" else SensorState(env)
         self.cop_integral = CopIntegral(cfg.cop_ki, cfg.cop_t0)
         self.last: dict = {}

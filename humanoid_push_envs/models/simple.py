@@ -22,7 +22,8 @@ from humanoid_push_envs.models.params import HumanoidParams, resolve_params
 
 @dataclass(frozen=True)
 class SimpleModelParams:
-    """LIPM (+ flywheel) parameters. Derive them with :func:`simple_params`; construct directly only to explore.
+    """LIPM (+ flywheel) parameters. Derive them with :func:`simple_params` (no field has a default of its own:
+    the numbers live in the robot description); to explore, ``simple_params("thesis72").replace(...)``.
 
     Attributes:
         mass: total mass m (kg).
@@ -37,15 +38,15 @@ class SimpleModelParams:
         gravity: g (m/s²).
     """
 
-    mass: float = 72.0
-    com_height: float = 1.0
-    foot_front: float = 0.1
-    foot_back: float = -0.1
-    foot_width: float = 0.1
-    stance_width: float = 0.25
-    flywheel_inertia: float = 4.0
-    tau_max: float = 40.0
-    theta_max: float = 0.5
+    mass: float
+    com_height: float
+    foot_front: float
+    foot_back: float
+    foot_width: float
+    stance_width: float
+    flywheel_inertia: float
+    tau_max: float
+    theta_max: float
     gravity: float = GRAVITY
 
     def __post_init__(self) -> None:
