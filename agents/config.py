@@ -12,6 +12,7 @@ import types
 import typing
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 from humanoid_push_envs.core.config_files import load_yaml_mapping
 from humanoid_push_envs.core.errors import ConfigError, check_choice
@@ -19,7 +20,7 @@ from humanoid_push_envs.core.errors import ConfigError, check_choice
 ALGOS = ("PPO", "SAC")
 
 
-def algorithm(name: str) -> type:
+def algorithm(name: str) -> Any:
     """The stable-baselines3 class of ``name`` (one of :data:`ALGOS`): the one place the names are mapped."""
     if name not in ALGOS:
         raise ConfigError(f"algo={name!r}; choose one of {ALGOS}")
@@ -90,7 +91,7 @@ class TrainConfig:
         policies = sorted(getattr(cls, "policy_aliases", {}))
         if policies and self.policy not in policies:
             raise ConfigError(f"policy={self.policy!r} is not a {self.algo} policy; choose one of {policies}")
-        allowed = set(inspect.signature(cls.__init__).parameters) - {"self", "policy", "env", "seed", "device",
+        allowed = set(inspect.signature(cls).parameters) - {"self", "policy", "env", "seed", "device",
                                                                      "tensorboard_log", "policy_kwargs", "verbose",
                                                                      "_init_setup_model"}
         unknown = set(self.hyperparameters) - allowed
@@ -118,7 +119,7 @@ def _check_type(path: str, value, tp):
         raise ConfigError(f"{path} must be {tp.__name__}, got bool {value!r}")
     if not isinstance(value, expect):
         raise ConfigError(f"{path} must be {tp.__name__}, got {type(value).__name__} {value!r}")
-    return float(value) if tp is float else value
+    return float(value) if tp is float else value  # type: ignore[arg-type]
 
 
 def from_dict(cls, data, path: str = ""):

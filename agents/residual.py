@@ -45,6 +45,8 @@ class ResidualActionWrapper(gym.Wrapper):
         self.action_space = gym.spaces.Box(-1.0, 1.0, space.shape, np.float32)
         if base_in_obs:
             o = env.observation_space
+            if not isinstance(o, gym.spaces.Box):
+                raise ConfigError("residual RL with base_in_obs needs a Box observation space")
             self.observation_space = gym.spaces.Box(np.concatenate([o.low, space.low]).astype(np.float32),
                                                     np.concatenate([o.high, space.high]).astype(np.float32),
                                                     dtype=np.float32)
@@ -79,7 +81,7 @@ class ResidualActionWrapper(gym.Wrapper):
 
     def _residual(self, residual) -> np.ndarray:
         """The residual, checked by the envs' action rule (shape, real, finite) and clipped to ±clip."""
-        r, _ = validate_action(residual, self.action_space.shape, low=-self.clip, high=self.clip)
+        r, _ = validate_action(residual, self.action_space.shape or (), low=-self.clip, high=self.clip)
         return r
 
     def combine(self, residual) -> np.ndarray:

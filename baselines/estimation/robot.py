@@ -77,10 +77,10 @@ class StateEstimator:
             fw = R @ f
             fz.append(max(fw[2], 0.0))
             fx.append(fw[:2])
-        fz = np.array(fz)
+        loads = np.array(fz)
         origin = k["soles"].mean(axis=0)
-        total = fz.sum()
-        cop = (np.array(cops)[:, :2] * fz[:, None]).sum(axis=0) / total if total > 1e-6 else origin[:2]
+        total = loads.sum()
+        cop = (np.array(cops)[:, :2] * loads[:, None]).sum(axis=0) / total if total > 1e-6 else origin[:2]
         force = np.sum(fx, axis=0)  # total horizontal ground force (N), world-aligned
         return k["com"] - origin, cop - origin[:2], force, origin
 

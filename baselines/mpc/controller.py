@@ -22,7 +22,7 @@ from hpe_baselines.mpc.plan import MPCPlan, PlanStatus
 from hpe_baselines.mpc.prediction import predict
 from hpe_baselines.mpc.timeline import PhaseKey, build_timeline, first_interval, locate
 from hpe_baselines.qp.backends import DaqpSolver
-from hpe_baselines.qp.problem import QPProblem, QPStatus
+from hpe_baselines.qp.problem import QPProblem, QPResult, QPStatus
 from humanoid_push_envs.core.errors import ConfigError, NumericalError
 from humanoid_push_envs.dynamics import StateSpace, lipm
 from humanoid_push_envs.models.simple import SimpleModelParams, simple_params
@@ -50,7 +50,7 @@ class PRMPC:
         self._preds = {round(self.cfg.dt / self.cfg.phase_resolution): self.pred}
         self._cache: dict[tuple[PhaseKey, str], PhaseQP] = {}
         self.last_plan: MPCPlan | None = None
-        self.last_result = None
+        self.last_result: QPResult | None = None
         self.last_timing: dict[str, float] = {}
         self._zero_w = np.zeros((self.cfg.horizon_steps, 2))
         self._vd = np.asarray(self.cfg.desired_velocity, dtype=float)

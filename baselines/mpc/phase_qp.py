@@ -151,7 +151,7 @@ class PhaseQP:
                 self._Tz_y, self._Gz_y = Tz, Gz
             # Read-out of the plan: COM position, velocity, COP and COM acceleration at knots 1..N.
             acc_G, acc_T = np.zeros((N, self.nz)), np.zeros((N, lay.size))
-            for i in np.flatnonzero(pred.accel_X):
+            for i in np.flatnonzero(pred.accel_X).tolist():
                 Gi, Ti = self._state_rows(i, z0, ax)
                 acc_G += pred.accel_X[i] * Gi
                 acc_T += pred.accel_X[i] * Ti
@@ -170,7 +170,7 @@ class PhaseQP:
         self.L, self.U = np.vstack(lows), np.vstack(ups)
         self.n_strip = int(self.exact.sum())
         self._strip_idx = np.flatnonzero(self.exact)
-        self._feet = None
+        self._feet: tuple | None = None
         A = np.vstack([self.A_fixed, np.zeros((self.n_strip, self.nz))])
         self.solver = ParametricQP(self.H, A, backend=cfg.backend)
         # θ-side matrices, full and without the disturbance columns (the common case: no known disturbance;
@@ -224,7 +224,9 @@ class PhaseQP:
             return None, np.zeros(0), np.zeros(0)
         a, b = theta[lay.a], theta[lay.b]
         k = self._strip_idx
-        strip = double_support_strip(a, b, self.cfg.foot_half_length, self.cfg.foot_half_width)
+        hl, hw = self.cfg.foot_half_length, self.cfg.foot_half_width
+        assert hl is not None and hw is not None, "PRMPC resolves the config for the robot (PRMPCConfig.for_robot)"
+        strip = double_support_strip(a, b, hl, hw)
         if strip is None:  # axis-aligned feet: the box is exact, the rows are inactive
             return np.zeros((self.n_strip, self.nz)), np.full(self.n_strip, -np.inf), np.full(self.n_strip, np.inf)
         n, h = strip

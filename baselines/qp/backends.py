@@ -9,6 +9,7 @@ and OSQP's default 1e-3 tolerances leave errors of decimetres there.
 from __future__ import annotations
 
 import time
+from typing import Any
 
 import numpy as np
 
@@ -135,8 +136,8 @@ class OsqpSolver:
 
         self.refine = refine
         self.settings = {**OSQP_DEFAULTS, **settings}
-        self._solver = None
-        self._shape = None
+        self._solver: Any = None  # osqp.OSQP, set up on the first solve (and again when the size changes)
+        self._shape: tuple[int, int] | None = None
 
     def solve(self, p: QPProblem) -> QPResult:
         import osqp

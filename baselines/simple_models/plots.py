@@ -35,7 +35,7 @@ def _finish(fig, path: Path, *, grid=None, legend=None) -> None:
 
 def _regions(ax, p: SimpleModelParams, xlim=(-0.3, 0.3), with_cmp: bool = False):
     w = p.omega
-    x = np.linspace(*xlim, 2)
+    x = np.linspace(xlim[0], xlim[1], 2)
     m = cmp_margin(p)
     if with_cmp:
         ax.fill_between(x, (p.foot_back - m - x) * w, (p.foot_front + m - x) * w, color="tab:blue", alpha=0.2,

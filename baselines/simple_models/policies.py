@@ -27,7 +27,7 @@ class CapturePointPolicy:
         if not isinstance(u, SimpleModelPushEnv):
             raise ConfigError(f"CapturePointPolicy needs a HumanoidPush LIPM env, got {type(u).__name__}")
         return cls(u.omega, u.support_limits, u.action_mode, u.max_cop_rate, u.control_dt, gain,
-                   u.action_space.shape[0])
+                   int(np.prod(u.action_space.shape or (2,))))
 
     def predict(self, observation, state=None, episode_start=None, deterministic=True):
         o = np.asarray(observation, dtype=float)

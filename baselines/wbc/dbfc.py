@@ -20,6 +20,7 @@ to the body there; the contact forces compensate it through Eq. (5.20). Provided
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -109,7 +110,7 @@ class DBFC:
         check_range("regularization", regularization[1], 0.0, 1.0)
         self.Wdiag = np.concatenate([np.full(dyn.nv, regularization[0]), np.full(dyn.nj, regularization[1])])
 
-    def solve(self, contacts: list[int], F: np.ndarray, tasks: list[TaskWrench] = (),
+    def solve(self, contacts: list[int], F: np.ndarray, tasks: Sequence[TaskWrench] = (),
               swing: tuple[int, np.ndarray] | None = None) -> tuple[np.ndarray, np.ndarray]:
         """Joint torques τ (nj,) and the accelerations q̈ (nv,) of the solution.
 

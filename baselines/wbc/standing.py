@@ -94,6 +94,7 @@ class StandingBalancePolicy:
         self.home = np.asarray(u.desc.home_qpos[7:], float)
         self.kq = cfg.joint_kp_scale * self.limits / 0.15
         self.dyn = RobotDynamics(u.desc, cfg.mismatch)
+        assert cfg.contact is not None  # filled from the robot's feet above
         self.contacts = ContactForceSolver(cfg.contact)
         self.dbfc = DBFC(self.dyn)
         self.wid = WeightedInverseDynamics(self.dyn, self.limits, WeightedIDConfig(
@@ -163,14 +164,16 @@ class StandingBalancePolicy:
             diag.update(wrench_des=u, contact_forces=cf.F, contact_solve=cf.solve.value, residual=cf.residual,
                         wrench_solved=cf.wrench)
         else:
-            acc, hdot, cop_des, torso_acc = self.hip.objectives(d, com, com_vel, feet_center, self._height)
-            res = self.wid.solve(acc, hdot, cop_des, torso_acc)
+            hip, wid = self.hip, self.wid
+            assert hip is not None and wid is not None  # built for strategy="hip"
+            acc, hdot, cop_des, torso_acc = hip.objectives(d, com, com_vel, feet_center, self._height)
+            res = wid.solve(acc, hdot, cop_des, torso_acc)
             t_qp = time.perf_counter()
             tau = res.tau
             u = np.concatenate([d.mass * acc + [0, 0, d.mass * GRAVITY], hdot])
             diag.update(com_acc_des=acc, cop_des=cop_des, hdot_des=hdot, contact_forces=res.F, wrench_des=u,
                         wrench_solved=ContactForceSolver.matrix(d.foot_pos, d.com) @ res.F.ravel(),
-                        contact_solve=res.status, wid_ok=res.ok, flywheel_status=self.hip.statuses)
+                        contact_solve=res.status, wid_ok=res.ok, flywheel_status=hip.statuses)
         q, qd = st.q[7:], st.v[6:]
         tau = tau + self.kq * (self.home - q) - self.cfg.joint_kd_ratio * self.kq * qd  # Eq. (5.24)
         if not np.all(np.isfinite(tau)):
