@@ -1,5 +1,5 @@
-"""Stepping push recovery on the humanoid (thesis 4.6, 5.6.5): the pieces the PR-MPC + DBFC stepping policy is
-assembled from. So far: foot contact from the force/torque sensors."""
+"""Stepping push recovery on the humanoid (thesis 4.6, 5.6.5): foot contact from the force/torque sensors, and
+the experimental PR-MPC + DBFC stepping policy (:mod:`hpe_baselines.stepping.policy`; see its status)."""
 
 from hpe_baselines.stepping.contact import ContactDetectorConfig, ContactEvents, FootContactDetector
 

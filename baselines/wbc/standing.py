@@ -156,13 +156,8 @@ class StandingBalancePolicy:
         hdot = -self.cfg.momentum_damping * d.h[3:]
         diag = {"com": com, "com_vel": com_vel, "com_acc_des": acc, "cop_des": cop_des}
         if self.cfg.strategy == "ankle":
-            tasks = [torso_posture(d, kp=self.cfg.torso_kp, kd=self.cfg.torso_kd)] if self.cfg.torso_kp else []
-            u = np.concatenate([d.mass * acc + [0, 0, d.mass * GRAVITY], hdot]) + task_com_wrench(d, tasks)
-            cf = self.contacts.solve(u, d.foot_pos, d.foot_rot, d.com)
-            t_qp = time.perf_counter()
-            tau, _ = self.dbfc.solve([0, 1], cf.F, tasks)
-            diag.update(wrench_des=u, contact_forces=cf.F, contact_solve=cf.solve.value, residual=cf.residual,
-                        wrench_solved=cf.wrench)
+            tau = self.force_control(d, acc, hdot, (0, 1), None, diag)
+            t_qp = diag.pop("_t_qp")
         else:
             hip, wid = self.hip, self.wid
             assert hip is not None and wid is not None  # built for strategy="hip"
@@ -174,12 +169,7 @@ class StandingBalancePolicy:
             diag.update(com_acc_des=acc, cop_des=cop_des, hdot_des=hdot, contact_forces=res.F, wrench_des=u,
                         wrench_solved=ContactForceSolver.matrix(d.foot_pos, d.com) @ res.F.ravel(),
                         contact_solve=res.status, wid_ok=res.ok, flywheel_status=hip.statuses)
-        q, qd = st.q[7:], st.v[6:]
-        tau = tau + self.kq * (self.home - q) - self.cfg.joint_kd_ratio * self.kq * qd  # Eq. (5.24)
-        if not np.all(np.isfinite(tau)):
-            tau = self.kq * (self.home - q)  # never NaN: fall back to the joint bias alone
-            diag["nan_fallback"] = True
-        tau = np.clip(tau, -self.limits, self.limits)
+        tau = self.with_joint_bias(tau, st.q[7:], st.v[6:], diag)
         if self.cfg.cop_ki:
             self.cop_integral.update(feet_center, self._measured_cop(d, diag), self.dt)
         t_end = time.perf_counter()
@@ -187,6 +177,35 @@ class StandingBalancePolicy:
                                      "total": t_end - t0})
         self.last = diag
         return (tau / self.limits).astype(np.float32), state
+
+    def force_control(self, d: RobotDynamics, acc: np.ndarray, hdot: np.ndarray, contacts=(0, 1),
+                      swing: tuple[int, np.ndarray] | None = None, diag: dict | None = None) -> np.ndarray:
+        """DBFC-VMC joint torques (N·m, before the joint bias) for a desired COM acceleration (m/s²) and rate of
+        centroidal angular momentum Ḣ (N·m), with the feet ``contacts`` (0 left, 1 right) on the ground and
+        optionally a swinging foot's desired 6-D acceleration (Eq. 5.34): the contact QP (5.3-5.12) on the
+        feet in contact, the torso posture task (5.25-5.27), then DBFC (5.18-5.19)."""
+        contacts = list(contacts)
+        tasks = [torso_posture(d, kp=self.cfg.torso_kp, kd=self.cfg.torso_kd)] if self.cfg.torso_kp else []
+        u = np.concatenate([d.mass * acc + [0, 0, d.mass * GRAVITY], hdot]) + task_com_wrench(d, tasks)
+        cf = self.contacts.solve(u, d.foot_pos[contacts], d.foot_rot[contacts], d.com)
+        t_qp = time.perf_counter()
+        tau, _ = self.dbfc.solve(contacts, cf.F, tasks, swing=swing)
+        if diag is not None:
+            diag.update(wrench_des=u, contact_forces=cf.F, contact_solve=cf.solve.value, residual=cf.residual,
+                        wrench_solved=cf.wrench, contacts=tuple(contacts), _t_qp=t_qp)
+        return tau
+
+    def with_joint_bias(self, tau: np.ndarray, q: np.ndarray, qd: np.ndarray, diag: dict,
+                        gain_scale: np.ndarray | None = None) -> np.ndarray:
+        """τ + the low-gain joint PD toward the home posture (Eq. 5.24; ``gain_scale`` per joint), clipped to
+        the torque limits; never NaN (a non-finite τ falls back to the bias alone, flagged in ``diag``)."""
+        kq = self.kq if gain_scale is None else self.kq * gain_scale
+        bias = kq * (self.home - q) - self.cfg.joint_kd_ratio * kq * qd
+        out = tau + bias
+        if not np.all(np.isfinite(out)):
+            out = np.nan_to_num(bias)
+            diag["nan_fallback"] = True
+        return np.clip(out, -self.limits, self.limits)
 
     @staticmethod
     def _measured_cop(d: RobotDynamics, diag: dict) -> np.ndarray:
