@@ -169,6 +169,7 @@ class HumanoidPushEnv(gym.Env, metaclass=abc.ABCMeta):
         self._latency = Latency(self.model_error.latency)
         self._model_error_info = {**self.model_error.as_dict(), "sensor_noise": dataclasses.asdict(self.sensor_noise)}
         self._xpos, self._xmat = self.data.xpos, self.data.xmat  # views, taken once (see RobotPhysics)
+        self._warning_view = self.data.warning.number  # (mjNWARNING,) counters, a view into MjData
         self._home_pelvis_z = float(self.desc.home_qpos[2])
         self._renderer = None
 
@@ -245,9 +246,10 @@ class HumanoidPushEnv(gym.Env, metaclass=abc.ABCMeta):
             mujoco.mj_step2(m, d)
             mujoco.mj_step1(m, d)
         # MuJoCo resets the data (time included) when it meets a non-finite or huge position, velocity or
-        # acceleration, and mj_step1 has just checked positions and velocities: a time that went backwards is
-        # the cheap, exact signal of that; the warning counters say which check fired.
-        if d.time < t_end or self._warning_counts() != warned:
+        # acceleration, and zeroes bad controls: a time that went backwards, or a divergence warning counter
+        # that grew during this step (also a reset in the first substep of an episode), signals it.
+        now = self._warning_counts()
+        if d.time < t_end or (now != warned and any(now[i] > warned[i] for i in _DIVERGENCE_WARNINGS)):
             return self._diverged_step(warned)
         obs = self._observe()
         if self._latency.steps:
@@ -265,15 +267,15 @@ class HumanoidPushEnv(gym.Env, metaclass=abc.ABCMeta):
             self.render()
         return obs, float(sum(terms.values())), reason is not None, False, info
 
-    def _warning_counts(self) -> tuple[int, ...]:
-        w = self.data.warning
-        return tuple(int(w[i].number) for i in _DIVERGENCE_WARNINGS)
+    def _warning_counts(self) -> list[int]:
+        """MuJoCo's warning counters (all of them; a view into MjData read as plain ints: cheap per step)."""
+        return self._warning_view.tolist()
 
-    def _diverged_step(self, before: tuple[int, ...]):
+    def _diverged_step(self, before: list[int]):
         """End the episode: the last finite observation, and the last finite step's info with the flags set."""
         self._diverged = True
         now = self._warning_counts()
-        fired = [mujoco.mjtWarning(i).name for i, a, b in zip(_DIVERGENCE_WARNINGS, before, now) if b > a]
+        fired = [mujoco.mjtWarning(i).name for i in _DIVERGENCE_WARNINGS if now[i] > before[i]]
         info = copy.deepcopy(self._last_info)  # never shares containers with the info of the step before
         info.update(physics_diverged=True, termination="physics_diverged", mujoco_warnings=fired,
                     reward_terms={k: 0.0 for k in self.DEFAULT_REWARD_WEIGHTS}, action_clipped=False)
@@ -336,7 +338,7 @@ class HumanoidPushEnv(gym.Env, metaclass=abc.ABCMeta):
     # --- pickling: rebuild the model from its description, restore the full integration state ---------------
     def __getstate__(self):
         state = {k: v for k, v in self.__dict__.items()
-                 if k not in ("model", "data", "physics", "_renderer", "_sensors", "_actuator")}
+                 if k not in ("model", "data", "physics", "_renderer", "_sensors", "_actuator", "_warning_view")}
         state["_mj_state"] = self._get_mj_state()
         state["_actuator_state"] = self._actuator.__dict__.copy()
         return state
