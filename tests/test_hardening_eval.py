@@ -247,3 +247,10 @@ def test_interrupted_training_saves_a_resumable_run(tmp_path, monkeypatch):
     with pytest.raises(KeyboardInterrupt):
         train(load_config(tmp_path / "c.yaml"), tmp_path / "run", progress_bar=False)
     assert (tmp_path / "run" / "model.zip").exists() and (tmp_path / "run" / "vecnormalize.pkl").exists()
+
+
+def test_hydraulic_rig_bad_model_exits_2(capsys):
+    from humanoid_push_envs.apps.hydraulic_rig import main
+
+    assert main(["--model", "atlas"]) == 2
+    assert "not a preset" in capsys.readouterr().err

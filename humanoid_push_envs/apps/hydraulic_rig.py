@@ -10,11 +10,13 @@ from __future__ import annotations
 
 import argparse
 import math
+import sys
 from types import SimpleNamespace
 
 import numpy as np
 
 from humanoid_push_envs.adapter import HydraulicAdapter
+from humanoid_push_envs.core.errors import ConfigError
 from humanoid_push_envs.hydraulics import HydraulicParams
 
 
@@ -94,13 +96,18 @@ def joint_rigs(model: str = "thesis72") -> list[tuple[str, float, float]]:
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--model", default="thesis72")
+    ap = argparse.ArgumentParser(prog="hpe-hydraulic-rig", description=__doc__.splitlines()[0])
+    ap.add_argument("--model", default="thesis72", help="robot preset (primus, thesis72)")
     args = ap.parse_args(argv)
+    try:
+        rigs = joint_rigs(args.model)
+    except ConfigError as e:
+        print(f"hpe-hydraulic-rig: error: {e}", file=sys.stderr)
+        return 2
     print("| joint | τ_max (N·m) | inertia (kg·m²) | 90 % rise of a 0.25 τ_max step, K_v on / off (ms) | "
           "10 Hz lag on / off (deg) | 10 Hz gain on / off |")
     print("|---|---|---|---|---|---|")
-    for name, tau_max, inertia in joint_rigs(args.model):
+    for name, tau_max, inertia in rigs:
         kw = dict(tau_max=tau_max, inertia=inertia)
         rise = [1e3 * rise_time(0.25 * tau_max, velocity_compensation=c, **kw) for c in (True, False)]
         lag = [phase_lag(10.0, 0.15 * tau_max, velocity_compensation=c, **kw) for c in (True, False)]
