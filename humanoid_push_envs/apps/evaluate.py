@@ -4,6 +4,8 @@
         --directions 8 --seeds 0 1 2 --impulses 0:60:10 --out runs/eval/pd_hold
     hpe-eval ... --min-success 0.9 --at-impulse 15        # CI gate: success rate >= 0.9 at 15 N·s
     hpe-eval ... --min-max-impulse 20                      # CI gate: max recoverable >= 20 N·s, every direction
+    hpe-eval ... --baseline runs/eval/main/results.json --max-drop 1.0 --junit gates.xml   # regression gate
+    hpe-eval compare runs/eval/a/results.json runs/eval/b/results.json --out runs/compare  # table + figures
     hpe-eval --config configs/eval/ankle_thesis72.yaml [--seeds 5 6]   # options from YAML; flags override
 
 With ``--out DIR`` every finished trial is journaled in ``DIR/trials.jsonl`` as it finishes; after an
@@ -23,7 +25,9 @@ from pathlib import Path
 
 from humanoid_push_envs.core.config_files import apply_config_defaults, find_config, load_yaml_mapping
 from humanoid_push_envs.core.errors import ConfigError
+from humanoid_push_envs.evaluation.gates import baseline_gates, protocol_differences, threshold_gates, write_junit
 from humanoid_push_envs.evaluation.protocol import PushScenario, SuccessRule
+from humanoid_push_envs.evaluation.results import EvaluationResult
 from humanoid_push_envs.evaluation.runner import TIMEOUT_REASON, SweepAborted
 from humanoid_push_envs.evaluation.sweep import evaluate
 
@@ -87,6 +91,13 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--min-success", type=float, default=None, help="gate: success rate at --at-impulse")
     p.add_argument("--at-impulse", type=float, default=None)
     p.add_argument("--min-max-impulse", type=float, default=None, help="gate: every direction's maximum (N·s)")
+    p.add_argument("--baseline", type=Path, default=None,
+                   help="results.json of an earlier run (same protocol): gate on regressions against it")
+    p.add_argument("--max-drop", type=float, default=1.0,
+                   help="with --baseline: largest allowed fall of a direction's maximum (N·s)")
+    p.add_argument("--max-rate-drop", type=float, default=None,
+                   help="with --baseline and --at-impulse: largest allowed fall of the success rate there")
+    p.add_argument("--junit", type=Path, default=None, help="write the gates as a JUnit XML report here")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.add_argument("--trial-timeout", type=float, default=None,
                    help="wall-time limit of one trial (s); a trial over it is a failure with reason 'timeout'")
@@ -95,6 +106,11 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
+    argv = list(sys.argv[1:] if argv is None else argv)
+    if argv[:1] == ["compare"]:
+        from humanoid_push_envs.apps.compare import main as compare_main
+
+        return compare_main(argv[1:])
     p = build_parser()
     try:
         pre, _ = p.parse_known_args(argv)
@@ -118,6 +134,20 @@ def main(argv: list[str] | None = None) -> int:
         scenario = PushScenario(env_id=args.env, env_kwargs=env_kwargs, duration=args.duration, shape=args.shape,
                                 settle_time=args.settle_time)
         rule = SuccessRule(args.recovery_window, args.speed_threshold)
+        baseline = None
+        if args.baseline is not None:
+            if not args.baseline.is_file():
+                raise ConfigError(f"--baseline {args.baseline} does not exist (a results.json of an earlier run)")
+            baseline = EvaluationResult.load(args.baseline)
+            planned = {"scenario": scenario.as_dict(), "rule": vars(rule).copy(), "seeds": list(args.seeds),
+                       "resolution": args.resolution, "bisect_success": 1.0}
+            diff = protocol_differences(baseline, planned)
+            if diff:  # found before any trial runs
+                raise ConfigError(f"the baseline {args.baseline} used another protocol: " + "; ".join(diff))
+            if args.no_bisect:
+                raise ConfigError("--baseline compares maximum impulses: it needs the bisection (drop --no-bisect)")
+        if args.min_max_impulse is not None and args.no_bisect:
+            raise ConfigError("--min-max-impulse needs the bisection (drop --no-bisect)")
         if args.resume and args.out is None:
             raise ConfigError("--resume needs --out (the folder whose trials.jsonl to continue)")
         journal = args.out / JOURNAL_FILE if args.out is not None else None
@@ -144,21 +174,15 @@ def main(argv: list[str] | None = None) -> int:
         path = result.save(args.out / "results.json")
         plots = result.plot(args.out)
         print(f"wrote {path} and {len(plots)} plot(s) in {args.out}")
-    failed = []
-    if args.min_success is not None:
-        rate = result.success_rate(args.at_impulse)
-        if rate < args.min_success:
-            failed.append(f"success rate {rate:.2f} < {args.min_success:g} at {args.at_impulse:g} N·s")
-    if args.min_max_impulse is not None:
-        if args.no_bisect:
-            print("hpe-eval: error: --min-max-impulse needs the bisection", file=sys.stderr)
-            return 2
-        worst = min(m["impulse"] for m in result.maxima.values())
-        if worst < args.min_max_impulse:
-            failed.append(f"max recoverable impulse {worst:.2f} N·s < {args.min_max_impulse:g} N·s")
-    for f in failed:
-        print(f"FAIL: {f}")
-    return 1 if failed else 0
+    gates = threshold_gates(result, args.min_success, args.at_impulse, args.min_max_impulse)
+    if baseline is not None:
+        gates += baseline_gates(result, baseline, args.max_drop, args.at_impulse, args.max_rate_drop)
+    if args.junit is not None:
+        print(f"wrote {write_junit(args.junit, gates)}")
+    for g in gates:
+        if not g.passed:
+            print(f"FAIL: {g.message}")
+    return 1 if any(not g.passed for g in gates) else 0
 
 
 if __name__ == "__main__":

@@ -108,7 +108,8 @@ class EvaluationResult:
                    {float(k): v for k, v in d["maxima"].items()}, d["resolution"], d["bisect_success"])
 
     def plot(self, out_dir: str | Path) -> list[Path]:
-        """One success-rate-vs-impulse figure per direction (grid points, and the bisected maximum)."""
+        """One success-rate-vs-impulse figure per direction (grid points, and the bisected maximum), and the
+        recovery envelope (``recovery_envelope.png``, the maxima by direction) when there are maxima."""
         import matplotlib
 
         matplotlib.use("Agg")
@@ -137,6 +138,10 @@ class EvaluationResult:
             fig.savefig(path, dpi=100)
             plt.close(fig)
             paths.append(path)
+        if self.maxima:
+            from humanoid_push_envs.evaluation.compare import plot_envelope
+
+            paths.append(plot_envelope([self], out_dir / "recovery_envelope.png"))
         return paths
 
     def __eq__(self, other) -> bool:
