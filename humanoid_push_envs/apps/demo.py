@@ -29,8 +29,8 @@ POLICIES = {"reference": "DBFC-VMC ankle strategy", "pd_hold": "joint-PD hold"}
 
 
 def run_episode(model: str, seed: int, duration: float, impulse_range: tuple[float, float],
-                action_mode: str = "torque", policy: str = "reference") -> dict:
-    """Run one episode; return the time series and the push records."""
+                action_mode: str = "torque", policy: str = "reference", observer=None) -> dict:
+    """Run one episode; return the time series and the push records. ``observer(env, info)`` sees every step."""
     env = gym.make("HumanoidPush/Stand-v0", model=model, action_mode=action_mode, episode_length_s=duration,
                    push={"impulse_range": impulse_range, "first_time": 1.0, "interval_range": (1.5, 2.5)})
     pol: Policy
@@ -47,6 +47,8 @@ def run_episode(model: str, seed: int, duration: float, impulse_range: tuple[flo
     while not done:
         action, _ = pol.predict(obs)
         obs, _, terminated, truncated, info = env.step(action)
+        if observer is not None:
+            observer(env, info)
         done = terminated or truncated
         series["t"].append(info["time"])
         for axis, i in (("x", 0), ("y", 1)):
@@ -107,7 +109,16 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--action-mode", default="torque", choices=("torque", "pd"),
                    help="pd works with --policy pd_hold only (the reference policy outputs torques)")
     p.add_argument("--out", type=Path, default=Path("runs/demo"))
+    p.add_argument("--video", type=Path, default=None,
+                   help="also write an .mp4 of the episode (needs MUJOCO_GL=egl or osmesa and the video extra)")
     args = p.parse_args(argv)
+    recorder = None
+    if args.video is not None:
+        from humanoid_push_envs.apps.video import LazyVideoRecorder, gl_available
+
+        if not gl_available():
+            p.error("--video needs an OpenGL context (try MUJOCO_GL=egl or osmesa)")
+        recorder = LazyVideoRecorder()
     if not (math.isfinite(args.duration) and args.duration > 0):
         p.error(f"--duration must be positive, got {args.duration}")
     if args.policy == "reference" and args.action_mode != "torque":
@@ -115,7 +126,7 @@ def main(argv: list[str] | None = None) -> int:
     print(f"HumanoidPush/Stand-v0, model={args.model}, {POLICIES[args.policy]} ({args.action_mode} mode), "
           f"seed {args.seed}, {args.duration:g} s, pushes of {args.impulse_range[0]:g}-{args.impulse_range[1]:g} N·s")
     result = run_episode(args.model, args.seed, args.duration, tuple(args.impulse_range), args.action_mode,
-                         args.policy)
+                         args.policy, recorder)
     result["policy"] = args.policy
     o = result["outcome"]
     print(f"fell: {'yes' if o['fell'] else 'no'}" + (f" ({o['reason']} at t = {o['time']:.2f} s)" if o["fell"] else "")
@@ -126,6 +137,9 @@ def main(argv: list[str] | None = None) -> int:
     summary = {k: result[k] for k in ("model", "policy", "seed", "mass_kg", "pushes", "outcome")}
     (args.out / "summary.json").write_text(json.dumps(summary, indent=2))
     print(f"wrote {plot_path} and {args.out / 'summary.json'}")
+    if recorder is not None and recorder.recorder is not None:
+        print(f"wrote {recorder.recorder.save(args.video)} ({len(recorder.recorder.frames)} frames)")
+        recorder.recorder.close()
     return 0
 
 

@@ -6,6 +6,7 @@
     hpe-eval ... --min-max-impulse 20                      # CI gate: max recoverable >= 20 N·s, every direction
     hpe-eval ... --baseline runs/eval/main/results.json --max-drop 1.0 --junit gates.xml   # regression gate
     hpe-eval compare runs/eval/a/results.json runs/eval/b/results.json --out runs/compare  # table + figures
+    hpe-eval replay runs/eval/a/results.json --trial 3 --video trial3.mp4   # re-simulate one trial
     hpe-eval --config configs/eval/ankle_thesis72.yaml [--seeds 5 6]   # options from YAML; flags override
 
 With ``--out DIR`` every finished trial is journaled in ``DIR/trials.jsonl`` as it finishes; after an
@@ -111,6 +112,10 @@ def main(argv: list[str] | None = None) -> int:
         from humanoid_push_envs.apps.compare import main as compare_main
 
         return compare_main(argv[1:])
+    if argv[:1] == ["replay"]:
+        from humanoid_push_envs.apps.replay import main as replay_main
+
+        return replay_main(argv[1:])
     p = build_parser()
     try:
         pre, _ = p.parse_known_args(argv)

@@ -112,8 +112,9 @@ def _act(policy: Policy, obs, state, first: bool, space: gym.spaces.Box):
 
 
 def run_trial(scenario: PushScenario, policy_factory, impulse: float, direction_deg: float, seed: int,
-              rule: SuccessRule = DEFAULT_RULE) -> TrialRecord:
-    """Run one trial. ``policy_factory(env)`` returns a fresh policy (SB3 ``predict`` or a callable)."""
+              rule: SuccessRule = DEFAULT_RULE, observer=None) -> TrialRecord:
+    """Run one trial. ``policy_factory(env)`` returns a fresh policy (SB3 ``predict`` or a callable);
+    ``observer(env, info)``, when given, sees every step (a video recorder, a logger) and changes nothing."""
     length = scenario.settle_time + scenario.duration + rule.recovery_window + 0.05
     env = gym.make(scenario.env_id, **scenario.env_kwargs, push=scenario.push_config(impulse, direction_deg),
                    episode_length_s=length)
@@ -144,6 +145,8 @@ def run_trial(scenario: PushScenario, policy_factory, impulse: float, direction_
             break
         first = False
         obs, _, terminated, truncated, info = env.step(action)
+        if observer is not None:
+            observer(env, info)
         t = float(info["time"]) if math.isfinite(info["time"]) else t
         if "push_finished" in info:
             applied = info["push_finished"]["impulse"]

@@ -28,10 +28,11 @@ class EvaluationResult:
     maxima: dict[float, dict]  # direction -> {"impulse", "delta_v", "first_failure", "censored", ...}
     resolution: float
     bisect_success: float
+    adapter: str | None = None  # the action adapter the policy ran through ("hydraulic"), if any
 
     @classmethod
     def build(cls, policy, scenario: PushScenario, rule: SuccessRule, impulses, directions, seeds, grid,
-              bisection, maxima, resolution, bisect_success) -> EvaluationResult:
+              bisection, maxima, resolution, bisect_success, adapter: str | None = None) -> EvaluationResult:
         import gymnasium as gym
 
         env = gym.make(scenario.env_id, **scenario.env_kwargs)
@@ -41,9 +42,14 @@ class EvaluationResult:
         for m in maxima.values():
             m["delta_v"] = m["impulse"] / mass
         return cls(policy, scenario.as_dict(), vars(rule).copy(), mass, list(impulses), list(directions),
-                   list(seeds), list(grid), list(bisection), dict(maxima), resolution, bisect_success)
+                   list(seeds), list(grid), list(bisection), dict(maxima), resolution, bisect_success, adapter)
 
     # --- views --------------------------------------------------------------------------------------
+    @property
+    def trials(self) -> list[TrialRecord]:
+        """Every trial, grid first then bisection, in run order: ``trials[k]`` is trial k of ``hpe-eval replay``."""
+        return self.records + self.bisection_records
+
     def curve(self, direction: float) -> list[tuple[float, float]]:
         """(impulse, success rate) over the grid for one direction."""
         out = []
@@ -61,7 +67,8 @@ class EvaluationResult:
         return sum(r.success for r in recs) / len(recs)
 
     def table(self) -> str:
-        lines = [f"policy {self.policy} on {self.scenario['env_id']} ({self.mass:.1f} kg), seeds {self.seeds}",
+        via = f" (through the {self.adapter} adapter)" if self.adapter else ""
+        lines = [f"policy {self.policy}{via} on {self.scenario['env_id']} ({self.mass:.1f} kg), seeds {self.seeds}",
                  "| direction (deg) | max impulse (N·s) | Δv (m/s) | note |", "|---|---|---|---|"]
         for d in self.directions:
             m = self.maxima.get(d)
@@ -87,7 +94,7 @@ class EvaluationResult:
                 "seeds": self.seeds, "records": [r.as_dict() for r in self.records],
                 "bisection_records": [r.as_dict() for r in self.bisection_records],
                 "maxima": {str(d): m for d, m in self.maxima.items()}, "resolution": self.resolution,
-                "bisect_success": self.bisect_success}
+                "bisect_success": self.bisect_success, "adapter": self.adapter}
 
     def save(self, path: str | Path) -> Path:
         path = Path(path)
@@ -105,7 +112,8 @@ class EvaluationResult:
             scenario["point"] = tuple(scenario["point"])
         return cls(d["policy"], scenario, d["rule"], d["mass"], d["impulses"], d["directions"], d["seeds"],
                    [TrialRecord(**r) for r in d["records"]], [TrialRecord(**r) for r in d["bisection_records"]],
-                   {float(k): v for k, v in d["maxima"].items()}, d["resolution"], d["bisect_success"])
+                   {float(k): v for k, v in d["maxima"].items()}, d["resolution"], d["bisect_success"],
+                   d.get("adapter"))
 
     def plot(self, out_dir: str | Path) -> list[Path]:
         """One success-rate-vs-impulse figure per direction (grid points, and the bisected maximum), and the

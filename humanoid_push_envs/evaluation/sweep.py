@@ -83,10 +83,8 @@ def evaluate(policy, scenario: PushScenario, impulses=(), directions=(0.0,), see
         if bar is not None:
             bar.close()
     name = policy_name or (policy if isinstance(policy, str) else type(policy).__name__)
-    if adapter is not None and policy_name is None:
-        name = f"{name} (through the {adapter} adapter)"
     return EvaluationResult.build(name, scenario, rule, impulses, directions, seeds, grid, bisect_records, maxima,
-                                  resolution, bisect_success)
+                                  resolution, bisect_success, adapter)
 
 
 def _check_env(scenario: PushScenario) -> None:
