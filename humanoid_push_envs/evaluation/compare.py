@@ -95,7 +95,8 @@ def plot_curves(results: list[EvaluationResult], out_dir: str | Path, names: lis
         ax.set_ylim(-0.05, 1.05)
         ax.set_title(f"push {d:g}°")
         ax.grid(alpha=0.3)
-        ax.legend(fontsize=8)
+        if ax.get_legend_handles_labels()[0]:
+            ax.legend(fontsize=8)
         fig.tight_layout()
         path = out_dir / f"compare_{int(round(d)) % 360:03d}deg.png"
         fig.savefig(path, dpi=100)

@@ -140,7 +140,8 @@ class EvaluationResult:
             ax.set_ylim(-0.05, 1.05)
             ax.set_title(f"{self.policy} on {self.scenario['env_id']}, push {d:g}°")
             ax.grid(alpha=0.3)
-            ax.legend(fontsize=8)
+            if ax.get_legend_handles_labels()[0]:
+                ax.legend(fontsize=8)
             fig.tight_layout()
             path = out_dir / f"success_vs_impulse_{int(round(d)):03d}deg.png"
             fig.savefig(path, dpi=100)
