@@ -38,20 +38,34 @@ class FeatureTarget:
 
 
 @dataclass
+class PointTarget:
+    """A point on a robot frame (``offset`` in the frame, m) to bring to ``position`` (m, world): a motion-capture
+    marker's row of Eq. (7.9)."""
+
+    frame: int
+    position: np.ndarray
+    offset: np.ndarray | None = None
+
+
+IK_WEIGHTS = {"foot": 1.0, "com": 1.0, "torso": 0.3, "reference": 0.03, "regularization": 1e-3, "marker": 0.3}
+
+
+@dataclass
 class IKConfig:
-    weights: dict = field(default_factory=lambda: {"foot": 1.0, "com": 1.0, "torso": 0.3, "reference": 0.03,
-                                                   "regularization": 1e-3})
+    weights: dict = field(default_factory=lambda: dict(IK_WEIGHTS))
     gain: float = 20.0  # K_pf of Eq. (7.3) (1/s)
     reference_gain: float = 2.0  # toward q_ref (1/s)
+    marker_gain: float = 50.0  # K_mocap of Eq. (7.9) (1/s)
 
     def __post_init__(self) -> None:
-        base = {"foot": 1.0, "com": 1.0, "torso": 0.3, "reference": 0.03, "regularization": 1e-3}
+        base = dict(IK_WEIGHTS)
         unknown = set(self.weights) - set(base)
         if unknown:
             raise ConfigError(f"IK weights has unknown objectives {sorted(unknown)}; allowed {sorted(base)}")
         self.weights = {**base, **self.weights}
         check_range("gain", self.gain, 0.0, 1e4)
         check_range("reference_gain", self.reference_gain, 0.0, 1e4)
+        check_range("marker_gain", self.marker_gain, 0.0, 1e4)
 
 
 class InverseKinematics:
@@ -95,9 +109,22 @@ class InverseKinematics:
             rows += [3, 4, 5]
         return J[rows], b[rows]
 
+    def point(self, target: PointTarget) -> tuple[np.ndarray, np.ndarray]:
+        """World position (m) of a frame point and its LOCAL_WORLD_ALIGNED linear Jacobian (3 × nv), at the IK
+        state (after :meth:`step`'s kinematics update)."""
+        pose = self.data.oMf[target.frame]
+        J = pin.getFrameJacobian(self.model, self.data, target.frame, LWA)
+        if target.offset is None:
+            return pose.translation.copy(), J[:3]
+        r = pose.rotation @ np.asarray(target.offset, float)
+        skew = np.array([[0.0, -r[2], r[1]], [r[2], 0.0, -r[0]], [-r[1], r[0], 0.0]])
+        return pose.translation + r, J[:3] - skew @ J[3:]
+
     def step(self, dt: float, left: FeatureTarget, right: FeatureTarget, com: FeatureTarget | None = None,
-             torso: FeatureTarget | None = None) -> tuple[np.ndarray, np.ndarray]:
-        """One IK step of length T = dt; returns the new reference (q, v)."""
+             torso: FeatureTarget | None = None, markers: tuple[PointTarget, ...] = ()
+             ) -> tuple[np.ndarray, np.ndarray]:
+        """One IK step of length T = dt; returns the new reference (q, v). ``markers``: the motion-capture rows
+        of Eq. (7.9), J_i ẋ = K_mocap (X_i^mocap − X_i^IK), weighted by ``weights["marker"]``."""
         dt = check_range("dt", dt, 1e-5, 1.0)
         c, w, K = self.cfg, self.cfg.weights, self.cfg.gain
         m, d = self.model, self.data
@@ -118,6 +145,10 @@ class InverseKinematics:
                                                                angular_velocity=torso.angular_velocity),
                                      d.oMf[self.torso], K)
             A.append(Jt), b.append(bt), W.append(np.full(3, w["torso"]))
+        for mk in markers:
+            x, Jm = self.point(mk)
+            A.append(Jm), b.append(c.marker_gain * (np.asarray(mk.position, float) - x))
+            W.append(np.full(3, w["marker"]))
         nj = m.nv - 6
         sel = np.hstack([np.zeros((nj, 6)), np.eye(nj)])
         A.append(sel), b.append(c.reference_gain * (self.q_ref - self.q[7:])), W.append(np.full(nj, w["reference"]))

@@ -92,6 +92,8 @@ class StandingBalancePolicy:
         self.desc, self.dt = u.desc, u.control_dt
         self.limits = np.asarray(u.desc.torque_limits, float)
         self.home = np.asarray(u.desc.home_qpos[7:], float)
+        #: The joint reference of the bias (5.24): the home pose unless a caller (IK, motion capture) sets it.
+        self.posture = self.home.copy()
         self.kq = cfg.joint_kp_scale * self.limits / 0.15
         self.dyn = RobotDynamics(u.desc, cfg.mismatch)
         assert cfg.contact is not None  # filled from the robot's feet above
@@ -197,10 +199,10 @@ class StandingBalancePolicy:
 
     def with_joint_bias(self, tau: np.ndarray, q: np.ndarray, qd: np.ndarray, diag: dict,
                         gain_scale: np.ndarray | None = None) -> np.ndarray:
-        """τ + the low-gain joint PD toward the home posture (Eq. 5.24; ``gain_scale`` per joint), clipped to
+        """τ + the low-gain joint PD toward the reference posture (Eq. 5.24; ``gain_scale`` per joint), clipped to
         the torque limits; never NaN (a non-finite τ falls back to the bias alone, flagged in ``diag``)."""
         kq = self.kq if gain_scale is None else self.kq * gain_scale
-        bias = kq * (self.home - q) - self.cfg.joint_kd_ratio * kq * qd
+        bias = kq * (self.posture - q) - self.cfg.joint_kd_ratio * kq * qd
         out = tau + bias
         if not np.all(np.isfinite(out)):
             out = np.nan_to_num(bias)

@@ -2,6 +2,7 @@
 
     hpe-wbc stand --strategy ankle --seconds 60 [--state estimated] [--pushes] [--model thesis72]
     hpe-wbc stand --config configs/controllers/ankle_estimated.yaml   # options from YAML; flags override
+    hpe-wbc dance [--seconds 6] [--clip clip.c3d] [--save-clip dance.c3d]   # motion-capture IK (7.2.2)
     hpe-wbc table [--directions 1|8] [--seeds 0 1 2] [--workers 2] [--out runs/wbc] [--model thesis72]
 
 ``stand`` takes the standing controller's settings (:class:`hpe_baselines.wbc.standing.StandingConfig` fields) as
@@ -22,7 +23,7 @@ from typing import Any
 import numpy as np
 
 from humanoid_push_envs.core.config_files import apply_config_defaults, find_config, load_yaml_mapping
-from humanoid_push_envs.core.errors import ConfigError, config_from_value
+from humanoid_push_envs.core.errors import ConfigError, check_range, config_from_value
 
 POLICIES = {"zero torque": "hpe_baselines.policies:zero_torque", "joint-PD hold": "hpe_baselines.policies:pd_hold",
             "DBFC-VMC ankle": "hpe_baselines.wbc.standing:ankle", "weighted-ID hip": "hpe_baselines.wbc.standing:hip"}
@@ -83,6 +84,60 @@ def table(directions: list[float], seeds: list[int], workers: int | None, out: P
     return rows
 
 
+def dance(seconds: float = 6.0, model: str = "thesis72", clip_path: Path | None = None, arm_gain: float = 4.0,
+          save_clip: Path | None = None) -> dict:
+    """The standing force controller keeps balance while the upper body follows a marker clip (7.2.2): marker
+    IK (Eq. 7.9, feet fixed, COM held) gives the reference pose of every clip frame, the DBFC-VMC ankle
+    policy's joint bias tracks it (``arm_gain`` × the default gains on the arms and torso). Without a clip, the
+    generated dance of :func:`hpe_baselines.wbc.mocap.dance_clip` is used (and written to ``save_clip``)."""
+    import gymnasium as gym
+
+    import humanoid_push_envs  # noqa: F401
+    from hpe_baselines.robot_model import mujoco_to_pin_q
+    from hpe_baselines.wbc.mocap import MarkerClip, MarkerIK, dance_motion, markers_of
+    from hpe_baselines.wbc.standing import ankle
+
+    env = gym.make("HumanoidPush/Stand-v0", model=model, push={"enabled": False}, episode_length_s=seconds + 1.5,
+                   reset_noise_scale=0.0)
+    u: Any = env.unwrapped
+    q0 = mujoco_to_pin_q(u.desc.home_qpos)
+    if clip_path is not None:
+        clip = MarkerClip.load_c3d(clip_path)
+    else:
+        clip = markers_of(u.desc, dance_motion(u.desc, q0, seconds), 100.0)
+        if save_clip is not None:
+            clip.save_c3d(save_clip)
+    q_ref, ik_rms = MarkerIK(u.desc, q0).track(clip)
+    pol = ankle(env)
+    upper = np.array([i for i, n in enumerate(u.joint_names)
+                      if n.startswith(("torso", "l_sh", "r_sh", "l_el", "r_el"))])
+    pol.kq[upper] *= check_range("arm_gain", arm_gain, 0.0, 100.0)
+    obs, info = env.reset(seed=0)
+    t0, dt = 1.0, u.control_dt  # a second of quiet standing, then the clip
+    sim_err, fell = [], False
+    n = int(round((t0 + clip.duration) / dt))
+    for k in range(n):
+        e = max(0.0, k * dt - t0) * clip.rate
+        i = min(int(e), len(q_ref) - 2)
+        s = min(e - i, 1.0)
+        pol.posture = (1 - s) * q_ref[i, 7:] + s * q_ref[i + 1, 7:]
+        a, _ = pol.predict(obs)
+        obs, _, term, trunc, info = env.step(a)
+        if k * dt >= t0 and (k % 4 == 0):  # the simulated robot's markers against the clip, 100 Hz
+            frame = min(int(round(e)), len(clip.positions) - 1)
+            q_now = mujoco_to_pin_q(u.data.qpos)
+            got = markers_of(u.desc, q_now[None], clip.rate).positions[0]
+            sim_err.append(np.linalg.norm(got - clip.positions[frame], axis=1))
+        if term or trunc:
+            fell = bool(term)
+            break
+    env.close()
+    sim = np.sqrt(np.mean(np.array(sim_err) ** 2, axis=0)) if sim_err else np.full(len(clip.names), np.nan)
+    return {"model": model, "clip_seconds": clip.duration, "fell": fell, "markers": list(clip.names),
+            "ik_rms_mm": {k: round(1000 * v, 2) for k, v in ik_rms.items()},
+            "robot_rms_mm": {n: round(1000 * float(v), 1) for n, v in zip(clip.names, sim)}}
+
+
 def _json_dict(text: str) -> dict:
     value = json.loads(text)
     if not isinstance(value, dict):
@@ -100,6 +155,12 @@ def main(argv: list[str] | None = None) -> int:
     sp.add_argument("--pushes", action="store_true", help="keep the env's default random pushes")
     sp.add_argument("--seed", type=int, default=0)
     sp.add_argument("--controller", type=_json_dict, default={}, help="StandingConfig fields, JSON object")
+    dp = sub.add_parser("dance", help="balance while the upper body follows a marker clip (7.2.2)")
+    dp.add_argument("--seconds", type=float, default=6.0, help="length of the generated clip (s)")
+    dp.add_argument("--clip", type=Path, default=None, help="a C3D marker clip (default: the generated dance)")
+    dp.add_argument("--save-clip", type=Path, default=None, help="write the generated clip as C3D here")
+    dp.add_argument("--arm-gain", type=float, default=4.0, help="joint-bias gain scale on arms and torso")
+    dp.add_argument("--model", default="thesis72")
     tp = sub.add_parser("table")
     tp.add_argument("--directions", type=int, choices=(1, 8), default=1)
     tp.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
@@ -112,10 +173,13 @@ def main(argv: list[str] | None = None) -> int:
     sp.add_argument("--env-kwargs", type=_json_dict, default={}, help="further env keywords, JSON object")
     try:
         pre, _ = ap.parse_known_args(argv)
-        if pre.config is not None:
+        if getattr(pre, "config", None) is not None:
             path = find_config(pre.config, "controllers" if pre.cmd == "stand" else "eval")
             apply_config_defaults(sp if pre.cmd == "stand" else tp, load_yaml_mapping(path), f"config {path}")
         args = ap.parse_args(argv)
+        if args.cmd == "dance":
+            print(json.dumps(dance(args.seconds, args.model, args.clip, args.arm_gain, args.save_clip)))
+            return 0
         if args.cmd == "stand":
             print(json.dumps(stand(args.strategy, args.seconds, args.state, seed=args.seed, pushes=args.pushes,
                                    model=args.model, env_kwargs=args.env_kwargs, controller=args.controller)))
