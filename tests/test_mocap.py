@@ -68,9 +68,12 @@ def test_dance_demo_keeps_balance(tmp_path):
     pytest.importorskip("c3d")
     from humanoid_push_envs.apps.wbc import dance
 
-    out = dance(seconds=2.0, save_clip=tmp_path / "dance.c3d")
+    out = dance(seconds=3.0, save_clip=tmp_path / "dance.c3d")
     assert not out["fell"] and (tmp_path / "dance.c3d").exists()
     assert max(out["ik_rms_mm"].values()) < 10.0
     assert set(out["robot_rms_mm"]) == set(out["ik_rms_mm"])
+    plain = dance(seconds=3.0, track_accelerations=False)  # the joint bias alone lags the motion
+    for hand in ("l_hand", "r_hand"):
+        assert out["robot_rms_mm"][hand] < 0.7 * plain["robot_rms_mm"][hand]
     again = dance(clip_path=tmp_path / "dance.c3d")  # the same clip read back from the standard format
-    assert not again["fell"] and again["clip_seconds"] == pytest.approx(2.0, abs=0.02)
+    assert not again["fell"] and again["clip_seconds"] == pytest.approx(3.0, abs=0.02)

@@ -94,6 +94,21 @@ def test_dbfc_swing_foot_follows_its_acceleration(standing):
     np.testing.assert_allclose(dyn.J_feet[1] @ qdd_fd + dyn.Jdv_feet[1], want, atol=1e-3)
 
 
+def test_dbfc_joint_rows_give_the_feed_forward_of_a_posture_motion(standing):
+    """DBFC's joint-acceleration rows: the torques it returns, simulated forward with both feet constrained,
+    give the asked elbow and shoulder accelerations (the upper body following motion capture)."""
+    u, dyn = standing
+    w = np.r_[0, 0, dyn.mass * GRAVITY, 0, 0, 0]
+    cf = ContactForceSolver().solve(w, dyn.foot_pos, dyn.foot_rot, dyn.com)
+    names = list(u.joint_names)
+    idx = np.array([names.index("l_elbow"), names.index("r_shoulder_roll")])
+    want = np.array([4.0, -3.0])
+    tau, qdd = DBFC(dyn).solve([0, 1], cf.F, joints=(idx, want, 10.0))
+    np.testing.assert_allclose(qdd[6 + idx], want, rtol=1e-3)
+    qdd_fd, _ = _constrained_forward(dyn, tau, [0, 1])
+    np.testing.assert_allclose(qdd_fd[6 + idx], want, rtol=0.05)
+
+
 def test_vmc_tasks(standing):
     _, dyn = standing
     t = torso_posture(dyn)

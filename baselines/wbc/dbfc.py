@@ -111,11 +111,14 @@ class DBFC:
         self.Wdiag = np.concatenate([np.full(dyn.nv, regularization[0]), np.full(dyn.nj, regularization[1])])
 
     def solve(self, contacts: list[int], F: np.ndarray, tasks: Sequence[TaskWrench] = (),
-              swing: tuple[int, np.ndarray] | None = None) -> tuple[np.ndarray, np.ndarray]:
+              swing: tuple[int, np.ndarray] | None = None,
+              joints: tuple[np.ndarray, np.ndarray, float] | None = None) -> tuple[np.ndarray, np.ndarray]:
         """Joint torques τ (nj,) and the accelerations q̈ (nv,) of the solution.
 
         ``contacts``: indices (0 left, 1 right) of the feet in contact, matching the rows of F (n × 6).
         ``swing``: (foot index, P̈_des (6,)) for a swinging foot following a trajectory (Eq. 5.34).
+        ``joints``: (joint indices, q̈_des, weight): soft rows q̈_j = q̈_des,j (a posture-tracking task, e.g. the
+        upper body following motion capture), so DBFC supplies the feed-forward torques of that motion.
         """
         d = self.dyn
         F = np.asarray(F, dtype=float).reshape(len(contacts), 6)
@@ -129,7 +132,8 @@ class DBFC:
             rhs_dyn += t.jacobian(d).T @ np.concatenate([t.force, t.moment])
         feet = list(contacts) + ([swing[0]] if swing is not None else [])
         nv, nj = d.nv, d.nj
-        G = np.zeros((nv + 6 * len(feet), nv + nj))
+        nq_rows = 0 if joints is None else len(joints[0])
+        G = np.zeros((nv + 6 * len(feet) + nq_rows, nv + nj))
         G[:nv, :nv] = d.M
         G[6:nv, nv:] = -np.eye(nj)  # −S
         f = np.empty(G.shape[0])
@@ -139,7 +143,13 @@ class DBFC:
             G[r:r + 6, :nv] = d.J_feet[i]
             f[r:r + 6] = -d.Jdv_feet[i]
         if swing is not None:
-            f[-6:] += np.asarray(swing[1], float)
+            r = nv + 6 * (len(feet) - 1)
+            f[r:r + 6] += np.asarray(swing[1], float)
+        if joints is not None:
+            idx, qdd, weight = joints
+            r = nv + 6 * len(feet)
+            G[r + np.arange(nq_rows), 6 + np.asarray(idx)] = weight
+            f[r:] = weight * np.asarray(qdd, float)
         GtG = G.T @ G
         GtG[np.diag_indices_from(GtG)] += self.Wdiag
         z = np.linalg.solve(GtG, G.T @ f)

@@ -110,16 +110,16 @@ def markers_of(desc: HumanoidDescription, q_traj: np.ndarray, rate: float) -> Ma
     return MarkerClip(tuple(mset), out, rate)
 
 
-def dance_motion(desc: HumanoidDescription, q_home: np.ndarray, seconds: float = 6.0, rate: float = 100.0
-                 ) -> np.ndarray:
+def dance_motion(desc: HumanoidDescription, q_home: np.ndarray, seconds: float = 6.0, rate: float = 100.0,
+                 beat_hz: float = 0.5) -> np.ndarray:
     """A dance of the upper body from the home configuration (Pinocchio q): shoulders flap (roll) and swing
-    (pitch) out of phase, elbows bend, the torso sways in yaw; legs and feet stay. Returns (T, nq), inside the
-    joint limits."""
+    (pitch) out of phase, elbows bend, the torso sways in yaw, at ``beat_hz``; legs and feet stay. Returns
+    (T, nq), inside the joint limits."""
     names = list(desc.joint_names)
     ranges = np.asarray(desc.joint_ranges)
     t = np.arange(int(round(seconds * rate)) + 1) / rate
     ramp = np.clip(t / 0.5, 0.0, 1.0) * np.clip((seconds - t) / 0.5, 0.0, 1.0)  # in and out of the home pose
-    w = 2 * np.pi * 1.0  # 1 Hz beat
+    w = 2 * np.pi * check_range("beat_hz", beat_hz, 0.05, 5.0)  # the flapping goes at twice the beat
     flap = 0.6 * (1 - np.cos(2 * w * t)) / 2
     moves = {"l_shoulder_roll": flap, "r_shoulder_roll": -flap,
              "l_shoulder_pitch": -0.5 * np.sin(w * t), "r_shoulder_pitch": 0.5 * np.sin(w * t),

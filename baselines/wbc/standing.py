@@ -94,6 +94,12 @@ class StandingBalancePolicy:
         self.home = np.asarray(u.desc.home_qpos[7:], float)
         #: The joint reference of the bias (5.24): the home pose unless a caller (IK, motion capture) sets it.
         self.posture = self.home.copy()
+        #: Optional posture-acceleration task for DBFC: joint indices, and the reference velocity and
+        #: acceleration of ``posture`` there (q̈_des = q̈_ref + K_p (q_ref − q) + K_d (q̇_ref − q̇); see ``track``).
+        self.tracked: np.ndarray | None = None
+        self.posture_velocity: np.ndarray | None = None
+        self.posture_acceleration: np.ndarray | None = None
+        self.posture_gains = (400.0, 40.0, 1.0)  # K_p (1/s²), K_d (1/s), row weight
         self.kq = cfg.joint_kp_scale * self.limits / 0.15
         self.dyn = RobotDynamics(u.desc, cfg.mismatch)
         assert cfg.contact is not None  # filled from the robot's feet above
@@ -158,7 +164,7 @@ class StandingBalancePolicy:
         hdot = -self.cfg.momentum_damping * d.h[3:]
         diag = {"com": com, "com_vel": com_vel, "com_acc_des": acc, "cop_des": cop_des}
         if self.cfg.strategy == "ankle":
-            tau = self.force_control(d, acc, hdot, (0, 1), None, diag)
+            tau = self.force_control(d, acc, hdot, (0, 1), None, diag, self._joint_task(st.q[7:], st.v[6:]))
             t_qp = diag.pop("_t_qp")
         else:
             hip, wid = self.hip, self.wid
@@ -181,7 +187,8 @@ class StandingBalancePolicy:
         return (tau / self.limits).astype(np.float32), state
 
     def force_control(self, d: RobotDynamics, acc: np.ndarray, hdot: np.ndarray, contacts=(0, 1),
-                      swing: tuple[int, np.ndarray] | None = None, diag: dict | None = None) -> np.ndarray:
+                      swing: tuple[int, np.ndarray] | None = None, diag: dict | None = None,
+                      joints: tuple[np.ndarray, np.ndarray, float] | None = None) -> np.ndarray:
         """DBFC-VMC joint torques (N·m, before the joint bias) for a desired COM acceleration (m/s²) and rate of
         centroidal angular momentum Ḣ (N·m), with the feet ``contacts`` (0 left, 1 right) on the ground and
         optionally a swinging foot's desired 6-D acceleration (Eq. 5.34): the contact QP (5.3-5.12) on the
@@ -191,11 +198,19 @@ class StandingBalancePolicy:
         u = np.concatenate([d.mass * acc + [0, 0, d.mass * GRAVITY], hdot]) + task_com_wrench(d, tasks)
         cf = self.contacts.solve(u, d.foot_pos[contacts], d.foot_rot[contacts], d.com)
         t_qp = time.perf_counter()
-        tau, _ = self.dbfc.solve(contacts, cf.F, tasks, swing=swing)
+        tau, _ = self.dbfc.solve(contacts, cf.F, tasks, swing=swing, joints=joints)
         if diag is not None:
             diag.update(wrench_des=u, contact_forces=cf.F, contact_solve=cf.solve.value, residual=cf.residual,
                         wrench_solved=cf.wrench, contacts=tuple(contacts), _t_qp=t_qp)
         return tau
+
+    def _joint_task(self, q: np.ndarray, qd: np.ndarray) -> tuple[np.ndarray, np.ndarray, float] | None:
+        if self.tracked is None:
+            return None
+        i, (kp, kd, w) = self.tracked, self.posture_gains
+        vel = np.zeros(len(i)) if self.posture_velocity is None else self.posture_velocity[i]
+        acc = np.zeros(len(i)) if self.posture_acceleration is None else self.posture_acceleration[i]
+        return i, acc + kp * (self.posture[i] - q[i]) + kd * (vel - qd[i]), w
 
     def with_joint_bias(self, tau: np.ndarray, q: np.ndarray, qd: np.ndarray, diag: dict,
                         gain_scale: np.ndarray | None = None) -> np.ndarray:

@@ -84,18 +84,19 @@ def table(directions: list[float], seeds: list[int], workers: int | None, out: P
     return rows
 
 
-def dance(seconds: float = 6.0, model: str = "thesis72", clip_path: Path | None = None, arm_gain: float = 4.0,
-          save_clip: Path | None = None) -> dict:
+def dance(seconds: float = 6.0, model: str = "thesis72", clip_path: Path | None = None, arm_gain: float = 1.0,
+          save_clip: Path | None = None, controller: dict | None = None, track_accelerations: bool = True) -> dict:
     """The standing force controller keeps balance while the upper body follows a marker clip (7.2.2): marker
-    IK (Eq. 7.9, feet fixed, COM held) gives the reference pose of every clip frame, the DBFC-VMC ankle
-    policy's joint bias tracks it (``arm_gain`` × the default gains on the arms and torso). Without a clip, the
+    IK (Eq. 7.9, feet fixed, COM held) gives the reference pose of every clip frame; the DBFC-VMC ankle policy
+    tracks it on the arms and torso with DBFC's joint-acceleration rows (``track_accelerations``: feed-forward of
+    the reference q̈ plus PD) and its joint bias (``arm_gain`` × the default gains). Without a clip, the
     generated dance of :func:`hpe_baselines.wbc.mocap.dance_clip` is used (and written to ``save_clip``)."""
     import gymnasium as gym
 
     import humanoid_push_envs  # noqa: F401
     from hpe_baselines.robot_model import mujoco_to_pin_q
     from hpe_baselines.wbc.mocap import MarkerClip, MarkerIK, dance_motion, markers_of
-    from hpe_baselines.wbc.standing import ankle
+    from hpe_baselines.wbc.standing import StandingBalancePolicy, StandingConfig
 
     env = gym.make("HumanoidPush/Stand-v0", model=model, push={"enabled": False}, episode_length_s=seconds + 1.5,
                    reset_noise_scale=0.0)
@@ -108,19 +109,28 @@ def dance(seconds: float = 6.0, model: str = "thesis72", clip_path: Path | None 
         if save_clip is not None:
             clip.save_c3d(save_clip)
     q_ref, ik_rms = MarkerIK(u.desc, q0).track(clip)
-    pol = ankle(env)
+    qd_ref = np.gradient(q_ref[:, 7:], 1.0 / clip.rate, axis=0)
+    qdd_ref = np.gradient(qd_ref, 1.0 / clip.rate, axis=0)
+    pol = StandingBalancePolicy(env, config_from_value(StandingConfig, {"strategy": "ankle", **(controller or {})},
+                                                       "controller"))
     upper = np.array([i for i, n in enumerate(u.joint_names)
                       if n.startswith(("torso", "l_sh", "r_sh", "l_el", "r_el"))])
     pol.kq[upper] *= check_range("arm_gain", arm_gain, 0.0, 100.0)
+    if track_accelerations:  # DBFC supplies the upper body's feed-forward torques (its q̈ rows, see DBFC.solve)
+        pol.tracked = upper
     obs, info = env.reset(seed=0)
     t0, dt = 1.0, u.control_dt  # a second of quiet standing, then the clip
-    sim_err, fell = [], False
+    sim_err, rel_err, fell = [], [], False
+    hips = [clip.names.index(n) for n in ("l_hip", "r_hip") if n in clip.names]
     n = int(round((t0 + clip.duration) / dt))
     for k in range(n):
         e = max(0.0, k * dt - t0) * clip.rate
         i = min(int(e), len(q_ref) - 2)
         s = min(e - i, 1.0)
         pol.posture = (1 - s) * q_ref[i, 7:] + s * q_ref[i + 1, 7:]
+        if k * dt >= t0:
+            pol.posture_velocity = (1 - s) * qd_ref[i] + s * qd_ref[i + 1]
+            pol.posture_acceleration = (1 - s) * qdd_ref[i] + s * qdd_ref[i + 1]
         a, _ = pol.predict(obs)
         obs, _, term, trunc, info = env.step(a)
         if k * dt >= t0 and (k % 4 == 0):  # the simulated robot's markers against the clip, 100 Hz
@@ -128,14 +138,21 @@ def dance(seconds: float = 6.0, model: str = "thesis72", clip_path: Path | None 
             q_now = mujoco_to_pin_q(u.data.qpos)
             got = markers_of(u.desc, q_now[None], clip.rate).positions[0]
             sim_err.append(np.linalg.norm(got - clip.positions[frame], axis=1))
+            if hips:  # the same with the pelvis offset (mean hip marker error) removed: the motion itself
+                shift = (got[hips] - clip.positions[frame][hips]).mean(axis=0)
+                rel_err.append(np.linalg.norm(got - shift - clip.positions[frame], axis=1))
         if term or trunc:
             fell = bool(term)
             break
     env.close()
-    sim = np.sqrt(np.mean(np.array(sim_err) ** 2, axis=0)) if sim_err else np.full(len(clip.names), np.nan)
+    def rms(e):
+        return np.sqrt(np.mean(np.array(e) ** 2, axis=0)) if e else np.full(len(clip.names), np.nan)
+
+    sim, rel = rms(sim_err), rms(rel_err)
     return {"model": model, "clip_seconds": clip.duration, "fell": fell, "markers": list(clip.names),
             "ik_rms_mm": {k: round(1000 * v, 2) for k, v in ik_rms.items()},
-            "robot_rms_mm": {n: round(1000 * float(v), 1) for n, v in zip(clip.names, sim)}}
+            "robot_rms_mm": {n: round(1000 * float(v), 1) for n, v in zip(clip.names, sim)},
+            "robot_rms_about_pelvis_mm": {n: round(1000 * float(v), 1) for n, v in zip(clip.names, rel)}}
 
 
 def _json_dict(text: str) -> dict:
@@ -159,7 +176,9 @@ def main(argv: list[str] | None = None) -> int:
     dp.add_argument("--seconds", type=float, default=6.0, help="length of the generated clip (s)")
     dp.add_argument("--clip", type=Path, default=None, help="a C3D marker clip (default: the generated dance)")
     dp.add_argument("--save-clip", type=Path, default=None, help="write the generated clip as C3D here")
-    dp.add_argument("--arm-gain", type=float, default=4.0, help="joint-bias gain scale on arms and torso")
+    dp.add_argument("--arm-gain", type=float, default=1.0, help="joint-bias gain scale on arms and torso")
+    dp.add_argument("--no-feedforward", action="store_true",
+                    help="track with the joint bias alone (no DBFC joint-acceleration rows)")
     dp.add_argument("--model", default="thesis72")
     tp = sub.add_parser("table")
     tp.add_argument("--directions", type=int, choices=(1, 8), default=1)
@@ -178,7 +197,8 @@ def main(argv: list[str] | None = None) -> int:
             apply_config_defaults(sp if pre.cmd == "stand" else tp, load_yaml_mapping(path), f"config {path}")
         args = ap.parse_args(argv)
         if args.cmd == "dance":
-            print(json.dumps(dance(args.seconds, args.model, args.clip, args.arm_gain, args.save_clip)))
+            print(json.dumps(dance(args.seconds, args.model, args.clip, args.arm_gain, args.save_clip,
+                                   track_accelerations=not args.no_feedforward)))
             return 0
         if args.cmd == "stand":
             print(json.dumps(stand(args.strategy, args.seconds, args.state, seed=args.seed, pushes=args.pushes,
