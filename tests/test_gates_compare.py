@@ -64,3 +64,12 @@ def test_compare_table_and_figures(runs, tmp_path, capsys):
         assert (out / name).stat().st_size > 1000
     assert (runs / "cp" / "recovery_envelope.png").exists()  # the single-run command writes it too
     assert eval_main(["compare", str(tmp_path / "missing.json")]) == 2
+
+
+def test_success_rate_drop_gate(runs, tmp_path, capsys):
+    """--at-impulse with --max-rate-drop: the success rate at that impulse may not fall more than allowed."""
+    code = eval_main(["--policy", "hpe_baselines.policies:zero_torque", *LIPM, "--seeds", "0",
+                      "--baseline", str(runs / "cp" / "results.json"), "--max-drop", "100",
+                      "--at-impulse", "20", "--max-rate-drop", "0.5"])
+    out = capsys.readouterr().out
+    assert code == 1 and "FAIL: 0°: success at 20 N·s 0.00 against 1.00" in out

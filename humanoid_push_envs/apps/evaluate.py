@@ -130,8 +130,12 @@ def main(argv: list[str] | None = None) -> int:
             raise ValueError("--env-kwargs must be a JSON object")
         impulses = _impulses(args.impulses)
         directions = _directions(args.directions)
-        if (args.min_success is None) != (args.at_impulse is None):
-            raise ValueError("--min-success and --at-impulse go together")
+        if args.min_success is not None and args.at_impulse is None:
+            raise ValueError("--min-success needs --at-impulse (the impulse whose success rate is gated)")
+        if args.max_rate_drop is not None and (args.at_impulse is None or args.baseline is None):
+            raise ValueError("--max-rate-drop needs --at-impulse and --baseline")
+        if args.at_impulse is not None and args.min_success is None and args.max_rate_drop is None:
+            raise ValueError("--at-impulse goes with --min-success or --max-rate-drop")
         if args.at_impulse is not None and args.at_impulse not in impulses:
             impulses = sorted(set(impulses) | {args.at_impulse})
         if args.adapter is not None:
