@@ -64,7 +64,11 @@ class SteppingConfig:
     swing_kp: float = 400.0  # swing-foot task gains (1/s², 1/s)
     swing_kd: float = 40.0
     swing_leg_gain: float = 0.05  # joint-bias scale on the swing leg (the foot task drives it)
+    leg_gain: float = 0.2  # joint-bias scale on both legs while stepping: the bias toward the home pose (5.24)
+    #                        fights any COM shift over one foot (measured: on one foot with the full bias the
+    #                        robot falls within 2 s; at 0.1-0.3 it stands)
     touchdown_after: float = 0.5  # fraction of the planned swing before an F/T touchdown counts
+    yaw_friction_limit: bool = True  # clamp the desired yaw moment to the feet's torsional friction while stepping
     settle_speed: float = 0.05  # m/s: after a touchdown, the no-step plan is tracked until the COM is this slow
     contact: ContactDetectorConfig = field(default_factory=ContactDetectorConfig)
 
@@ -81,6 +85,7 @@ class SteppingConfig:
             check_range(name, getattr(self, name), 0.0, 1e5)
         check_range("swing_clearance", self.swing_clearance, 0.0, 0.3)
         check_range("swing_leg_gain", self.swing_leg_gain, 0.0, 1.0)
+        check_range("leg_gain", self.leg_gain, 0.0, 1.0)
         check_range("touchdown_after", self.touchdown_after, 0.0, 1.0)
 
 
@@ -186,13 +191,19 @@ class SteppingPolicy:
             diag["cop_des"] = cop
         else:
             acc, contacts, swing = self._step_tick(d, com, com_vel, ev, diag)
-        tau = s.force_control(d, acc, hdot, contacts, swing, diag)
+        yaw = None
+        if self.phase != "stand" and self.cfg.yaw_friction_limit:  # μ min(Δx, Δy) F_z of the feet in contact
+            c = s.contacts.cfg
+            yaw = c.friction * min(c.foot_half_length, c.foot_half_width) * d.mass * 9.81
+        tau = s.force_control(d, acc, hdot, contacts, swing, diag, yaw_limit=yaw)
         diag.pop("_t_qp")
         t_force = time.perf_counter()
         scale = None
-        if self.phase == "swing" and self.swing_foot is not None:
+        if self.phase != "stand":  # the home-pose bias would pull the COM back between the feet (see config)
             scale = np.ones_like(s.kq)
-            scale[self._leg[self.swing_foot]] = self.cfg.swing_leg_gain
+            scale[np.concatenate(self._leg)] = self.cfg.leg_gain
+            if self.phase == "swing" and self.swing_foot is not None:
+                scale[self._leg[self.swing_foot]] = self.cfg.swing_leg_gain
         tau = s.with_joint_bias(tau, st.q[7:], st.v[6:], diag, scale)
         self.t += self.dt
         t_end = time.perf_counter()

@@ -188,7 +188,8 @@ class StandingBalancePolicy:
 
     def force_control(self, d: RobotDynamics, acc: np.ndarray, hdot: np.ndarray, contacts=(0, 1),
                       swing: tuple[int, np.ndarray] | None = None, diag: dict | None = None,
-                      joints: tuple[np.ndarray, np.ndarray, float] | None = None) -> np.ndarray:
+                      joints: tuple[np.ndarray, np.ndarray, float] | None = None,
+                      yaw_limit: float | None = None) -> np.ndarray:
         """DBFC-VMC joint torques (N·m, before the joint bias) for a desired COM acceleration (m/s²) and rate of
         centroidal angular momentum Ḣ (N·m), with the feet ``contacts`` (0 left, 1 right) on the ground and
         optionally a swinging foot's desired 6-D acceleration (Eq. 5.34): the contact QP (5.3-5.12) on the
@@ -196,6 +197,8 @@ class StandingBalancePolicy:
         contacts = list(contacts)
         tasks = [torso_posture(d, kp=self.cfg.torso_kp, kd=self.cfg.torso_kd)] if self.cfg.torso_kp else []
         u = np.concatenate([d.mass * acc + [0, 0, d.mass * GRAVITY], hdot]) + task_com_wrench(d, tasks)
+        if yaw_limit is not None:  # what the feet's torsional friction can carry (N·m)
+            u[5] = min(yaw_limit, max(-yaw_limit, u[5]))
         cf = self.contacts.solve(u, d.foot_pos[contacts], d.foot_rot[contacts], d.com)
         t_qp = time.perf_counter()
         tau, _ = self.dbfc.solve(contacts, cf.F, tasks, swing=swing, joints=joints)
