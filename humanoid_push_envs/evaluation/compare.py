@@ -7,7 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
-from humanoid_push_envs.evaluation.results import EvaluationResult
+from humanoid_push_envs.evaluation.results import EvaluationResult, save_success_figure
 
 
 def _names(results: list[EvaluationResult], names: list[str] | None) -> list[str]:
@@ -90,17 +90,7 @@ def plot_curves(results: list[EvaluationResult], out_dir: str | Path, names: lis
             if js:
                 rates = [np.mean([x.success for x in recs if x.target_impulse == j]) for j in js]
                 ax.plot(js, rates, "o-", ms=3, label=name)
-        ax.set_xlabel("impulse (N·s)")
-        ax.set_ylabel("success rate")
-        ax.set_ylim(-0.05, 1.05)
-        ax.set_title(f"push {d:g}°")
-        ax.grid(alpha=0.3)
-        if ax.get_legend_handles_labels()[0]:
-            ax.legend(fontsize=8)
-        fig.tight_layout()
         path = out_dir / f"compare_{int(round(d)) % 360:03d}deg.png"
-        fig.savefig(path, dpi=100)
-        plt.close(fig)
-        paths.append(path)
+        paths.append(save_success_figure(fig, ax, f"push {d:g}°", path))
     return paths
 

@@ -14,6 +14,23 @@ from humanoid_push_envs.evaluation.protocol import PushScenario, SuccessRule, Tr
 FORMAT_VERSION = 1
 
 
+def save_success_figure(fig, ax, title: str, path: Path) -> Path:
+    """Label a success-rate-vs-impulse axes (legend only when something is labelled), save at 100 dpi, close."""
+    import matplotlib.pyplot as plt
+
+    ax.set_xlabel("impulse (N·s)")
+    ax.set_ylabel("success rate")
+    ax.set_ylim(-0.05, 1.05)
+    ax.set_title(title)
+    ax.grid(alpha=0.3)
+    if ax.get_legend_handles_labels()[0]:
+        ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return path
+
+
 @dataclass
 class EvaluationResult:
     policy: str
@@ -135,18 +152,8 @@ class EvaluationResult:
             m = self.maxima.get(d)
             if m is not None and not m.get("fails_without_push"):
                 ax.axvline(m["impulse"], color="tab:red", ls="--", label=f"max {m['impulse']:.1f} N·s")
-            ax.set_xlabel("impulse (N·s)")
-            ax.set_ylabel("success rate")
-            ax.set_ylim(-0.05, 1.05)
-            ax.set_title(f"{self.policy} on {self.scenario['env_id']}, push {d:g}°")
-            ax.grid(alpha=0.3)
-            if ax.get_legend_handles_labels()[0]:
-                ax.legend(fontsize=8)
-            fig.tight_layout()
-            path = out_dir / f"success_vs_impulse_{int(round(d)):03d}deg.png"
-            fig.savefig(path, dpi=100)
-            plt.close(fig)
-            paths.append(path)
+            paths.append(save_success_figure(fig, ax, f"{self.policy} on {self.scenario['env_id']}, push {d:g}°",
+                                             out_dir / f"success_vs_impulse_{int(round(d)):03d}deg.png"))
         if self.maxima:
             from humanoid_push_envs.evaluation.compare import plot_envelope
 
