@@ -61,3 +61,17 @@ def strict_warnings():
         for pattern in CHECKER_WARNING_WHITELIST:
             warnings.filterwarnings("ignore", message=pattern)
         yield
+
+
+@pytest.fixture(scope="module")
+def thesis72_standing():
+    """(env.unwrapped, RobotDynamics) of thesis72 standing at its reset state (seed 0)."""
+    import gymnasium as gym
+
+    from hpe_baselines.wbc.dynamics import RobotDynamics
+
+    env = gym.make("HumanoidPush/Stand-v0", model="thesis72")
+    env.reset(seed=0)
+    u = env.unwrapped
+    yield u, RobotDynamics(u.desc).update_mujoco(u.data.qpos, u.data.qvel)
+    env.close()

@@ -1,19 +1,40 @@
-"""The experimental PR-MPC + DBFC stepping policy: what already holds (see its module docstring)."""
+"""The PR-MPC + DBFC stepping policy: no needless step, steps that land on the plan, contact transitions from the
+F/T sensors (early and late), re-targeting, robustness and determinism."""
 
 from __future__ import annotations
+
+import dataclasses
 
 import gymnasium as gym
 import numpy as np
 import pytest
 
-from hpe_baselines.stepping.policy import SteppingConfig, SteppingPolicy
+from hpe_baselines.stepping.config import SteppingConfig
+from hpe_baselines.stepping.contact import ContactEvents
+from hpe_baselines.stepping.policy import SteppingPolicy
 from hpe_baselines.wbc.standing import ankle
+from hpe_baselines.wbc.swing import SwingTrajectory
 from humanoid_push_envs.core.errors import ConfigError
 
 
-def _env(J: float, direction: float = 0.0, seconds: float = 3.0):
+def _env(J: float, direction: float = 0.0, seconds: float = 4.0, **kw):
     return gym.make("HumanoidPush/Stand-v0", model="thesis72", episode_length_s=seconds,
-                    push={"impulse_range": (J, J), "direction_deg": direction, "first_time": 1.0, "max_pushes": 1})
+                    push={"impulse_range": (J, J), "direction_deg": direction, "first_time": 1.0, "max_pushes": 1},
+                    **kw)
+
+
+def _run(env, pol, seed=0, hook=None):
+    obs, _ = env.reset(seed=seed)
+    log, term = [], False
+    while True:
+        a, _ = pol.predict(obs)
+        assert np.all(np.isfinite(a))
+        obs, _, term, trunc, info = env.step(a)
+        log.append(dict(pol.last, time=info["time"]))
+        if hook is not None:
+            hook(pol, info)
+        if term or trunc:
+            return log, term, info
 
 
 def test_below_the_trigger_it_is_the_standing_policy():
@@ -32,22 +53,125 @@ def test_below_the_trigger_it_is_the_standing_policy():
 
 
 @pytest.mark.slow
-def test_a_large_push_plans_a_step_that_lands_on_the_footstep():
+def test_a_push_beyond_the_ankle_strategy_is_recovered_with_a_step_on_the_plan():
+    """25 N·s forward: the ankle strategy falls (its maximum is ~20 N·s), the stepping policy steps and comes to
+    rest; every foot lands within 3 cm of its planned footstep."""
     env = _env(25.0)
-    obs, _ = env.reset(seed=0)
-    pol = SteppingPolicy(env, SteppingConfig(strategies=("NS", "LS1", "RS1")))
-    phases, landing = set(), None
-    for _ in range(700):
+    _, fell, _ = _run(env, ankle(env))
+    assert fell
+    pol = SteppingPolicy(env)
+    log, fell, _ = _run(env, pol)
+    assert not fell and pol.steps >= 1
+    assert float(np.hypot(*pol.stand.dyn.com_vel[:2])) < 0.1
+    assert {"shift", "swing"} <= {r["phase"] for r in log}
+    for planned, landed in pol.landings:
+        assert np.linalg.norm(landed - planned) < 0.03
+
+
+class _ForcedContact:
+    """Wraps the policy's F/T detector: from ``after`` (s since lift-off, or since the planned touchdown when
+    ``late``) the swing foot's contact is reported as ``value``; before it, the opposite (early: the foot is
+    reported down while still in the air; late: reported in the air although it landed)."""
+
+    def __init__(self, pol, after: float, late: bool):
+        self.pol, self.inner, self.after, self.late = pol, pol.contact, after, late
+        self.lift: float | None = None
+
+    def reset(self, obs):
+        self.inner.reset(obs)
+
+    def update(self, obs) -> ContactEvents:
+        ev = self.inner.update(obs)
+        p = self.pol
+        if p.phase != "swing" or p.swing_foot is None:
+            return ev
+        self.lift = p.t if self.lift is None else self.lift
+        contact = list(ev.contact)
+        if self.late:
+            contact[p.swing_foot] = p.t - p.t0 >= float(p.plan_.touchdown_times[0]) + self.after
+        else:
+            contact[p.swing_foot] = p.t - self.lift >= self.after
+        return dataclasses.replace(ev, contact=tuple(contact))
+
+
+@pytest.mark.parametrize("late", [False, True])
+def test_touchdown_early_and_late_advances_the_plan_on_the_real_touchdown(late):
+    env = _env(26.0, seconds=2.0)
+    pol = SteppingPolicy(env)
+    pol.contact = _ForcedContact(pol, 0.1 if late else 0.25, late)
+    below = []
+
+    def hook(p, info):
+        if p.phase == "swing" and p.t - p.t0 > float(p.plan_.touchdown_times[0]) + 0.02:
+            below.append(p.last["swing_target"][2] < p.traj.end[2] - 1e-3)
+
+    log, _, _ = _run(env, pol, hook=hook)
+    first = next(r for r in log if "touchdown" in r)
+    if late:  # 0.1 s after the planned touchdown; meanwhile the swing target kept descending below the ground
+        assert first["touchdown_error"] == pytest.approx(0.1, abs=0.01)
+        assert below and all(below)
+    else:  # 0.25 s into a 0.4 s swing: the plan advances at once
+        assert first["touchdown_error"] == pytest.approx(0.25 - 0.4, abs=0.01)
+    nxt = log[log.index(first)]
+    assert nxt["phase"] in ("balance", "shift")
+
+
+def test_swing_retarget_is_smooth_and_lands_on_the_new_footstep():
+    s = SwingTrajectory([0, -0.12, 0], [0.25, -0.15, 0.0], 1.0, 0.4)
+    r = s.retarget(1.2, np.array([0.35, -0.2, 0.0]))
+    for t in (1.2 - 1e-9, 1.2 + 1e-9):
+        for a, b in zip(s.at(t), r.at(t)):
+            np.testing.assert_allclose(a, b, atol=1e-6)  # position, velocity, acceleration continuous
+    np.testing.assert_allclose(r.at(1.4)[0], [0.35, -0.2, 0.0], atol=1e-12)
+    np.testing.assert_allclose(r.at(1.4)[1], 0.0, atol=1e-12)
+    twice = r.retarget(1.3, np.array([0.3, -0.25, 0.0]))
+    np.testing.assert_allclose(twice.at(1.4)[0], [0.3, -0.25, 0.0], atol=1e-12)
+
+
+@pytest.mark.slow
+def test_every_tick_replanning_retargets_the_swing_foot():
+    env = _env(30.0, seconds=2.0)
+    pol = SteppingPolicy(env, SteppingConfig(replan="every_tick"))
+    ends = []
+
+    def hook(p, info):
+        if p.phase == "swing":
+            ends.append(p.traj.end[:2].copy())
+            np.testing.assert_allclose(p.traj.end[:2], p.plan_.footsteps[0], atol=1e-12)
+
+    _run(env, pol, hook=hook)
+    assert len(ends) > 10 and np.ptp(np.array(ends), axis=0).max() > 1e-3  # the footstep moved, the foot followed
+
+
+@pytest.mark.slow
+def test_random_pushes_10000_ticks_never_nan_and_falls_end_cleanly():
+    env = gym.make("HumanoidPush/Stand-v0", model="thesis72", episode_length_s=25.0,
+                   push={"impulse_range": (10.0, 60.0), "first_time": 0.5, "interval_range": (1.0, 2.0)})
+    pol = SteppingPolicy(env)
+    obs, _ = env.reset(seed=7)
+    falls = ticks = 0
+    while ticks < 10_000:
         a, _ = pol.predict(obs)
-        assert np.all(np.isfinite(a))
-        obs, _, term, trunc, _ = env.step(a)
-        phases.add(pol.last["phase"])
-        if "touchdown" in pol.last and landing is None:
-            landing = float(np.hypot(*(pol.last["landed"] - pol.last["planned"])))
+        assert np.all(np.isfinite(a)) and np.all(np.abs(a) <= 1.0)
+        assert pol.last.get("wid_ok", True) or pol.last.get("wid_status")  # a failed QP names its status
+        obs, _, term, trunc, info = env.step(a)
+        ticks += 1
         if term or trunc:
-            break
-    assert {"shift", "swing"} <= phases and pol.steps >= 1
-    assert landing is not None and landing < 0.05  # the F/T touchdown, within 5 cm of the planned footstep
+            falls += bool(term)
+            assert not term or info["termination"] in ("torso_tilt", "pelvis_low", "ground_contact",
+                                                       "physics_diverged")
+            obs, _ = env.reset()
+    assert falls >= 1  # pushes up to 60 N·s: some are not recoverable, and those end the episode
+
+
+def test_same_seed_same_trajectory():
+    runs = []
+    for _ in range(2):
+        env = _env(26.0, seconds=1.8)
+        pol = SteppingPolicy(env)
+        log, _, info = _run(env, pol)
+        runs.append((np.array([r["tau"] for r in log]), info["com_pos"] if "com_pos" in info else None))
+    np.testing.assert_array_equal(runs[0][0], runs[1][0])
 
 
 def test_config_errors_name_the_field():
@@ -55,3 +179,9 @@ def test_config_errors_name_the_field():
         SteppingConfig(strategies=("XS1",))
     with pytest.raises(ConfigError, match=r"unknown keys \['n_step'\]"):
         SteppingConfig(mpc={"n_step": 1})
+    with pytest.raises(ConfigError, match="replan"):
+        SteppingConfig(replan="sometimes")
+    with pytest.raises(ConfigError, match="support_scale"):
+        SteppingConfig(support_scale=1.5)
+    with pytest.raises(ConfigError, match="SWNG"):
+        SteppingConfig(weights={"SWNG": 1.0})

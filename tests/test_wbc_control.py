@@ -8,36 +8,22 @@ import humanoid_push_envs  # noqa: F401
 from hpe_baselines.robot_model import mujoco_to_pin_q
 from hpe_baselines.wbc.contact_forces import ContactForceConfig, ContactForceSolver, ContactSolve
 from hpe_baselines.wbc.dbfc import DBFC, CopIntegral, lift_task, task_com_wrench, torso_posture
-from hpe_baselines.wbc.dynamics import RobotDynamics
 from hpe_baselines.wbc.ik import FeatureTarget, InverseKinematics
 from hpe_baselines.wbc.swing import SwingTrajectory
 from hpe_baselines.wbc.weighted_id import WeightedInverseDynamics
 from humanoid_push_envs.core.constants import GRAVITY
 from humanoid_push_envs.core.errors import ConfigError
+from tests.helpers.dynamics import constrained_forward
 
 
 @pytest.fixture(scope="module")
-def standing():
-    env = gym.make("HumanoidPush/Stand-v0", model="thesis72")
-    env.reset(seed=0)
-    u = env.unwrapped
-    dyn = RobotDynamics(u.desc).update_mujoco(u.data.qpos, u.data.qvel)
-    yield u, dyn
-    env.close()
+def standing(thesis72_standing):
+    return thesis72_standing
 
 
 def _cop(F, feet):
     fz = F[:, 2].sum()
     return np.array([(feet[:, 0] * F[:, 2] - F[:, 4]).sum(), (feet[:, 1] * F[:, 2] + F[:, 3]).sum()]) / fz
-
-
-def _constrained_forward(dyn, tau, contacts):
-    J = np.vstack([dyn.J_feet[i] for i in contacts])
-    Jd = np.concatenate([dyn.Jdv_feet[i] for i in contacts])
-    k = J.shape[0]
-    K = np.block([[dyn.M, -J.T], [J, np.zeros((k, k))]])
-    sol = np.linalg.solve(K, np.r_[dyn.S @ tau - dyn.N, -Jd])
-    return sol[:dyn.nv], sol[dyn.nv:].reshape(len(contacts), 6)
 
 
 def test_contact_qp_meets_the_wrench_and_the_constraints(standing):
@@ -78,7 +64,7 @@ def test_dbfc_torques_produce_the_desired_com_acceleration(standing):
     u = np.r_[dyn.mass * acc + [0, 0, dyn.mass * GRAVITY], np.zeros(3)]
     cf = ContactForceSolver().solve(u, dyn.foot_pos, dyn.foot_rot, dyn.com)
     tau, qdd = DBFC(dyn).solve([0, 1], cf.F)
-    qdd_fd, lam = _constrained_forward(dyn, tau, [0, 1])  # the model's own forward dynamics
+    qdd_fd, lam = constrained_forward(dyn, tau, [0, 1])  # the model's own forward dynamics
     np.testing.assert_allclose(dyn.J_com @ qdd_fd + dyn.com_drift, acc, atol=1e-3)
     np.testing.assert_allclose(lam, cf.F, atol=0.05)
     np.testing.assert_allclose(qdd_fd, qdd, atol=1e-3)
@@ -90,7 +76,7 @@ def test_dbfc_swing_foot_follows_its_acceleration(standing):
     cf = ContactForceSolver().solve(u, dyn.foot_pos[:1], dyn.foot_rot[:1], dyn.com)
     want = np.array([0.5, 0.0, 1.0, 0, 0, 0])
     tau, qdd = DBFC(dyn).solve([0], cf.F, swing=(1, want))  # Eq. (5.34)
-    qdd_fd, _ = _constrained_forward(dyn, tau, [0])
+    qdd_fd, _ = constrained_forward(dyn, tau, [0])
     np.testing.assert_allclose(dyn.J_feet[1] @ qdd_fd + dyn.Jdv_feet[1], want, atol=1e-3)
 
 
@@ -105,7 +91,7 @@ def test_dbfc_joint_rows_give_the_feed_forward_of_a_posture_motion(standing):
     want = np.array([4.0, -3.0])
     tau, qdd = DBFC(dyn).solve([0, 1], cf.F, joints=(idx, want, 10.0))
     np.testing.assert_allclose(qdd[6 + idx], want, rtol=1e-3)
-    qdd_fd, _ = _constrained_forward(dyn, tau, [0, 1])
+    qdd_fd, _ = constrained_forward(dyn, tau, [0, 1])
     np.testing.assert_allclose(qdd_fd[6 + idx], want, rtol=0.05)
 
 
@@ -133,7 +119,7 @@ def test_weighted_id_is_consistent_and_respects_limits(standing):
     res = wid.solve(np.array([-0.3, 0.0, 0.0]), np.zeros(3), cop_des, np.zeros(3))
     assert res.ok
     assert np.all(np.abs(res.tau) <= u.desc.torque_limits + 1e-6)
-    qdd_fd, lam = _constrained_forward(dyn, res.tau, [0, 1])  # DYN and CON are equalities
+    qdd_fd, lam = constrained_forward(dyn, res.tau, [0, 1])  # DYN and CON are equalities
     np.testing.assert_allclose(lam, res.F, atol=1e-3)
     np.testing.assert_allclose(qdd_fd, res.qdd, atol=1e-5)
     assert _cop(res.F, dyn.foot_pos) == pytest.approx(cop_des, abs=5e-3)  # the COP objective (7.11)

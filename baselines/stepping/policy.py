@@ -1,99 +1,72 @@
-"""The PR-MPC + DBFC stepping policy (thesis 4.4, 4.6.1, 5.6.5): stand, and step when a push leaves the feet
-unable to hold the capture point.
-
-**Status: experimental, not yet a reference policy.** It stands exactly like the standing ankle policy below
-its trigger, plans with Multi-Strategy PR-MPC, swings the foot onto the planned footstep (within a few cm)
-and detects touchdown from the F/T sensors; but on thesis72 it does not yet recover forward pushes beyond
-the ankle strategy's (~20 N·s): the torso pitches after single support, where the contact wrench (COM task +
-torso task) is infeasible on one foot. See the stepping issue for what is measured and what is left.
+"""The PR-MPC + DBFC stepping policy (thesis 4.4, 4.6.1, 5.6.5, 7.2.1, 7.3): stand, and step when a push leaves
+the feet unable to hold the capture point.
 
     observation -> state (privileged | estimator)            (the standing policy's, ch. 6)
                 -> trigger: capture point beyond the support -> Multi-Strategy PR-MPC (4.4): NS / L / R, 1-2 steps
-                -> contact phase from the F/T sensors (lift-off, touchdown)
-                -> COM: the plan's capture point tracked with a clamped COP (Eq. 5.33's role); swing foot: a
-                   quintic to the footstep
-                -> DBFC-VMC on the feet in contact, with the swing foot's acceleration row (Eq. 5.34)
-                -> joint PD bias (5.24), low on the swing leg -> torque-mode action
+                -> contact phase from the F/T sensors (lift-off, touchdown; early and late)
+                -> COM: the plan's capture point tracked with a clamped COP; swing foot: a quintic to the
+                   footstep (re-targeted when a replan moves it)
+                -> force control on the feet in contact with the swing foot's acceleration row (5.34) and a
+                   posture row toward the IK pose (7.2.1) -> torque-mode action
 
-Phases: ``stand`` (the standing ankle strategy; nothing changes for pushes it can hold), ``shift`` (double
-support, following the plan), ``swing`` (single support; ends at the F/T touchdown after half the planned
-swing, early or late). At touchdown PR-MPC replans from the new feet (4.3.6): another step, or ``settle`` —
-the no-step plan tracked on both feet until the COM is at rest — and then ``stand``.
+**Status: experimental.** It recovers pushes the ankle strategy cannot (forward up to ~30 N·s on thesis72,
+against the ankle strategy's ~20), lands the swing foot within a few mm of the planned footstep, and never
+outputs NaN; but it does not yet reach the thesis's 2-step 42 N·s, and backward it recovers less than the ankle
+strategy alone (PR-MPC's objective, the COM at rest over the midpoint of the final feet, asks for long
+diagonal steps that the legs then cannot hold). See the stepping issue's notes for the measured tables.
+
+Phases: ``stand`` (the standing DBFC-VMC ankle policy, unchanged: pushes it holds never cause a step),
+``shift`` (double support, the COP moves onto the stance foot), ``swing`` (single support, until the F/T
+touchdown) and ``balance`` (double support on the new feet, capture-point regulation to their centre; a
+new trigger plans again). Replanning at touchdown (4.3.6) by default; ``replan="every_tick"`` re-optimizes
+the chosen strategy every tick of the swing and re-targets the foot. **Decision:** the chosen strategy is also
+re-optimized on every tick of the double-support weight shift, before the foot lifts: the trigger fires while
+the push is still acting (its end is not observable), and a footstep fixed at the trigger was measured to be
+too short for every push above ~25 N·s; from lift-off to touchdown the footstep is fixed.
+
+**Force controller (decision).** Once a step is planned the torques come from the weighted-objective inverse
+dynamics of 7.3 (:class:`~hpe_baselines.wbc.weighted_id.WeightedInverseDynamics`: one QP over q̈, τ and the
+stance wrenches, with the stance contact, friction, COP and torque limits as constraints) rather than from
+DBFC's fixed-wrench pseudo-inverse (5.6.5). DBFC distributes the COM wrench first and cannot trade the torso,
+COM and swing tasks against each other on one foot; measured, the DBFC version pitched the torso or slid the
+stance foot after every step and recovered nothing beyond the ankle strategy, while this QP stands on one foot
+with the swing foot on its trajectory to the millimetre. Same tasks as 5.6.5: the COM (5.33's role), the
+torso (5.25), the swing foot (5.34), a joint posture (5.24's role, toward the IK reference of 7.2.1).
 
 **Angular momentum (8.1's missing piece, an option).** A push high on the torso gives the body centroidal
 angular momentum L that PR-MPC's point mass does not see. Two uses, each switchable: the force controller
 damps it, Ḣ_des = −K_H L (``momentum_damping``); and the plan starts from the momentum-adjusted COM velocity
-ẋ + L_y / (m z) (ẏ − L_x / (m z)): stopping the body's rotation with ground moments hands that momentum to the
+ẋ + L_y / (m z), ẏ − L_x / (m z): stopping the body's rotation with ground moments hands that momentum to the
 COM, so the step goes where the capture point *will* be (``momentum_in_plan``).
 """
 
 from __future__ import annotations
 
-import dataclasses
 import time
-from dataclasses import dataclass, field
 
 import numpy as np
-import pinocchio as pin
 
 from hpe_baselines.mpc import PRMPCConfig, lipm_state
-from hpe_baselines.mpc.multi_strategy import STRATEGIES, MultiStrategyPRMPC
+from hpe_baselines.mpc.multi_strategy import MultiStrategyPRMPC
 from hpe_baselines.mpc.plan import MPCPlan
-from hpe_baselines.stepping.contact import ContactDetectorConfig, FootContactDetector
+from hpe_baselines.stepping.config import SteppingConfig
+from hpe_baselines.stepping.contact import FootContactDetector
+from hpe_baselines.stepping.tasks import StepTasks
 from hpe_baselines.wbc.standing import StandingBalancePolicy, StandingConfig
 from hpe_baselines.wbc.swing import SwingTrajectory
 from humanoid_push_envs.core.capture import capture_point, lipm_omega
-from humanoid_push_envs.core.errors import ConfigError, check_range
+from humanoid_push_envs.core.errors import ConfigError
 from humanoid_push_envs.models.simple import simple_params
 
 SIDES = ("left", "right")
 
 
-@dataclass
-class SteppingConfig:
-    """Settings of :class:`SteppingPolicy` (SI units)."""
-
-    standing: StandingConfig = field(default_factory=StandingConfig)
-    strategies: tuple[str, ...] = tuple(STRATEGIES)  # Multi-Strategy PR-MPC's set: NS, LS1, RS1, LS2, RS2
-    mpc: dict = field(default_factory=dict)  # PRMPCConfig overrides (step_time, shift_time, weights, ...)
-    trigger_margin: float = 0.0  # m: plan when ξ is farther than this outside the support polygon
-    xi_gain: float = 1.5  # k_ξ of the plan's capture-point tracking (see SteppingPolicy._track)
-    momentum_damping: float = 5.0  # K_H (1/s) of Ḣ_des = −K_H L while stepping; 0 disables
-    momentum_in_plan: bool = True
-    swing_clearance: float = 0.05  # m, apex of the swing (5.6.5: "a predefined height of 5cm")
-    swing_kp: float = 400.0  # swing-foot task gains (1/s², 1/s)
-    swing_kd: float = 40.0
-    swing_leg_gain: float = 0.05  # joint-bias scale on the swing leg (the foot task drives it)
-    leg_gain: float = 0.2  # joint-bias scale on both legs while stepping: the bias toward the home pose (5.24)
-    #                        fights any COM shift over one foot (measured: on one foot with the full bias the
-    #                        robot falls within 2 s; at 0.1-0.3 it stands)
-    touchdown_after: float = 0.5  # fraction of the planned swing before an F/T touchdown counts
-    yaw_friction_limit: bool = True  # clamp the desired yaw moment to the feet's torsional friction while stepping
-    settle_speed: float = 0.05  # m/s: after a touchdown, the no-step plan is tracked until the COM is this slow
-    contact: ContactDetectorConfig = field(default_factory=ContactDetectorConfig)
-
-    def __post_init__(self) -> None:
-        unknown = set(self.strategies) - set(STRATEGIES)
-        if unknown or not self.strategies:
-            raise ConfigError(f"strategies={self.strategies!r}; choose from {list(STRATEGIES)}")
-        fields = {f.name for f in dataclasses.fields(PRMPCConfig)} - {"n_steps", "first_swing"}
-        bad = set(self.mpc) - fields
-        if bad:
-            raise ConfigError(f"mpc has unknown keys {sorted(bad)}; allowed {sorted(fields)}")
-        check_range("trigger_margin", self.trigger_margin, -0.1, 0.5)
-        for name in ("xi_gain", "momentum_damping", "swing_kp", "swing_kd"):
-            check_range(name, getattr(self, name), 0.0, 1e5)
-        check_range("swing_clearance", self.swing_clearance, 0.0, 0.3)
-        check_range("swing_leg_gain", self.swing_leg_gain, 0.0, 1.0)
-        check_range("leg_gain", self.leg_gain, 0.0, 1.0)
-        check_range("touchdown_after", self.touchdown_after, 0.0, 1.0)
-
-
 class SteppingPolicy:
     """PR-MPC + DBFC stepping push recovery on a ``"torque"``-mode HumanoidPush env (SB3 ``predict``).
 
-    ``last`` holds the latest tick's diagnostics (phase, strategy, footsteps, contact state, timings by stage);
-    ``steps`` counts the steps taken since the last reset.
+    ``last`` holds the latest tick's diagnostics (phase, strategy, plan status, footsteps, contact state,
+    timings by stage); ``steps`` counts the steps taken since the last reset; ``landings`` lists
+    (planned, landed) footsteps (m, world) of each touchdown.
     """
 
     def __init__(self, env, cfg: SteppingConfig | None = None):
@@ -102,13 +75,16 @@ class SteppingPolicy:
         u = env.unwrapped
         self.dt = u.control_dt
         p = simple_params(u.desc.params)
+        full = PRMPCConfig().for_robot(p)
+        #: the feet's COP half-sizes about the sole centre (m): the trigger's support
+        self.foot_half = np.array([full.foot_half_length, full.foot_half_width])
+        # Measured: planning with the force controller's smaller COP region (support_scale, 4.3.2's "smaller-than-
+        # actual-size feet") recovers less (forward 30 N·s fails), so PR-MPC plans with the real feet by default.
         self.mpc = MultiStrategyPRMPC(PRMPCConfig(replan="touchdown", **self.cfg.mpc), params=p,
                                       strategies=self.cfg.strategies)
-        self.mpc_cfg = next(iter(self.mpc.controllers.values())).cfg  # resolved for the robot's feet
+        self.mpc_cfg = next(iter(self.mpc.controllers.values())).cfg
         self.contact = FootContactDetector.from_env(env, self.cfg.contact)
-        names = u.joint_names
-        self._leg = [np.array([i for i, n in enumerate(names) if n.startswith(s[0] + "_")
-                               and any(k in n for k in ("hip", "knee", "ankle"))]) for s in SIDES]
+        self.tasks = StepTasks(self.stand, self.cfg)
         self.reset()
 
     @classmethod
@@ -117,21 +93,27 @@ class SteppingPolicy:
 
     def reset(self) -> None:
         self.stand.reset()
+        self.tasks.reset()
         self.phase, self.t, self.t0 = "stand", 0.0, 0.0
         self.plan_: MPCPlan | None = None
         self.swing_foot: int | None = None
         self.traj: SwingTrajectory | None = None
         self.steps = 0
+        self.landings: list[tuple[np.ndarray, np.ndarray]] = []
         self.last: dict = {}
         self._started = False
+        self._t_touch = 0.0
 
     # -- decisions --------------------------------------------------------------------------------------
-    def _support_violation(self, d, xi: np.ndarray) -> float:
-        """How far (m) ξ lies outside the box around the feet in contact (negative inside)."""
-        hl, hw = self.mpc_cfg.foot_half_length, self.mpc_cfg.foot_half_width
-        lo = d.foot_pos[:, :2].min(axis=0) - [hl, hw]
-        hi = d.foot_pos[:, :2].max(axis=0) + [hl, hw]
+    def _support_violation(self, d, xi: np.ndarray, feet=(0, 1)) -> float:
+        """How far (m) ξ lies outside the box around the feet ``feet`` (negative inside)."""
+        lo, hi = self._support_box(d, feet)
         return float(np.max(np.concatenate([lo - xi, xi - hi])))
+
+    def _support_box(self, d, feet, scale: float = 1.0) -> tuple[np.ndarray, np.ndarray]:
+        half = scale * self.foot_half
+        pos = d.foot_pos[list(feet), :2]
+        return pos.min(axis=0) - half, pos.max(axis=0) + half
 
     def _plan_state(self, d, com, com_vel, cop) -> np.ndarray:
         vel = com_vel[:2].copy()
@@ -141,20 +123,35 @@ class SteppingPolicy:
             vel += np.array([L[1], -L[0]]) / (d.mass * z)
         return lipm_state(com[:2], vel, cop)
 
-    def _replan(self, d, com, com_vel, cop, touchdown: bool) -> None:
-        """Multi-Strategy PR-MPC from the current state and feet. A step: ``shift``. No step: at the first
-        trigger the standing policy keeps the push (``stand``); after a touchdown the no-step plan is tracked
-        on the new feet (``settle``) until the COM is at rest."""
-        cop = np.clip(cop, d.foot_pos[:, :2].min(axis=0), d.foot_pos[:, :2].max(axis=0))
-        plan = self.mpc.plan(self._plan_state(d, com, com_vel, cop), tuple(d.foot_pos[0, :2]),
+    def _replan(self, d, com, com_vel, cop) -> None:
+        """Multi-Strategy PR-MPC from the current state and feet. A step: ``shift``; no step: stay."""
+        lo, hi = self._support_box(d, (0, 1))
+        plan = self.mpc.plan(self._plan_state(d, com, com_vel, np.clip(cop, lo, hi)), tuple(d.foot_pos[0, :2]),
                              tuple(d.foot_pos[1, :2]))
-        self.plan_, self.t0 = plan, self.t
         if plan.strategy != "NS" and len(plan.footsteps):
+            self.plan_, self.t0 = plan, self.t
             self.phase, self.swing_foot = "shift", SIDES.index(plan.footstep_feet[0])
-        else:
-            self.phase, self.swing_foot = ("settle" if touchdown else "stand"), None
-            if not touchdown:
-                self.plan_ = None
+            if self.tasks.started is False:
+                self.tasks.start(d)
+
+    def _reoptimize(self, d, com, com_vel) -> None:
+        """The chosen strategy again, from now (the manoeuvre time kept): every tick of the weight shift, while
+        the footstep is not yet committed, and with ``replan="every_tick"`` every tick of the swing too (the
+        swing foot re-targeted)."""
+        plan = self.plan_
+        assert plan is not None and self.swing_foot is not None
+        mpc = self.mpc.controllers[plan.strategy]
+        e = self.t - self.t0
+        feet = d.foot_pos[:, :2].copy()
+        if self.traj is not None:
+            feet[self.swing_foot] = self.traj.start[:2]
+        cop = self.last.get("cop_des", com[:2])
+        new = mpc.plan(self._plan_state(d, com, com_vel, cop), tuple(feet[0]), tuple(feet[1]), e)
+        if new.ok:  # plan times are manoeuvre times: t0 stays
+            new.strategy = plan.strategy
+            self.plan_ = new
+            if self.traj is not None:
+                self.traj = self.traj.retarget(self.t, np.array([*new.footsteps[0], self.traj.end[2]]))
 
     # -- one tick -------------------------------------------------------------------------------------
     def predict(self, observation, state=None, episode_start=None, deterministic: bool = True):
@@ -177,74 +174,72 @@ class SteppingPolicy:
             com[:2], com_vel[:2] = st.com, st.com_vel
         ev = self.contact.update(obs)
         t_state = time.perf_counter()
-        ground = d.foot_pos[:, 2].mean()
-        height = com[2] - ground
+        height = com[2] - d.foot_pos[:, 2].mean()
         xi = capture_point(com[:2], com_vel[:2], lipm_omega(height))
-        if self.phase == "stand" and self._support_violation(d, xi) > self.cfg.trigger_margin:
-            self._replan(d, com, com_vel, s.last.get("cop_des", com[:2]), touchdown=False)
+        lifted = self.cfg.liftoff_trigger and not all(ev.contact)  # a foot stood on left the ground (F/T)
+        beyond = self._support_violation(d, xi) > self.cfg.trigger_margin
+        if self.phase in ("stand", "balance") and (lifted or beyond):
+            cop = s.last.get("cop_des", com[:2]) if self.phase == "stand" else self.last.get("cop_des", com[:2])
+            self._replan(d, com, com_vel, cop)
+        elif self.phase == "shift" or (self.phase == "swing" and self.cfg.replan == "every_tick"):
+            self._reoptimize(d, com, com_vel)
         t_plan = time.perf_counter()
-        diag: dict = {"phase": self.phase, "contact": ev.contact, "capture_point": xi}
-        contacts, swing, hdot = (0, 1), None, -self.cfg.momentum_damping * d.h[3:]
+        diag: dict = {"contact": ev.contact, "capture_point": xi}
         if self.phase == "stand":
             acc, cop = s.com_feedback(com, com_vel, d.foot_pos[:, :2].mean(axis=0), height)
-            hdot = -s.cfg.momentum_damping * d.h[3:]
-            diag["cop_des"] = cop
+            tau = s.force_control(d, acc, -s.cfg.momentum_damping * d.h[3:], (0, 1), None, diag,
+                                  s._joint_task(st.q[7:], st.v[6:]))
+            diag.pop("_t_qp")
+            tau = s.with_joint_bias(tau, st.q[7:], st.v[6:], diag)
+            diag.update(com_acc_des=acc, cop_des=cop)
         else:
-            acc, contacts, swing = self._step_tick(d, com, com_vel, ev, diag)
-        yaw = None
-        if self.phase != "stand" and self.cfg.yaw_friction_limit:  # μ min(Δx, Δy) F_z of the feet in contact
-            c = s.contacts.cfg
-            yaw = c.friction * min(c.foot_half_length, c.foot_half_width) * d.mass * 9.81
-        tau = s.force_control(d, acc, hdot, contacts, swing, diag, yaw_limit=yaw)
-        diag.pop("_t_qp")
+            contacts, swing, acc, cop = self._step_tick(d, com, com_vel, ev, diag)
+            tau = self.tasks.torques(d, st, acc, contacts, swing, cop, diag)
         t_force = time.perf_counter()
-        scale = None
-        if self.phase != "stand":  # the home-pose bias would pull the COM back between the feet (see config)
-            scale = np.ones_like(s.kq)
-            scale[np.concatenate(self._leg)] = self.cfg.leg_gain
-            if self.phase == "swing" and self.swing_foot is not None:
-                scale[self._leg[self.swing_foot]] = self.cfg.swing_leg_gain
-        tau = s.with_joint_bias(tau, st.q[7:], st.v[6:], diag, scale)
         self.t += self.dt
-        t_end = time.perf_counter()
-        diag.update(com_acc_des=acc, tau=tau, steps=self.steps, strategy=getattr(self.plan_, "strategy", "NS"),
+        diag.update(phase=self.phase, tau=tau, steps=self.steps, strategy=getattr(self.plan_, "strategy", "NS"),
+                    plan_status=None if self.plan_ is None else self.plan_.status.value,
                     footsteps=None if self.plan_ is None else self.plan_.footsteps.copy(),
                     timing={"state": t_state - t_start, "plan": t_plan - t_state, "force": t_force - t_plan,
-                            "total": t_end - t_start})
+                            "total": t_force - t_start})
         s.last = self.last = diag
         return (tau / s.limits).astype(np.float32), state
 
-    def _track(self, d, plan: MPCPlan, e: float, com, com_vel, feet: list[int]):
-        """Follow the plan's capture point with the COP, clamped to the feet in contact; C̈ from the LIPM.
+    def _track(self, d, plan: MPCPlan | None, e: float, com, com_vel, feet: list[int]):
+        """COP_des = COP_plan(t) + (1 + k_ξ)(ξ − ξ_plan(t)), clamped to the feet in contact; C̈ = ω² (C − COP).
 
-        COP = COP_plan(t) + (1 + k_ξ)(ξ − ξ_plan(t)) makes the capture-point error decay at k_ξ ω (ξ̇ =
-        ω (ξ − COP)); C̈ = ω² (C − COP). Unlike the COM PD of Eq. (5.33), which asks for a COP outside the foot
-        as soon as the state leaves the plan, this is feasible by construction once the COP is clamped.
+        The capture-point error then decays at k_ξ ω (ξ̇ = ω (ξ − COP)). Unlike the COM PD of Eq. (5.33), which
+        asks for a COP outside the foot as soon as the state leaves the plan, this is feasible by construction
+        once the COP is clamped. Without a plan (``balance``): ξ_plan = COP_plan = the centre of the feet.
         """
         omega = lipm_omega(com[2] - d.foot_pos[:, 2].mean())
-        p, v, _ = plan.com_at(e)
-        xi, xi_plan = capture_point(com[:2], com_vel[:2], omega), capture_point(p, v, omega)
-        cop = plan.cop_at(e) + (1.0 + self.cfg.xi_gain) * (xi - xi_plan)
-        half = np.array([self.mpc_cfg.foot_half_length, self.mpc_cfg.foot_half_width])
-        lo, hi = d.foot_pos[feet, :2].min(axis=0) - half, d.foot_pos[feet, :2].max(axis=0) + half
-        cop = np.clip(cop, lo, hi)
+        xi = capture_point(com[:2], com_vel[:2], omega)
+        if plan is None:
+            ref = xi_plan = d.foot_pos[feet, :2].mean(axis=0)
+        else:
+            p, v, _ = plan.com_at(e)
+            ref, xi_plan = plan.cop_at(e), capture_point(p, v, omega)
+        lo, hi = self._support_box(d, feet, self.cfg.support_scale)
+        cop = np.clip(ref + (1.0 + self.cfg.xi_gain) * (xi - xi_plan), lo, hi)
         return omega ** 2 * (com[:2] - cop), cop
 
     def _step_tick(self, d, com, com_vel, ev, diag):
-        """COM plan tracking (5.33), the swing phase and its touchdown; returns (C̈_des, contacts, swing row)."""
-        c, plan = self.cfg, self.plan_
-        assert plan is not None
+        """The phase machine of a step; returns (contacts, swing row, C̈_des, COP_des)."""
+        c, plan, s = self.cfg, self.plan_, self.stand
         e = self.t - self.t0
         acc = np.empty(3)
-        acc[2] = self.stand.cfg.height_kp * (self.stand._height - com[2]) - self.stand.cfg.height_kd * com_vel[2]
-        in_contact = [1 - self.swing_foot] if self.phase == "swing" and self.swing_foot is not None else [0, 1]
-        acc[:2], cop = self._track(d, plan, e, com, com_vel, in_contact)
-        diag["cop_des"] = cop
-        if self.phase == "settle":
-            if e >= plan.t[-1] - 1e-9 or (e > 0.3 and float(np.hypot(*com_vel[:2])) < c.settle_speed):
-                self.phase, self.plan_ = "stand", None
-            return acc, (0, 1), None
-        assert self.swing_foot is not None
+        soles = d.foot_pos.copy()
+        z = min(s._height, self.tasks.max_com_height(d, soles))
+        if self.phase == "swing" and self.traj is not None and plan is not None:
+            soles[self.swing_foot], soles[1 - self.swing_foot] = self.traj.end, np.nan
+            shift = plan.com_at(float(plan.touchdown_times[0]))[0] - com[:2]
+            z = min(z, self.tasks.max_com_height(d, soles, shift))
+        acc[2] = s.cfg.height_kp * (z - com[2]) - s.cfg.height_kd * com_vel[2]
+        diag["com_height_des"] = z
+        if self.phase == "balance":
+            acc[:2], cop = self._track(d, None, e, com, com_vel, [0, 1])
+            return (0, 1), None, acc, cop
+        assert plan is not None and self.swing_foot is not None
         i = self.swing_foot
         t_shift, t_down = self.mpc_cfg.shift_time, float(plan.touchdown_times[0])
         if self.phase == "shift" and e >= t_shift - 1e-9:
@@ -252,22 +247,37 @@ class SteppingPolicy:
             end = np.array([*plan.footsteps[0], d.foot_pos[1 - i, 2]])
             self.traj = SwingTrajectory(d.foot_pos[i].copy(), end, self.t, max(t_down - e, 0.05),
                                         clearance=c.swing_clearance)
-        if self.phase != "swing":
-            return acc, (0, 1), None
+        if self.phase == "shift":
+            acc[:2], cop = self._track(d, plan, e, com, com_vel, [0, 1])
+            return (0, 1), None, acc, cop
         assert self.traj is not None
+        acc[:2], cop = self._track(d, plan, e, com, com_vel, [1 - i])
         if e >= t_shift + c.touchdown_after * (t_down - t_shift) and ev.contact[i]:
-            # Touchdown (early or late, from the F/T sensors): replan from the new feet (4.3.6).
-            self.steps += 1
-            diag.update(touchdown=SIDES[i], landed=d.foot_pos[i, :2].copy(), planned=plan.footsteps[0].copy())
-            self._replan(d, com, com_vel, plan.cop_at(e), touchdown=True)
-            return acc, (0, 1), None
-        pd, vd, ad = self.traj.at(self.t)
-        v6 = d.J_feet[i] @ d.v
-        R = d.foot_rot[i]
-        lin = ad + c.swing_kp * (pd - d.foot_pos[i]) + c.swing_kd * (vd - v6[:3])
-        ang = c.swing_kp * (R @ pin.log3(R.T)) - c.swing_kd * v6[3:]  # keep the foot flat, heading forward
-        diag["swing_target"] = pd
-        return acc, (1 - i,), (i, np.concatenate([lin, ang]))
+            self._touchdown(d, com, com_vel, plan, e, diag)
+            acc[:2], cop = self._track(d, self.plan_ if self.phase == "shift" else None, self.t - self.t0,
+                                       com, com_vel, [0, 1])
+            return (0, 1), None, acc, cop
+        late = max(0.0, e - t_down)  # past the planned touchdown: keep lowering the foot until it lands
+        swing = self.tasks.swing_row(d, i, self.traj, self.t, late)
+        diag["swing_target"] = self.tasks.last_swing_target
+        return (1 - i,), swing, acc, cop
+
+    def _touchdown(self, d, com, com_vel, plan: MPCPlan, e: float, diag: dict) -> None:
+        """F/T touchdown (early or late): record it, replan from the new feet (4.3.6)."""
+        i = self.swing_foot
+        assert i is not None
+        self.steps += 1
+        landed, planned = d.foot_pos[i, :2].copy(), plan.footsteps[0].copy()
+        self.landings.append((planned, landed))
+        diag.update(touchdown=SIDES[i], landed=landed, planned=planned, touchdown_error=e - float(
+            plan.touchdown_times[0]))
+        self.phase, self.plan_, self.swing_foot, self.traj = "balance", None, None, None
+        self.t0 = self.t
+        self.tasks.touchdown(d)
+        lo, hi = self._support_box(d, (0, 1))
+        xi = capture_point(com[:2], com_vel[:2], lipm_omega(com[2] - d.foot_pos[:, 2].mean()))
+        if self._support_violation(d, xi) > self.cfg.trigger_margin or self.cfg.replan_at_touchdown:
+            self._replan(d, com, com_vel, np.clip(plan.cop_at(e), lo, hi))
 
 
 def prmpc_dbfc(env) -> SteppingPolicy:

@@ -13,6 +13,7 @@ SI units, world frame; ``at(t)`` clamps t to [t0, t0 + T].
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
@@ -34,6 +35,7 @@ class SwingTrajectory:
     duration: float
     clearance: float = 0.05
     kind: str = "quintic"
+    _blend: tuple = ()  # (t_i, Δend_i) of each retarget
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "start", np.asarray(self.start, dtype=float).reshape(3))
@@ -42,13 +44,28 @@ class SwingTrajectory:
         check_range("clearance", self.clearance, 0.0, 1.0)
         check_choice("kind", self.kind, ("quintic", "minimum_jerk"))
 
+    def retarget(self, t: float, end: np.ndarray) -> SwingTrajectory:
+        """The same swing (start, timing, lift profile) landing on a new ``end``, continuous at t: the
+        horizontal offset to the new end is blended in with 10u³ − 15u⁴ + 6u⁵ over the rest of the swing
+        (u from 0 at t to 1 at touchdown), so position, velocity and acceleration change smoothly."""
+        return dataclasses.replace(self, end=np.asarray(end, float), _blend=(
+            *self._blend, (float(t), np.asarray(end, float) - self.end)))
+
     def at(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Position (m), velocity (m/s), acceleration (m/s²) of the sole centre at time t."""
         T = self.duration
         s = float(np.clip((t - self.t0) / T, 0.0, 1.0))
         f, df, ddf = _smoothstep(s)
-        d = self.end - self.start
+        d = self.end - self.start - sum((e for _, e in self._blend), np.zeros(3))
         pos, vel, acc = self.start + f * d, df * d / T, ddf * d / T ** 2
+        t_end = self.t0 + T
+        for tb, delta in self._blend:
+            if t >= tb and t_end > tb:
+                u = min((t - tb) / (t_end - tb), 1.0)
+                g, dg, ddg = _smoothstep(u)
+                pos += g * delta
+                vel += dg * delta / (t_end - tb)
+                acc += ddg * delta / (t_end - tb) ** 2
         h = self.clearance
         if self.kind == "quintic":
             z = 64 * s ** 3 * (1 - s) ** 3

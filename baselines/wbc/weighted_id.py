@@ -1,7 +1,7 @@
 """Weighted-objective inverse dynamics (thesis 7.3, Eqs. 7.10-7.12), the alternative to DBFC.
 
-Unknowns x = (q̈, τ, F) with F the two feet's wrenches (world-aligned, about the sole centres). Objective rows
-of Eq. (7.10), each multiplied by its weight (Eq. 7.12, Table 7.1):
+Unknowns x = (q̈, τ, F) with F the wrenches of the feet in contact (world-aligned, about the sole centres).
+Objective rows of Eq. (7.10), each multiplied by its weight (Eq. 7.12, Table 7.1):
 
     DYN  M q̈ − S τ − Jᵀ F = −N                 w_DYN = 1
     CON  J q̈ = −J̇ q̇                            w_CON = 1
@@ -11,14 +11,22 @@ of Eq. (7.10), each multiplied by its weight (Eq. 7.12, Table 7.1):
     TOR  τ = 0                                  w_TOR = 1e-4
     COP  D_C F = 0 (Eq. 7.11)                   w_COP = 1e-2
 
-minimized as ‖W (A x − b)‖² by QP subject to the torque limits and, per foot, the COP and friction limits and
-a minimum normal force. **Decision:** DYN and CON, "given the highest weight", are imposed as equalities
-(the limit of that weighting), so the torques and forces are always physically consistent; ``hard=False``
-keeps them as weighted rows exactly as printed. Gravity F_g = (0, 0, m g).
+minimized as ‖W (A x − b)‖² by QP subject to the torque limits and, per foot in contact, the COP and friction
+limits and a minimum normal force. **Decision:** DYN and CON, "given the highest weight", are imposed as
+equalities (the limit of that weighting), so the torques and forces are always physically consistent;
+``hard=False`` keeps them as weighted rows exactly as printed. Gravity F_g = (0, 0, m g).
+
+Stepping (5.6.5's single-support controller in this form) adds two objectives, off unless given:
+
+    SWING    J_s q̈ = P̈_des − J̇_s q̇  (the swinging foot's 6-D acceleration, Eq. 5.34)   w_SWING = 1
+    POSTURE  q̈_j = q̈_des,j          (a joint-space posture task, e.g. toward an IK pose)  w_POSTURE = 1e-3
+
+and ``contacts`` selects the feet in contact (both, or one: single support has 6 force unknowns).
 """
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -30,6 +38,7 @@ from humanoid_push_envs.core.constants import GRAVITY
 from humanoid_push_envs.core.errors import ConfigError
 
 TABLE_7_1 = {"DYN": 1.0, "CON": 1.0, "COM": (0.0, 0.0, 1e-2), "ANG": 1e-4, "HIP": 1e-2, "TOR": 1e-4, "COP": 1e-2}
+STEPPING_ROWS = {"SWING": 1.0, "POSTURE": 1e-3}
 
 
 @dataclass
@@ -41,23 +50,27 @@ class WeightedIDConfig:
     contact: ContactForceConfig = field(default_factory=ContactForceConfig)
 
     def __post_init__(self) -> None:
-        unknown = set(self.weights) - set(TABLE_7_1)
+        allowed = {**TABLE_7_1, **STEPPING_ROWS}
+        unknown = set(self.weights) - set(allowed)
         if unknown:
-            raise ConfigError(f"weights has unknown objectives {sorted(unknown)}; allowed {sorted(TABLE_7_1)}")
-        self.weights = {**TABLE_7_1, **self.weights}
+            raise ConfigError(f"weights has unknown objectives {sorted(unknown)}; allowed {sorted(allowed)}")
+        self.weights = {**allowed, **self.weights}
+        if len(self.weights["COM"]) != 3:
+            raise ConfigError(f"weights['COM'] must be 3 values (x, y, z), got {self.weights['COM']!r}")
 
 
 @dataclass
 class WeightedIDResult:
     tau: np.ndarray
     qdd: np.ndarray
-    F: np.ndarray  # (2, 6)
+    F: np.ndarray  # (2, 6): both feet, zero for a foot not in contact
     status: str
     ok: bool
+    relaxed: bool = False  # solved only without the torque limits (fallback 1; τ may exceed them)
 
 
 class WeightedInverseDynamics:
-    """Eq. (7.10)-(7.12) for two feet in contact."""
+    """Eq. (7.10)-(7.12) for the feet in contact (both by default), with optional swing and posture rows."""
 
     def __init__(self, dyn: RobotDynamics, torque_limits: np.ndarray, cfg: WeightedIDConfig | None = None,
                  backend: str = "daqp"):
@@ -66,76 +79,122 @@ class WeightedInverseDynamics:
         self._contacts = ContactForceSolver(self.cfg.contact)
         self._solver = make_solver(backend)
         self._last: WeightedIDResult | None = None
-        nv, nj, nF = dyn.nv, dyn.nj, 12
-        self._n = n = nv + nj + nF
-        self._iq, self._it, self._iF = slice(0, nv), slice(nv, nv + nj), slice(nv + nj, n)
-        w = self.cfg.weights
-        # objective rows (Eq. 7.10): [DYN (nv), CON (12)] if soft, COM 3, ANG 3, HIP 3, TOR nj, COP 2
-        soft = 0 if self.cfg.hard else nv + 12
-        self._r0 = soft
-        weights = ([w["DYN"]] * nv + [w["CON"]] * 12 if soft else []) + list(w["COM"]) + [w["ANG"]] * 3 \
-            + [w["HIP"]] * 3 + [w["TOR"]] * nj + [w["COP"]] * 2
-        self._W2 = np.asarray(weights, float) ** 2
-        self._A = np.zeros((len(weights), n))
-        self._b = np.zeros(len(weights))
-        r_tor = soft + 9
-        self._A[r_tor:r_tor + nj, self._it] = np.eye(nj)
-        # constraints: contact (per foot), torque limits, then (hard) floating-base DYN rows and CON
-        nc = 2 * self._contacts._local.shape[0]
-        self._nc = nc
-        self._C = np.zeros((nc + nj + (18 if self.cfg.hard else 0), n))
-        self._C[nc:nc + nj, self._it] = np.eye(nj)
-        self._lo = np.concatenate([np.full(nc, -np.inf), -self.limits, np.zeros(18 if self.cfg.hard else 0)])
-        self._hi = np.concatenate([np.zeros(nc), self.limits, np.zeros(18 if self.cfg.hard else 0)])
-        self._P = np.eye(n)[:, np.r_[0:nv, nv + nj:n]].copy() if self.cfg.hard else np.eye(n)
-        self._p0 = np.zeros(n)
+        #: On an infeasible QP, solve again without the torque limits before falling back to the last solution.
+        self.relax_torque_limits = True
 
-    def solve(self, com_acc_des: np.ndarray, hdot_des: np.ndarray, cop_des: np.ndarray,
-              torso_acc_des: np.ndarray) -> WeightedIDResult:
-        """All arguments world frame: C̈_des (m/s²), Ḣ_des (N·m), COP_des (x, y) (m), torso ω̇_des (rad/s²)."""
-        d = self.dyn
+    def solve(self, com_acc_des: np.ndarray, hdot_des: np.ndarray, cop_des: np.ndarray | None,
+              torso_acc_des: np.ndarray, contacts: Sequence[int] = (0, 1),
+              swing: tuple[int, np.ndarray] | None = None, posture: np.ndarray | None = None,
+              posture_weights: np.ndarray | None = None,
+              joint_limits: tuple[np.ndarray, np.ndarray, float] | None = None) -> WeightedIDResult:
+        """All arguments world frame: C̈_des (m/s²), Ḣ_des (N·m), COP_des (x, y) (m; ``None``: no COP row),
+        torso ω̇_des (rad/s²); ``swing`` = (foot, P̈_des (6,): linear m/s², angular rad/s²) for a foot not in
+        ``contacts``; ``posture`` = q̈_des of the joints (nj,) (rad/s²), weighted by w_POSTURE times
+        ``posture_weights`` (nj,; default ones). ``joint_limits`` = (q_min, q_max, T) (rad, rad, s): the joint
+        accelerations keep q + q̇ T + ½ q̈ T² within the range (the simulator's limit forces are not in the model,
+        so a task that drives a joint into its stop is predicted wrongly).
+
+        Fallbacks: an infeasible QP is solved again without the torque limits and joint-range rows
+        (``relaxed=True``; switch off with ``relax_torque_limits``); if that fails too, the last good solution
+        is returned with ``ok=False`` (zeros before any success) and ``status`` names the solver's status."""
+        d, w = self.dyn, self.cfg.weights
         nv, nj = d.nv, d.nj
-        iq, it, iF = self._iq, self._it, self._iF
-        J = np.vstack(d.J_feet)
-        Jdv = np.concatenate(d.Jdv_feet)
-        K = ContactForceSolver.matrix(d.foot_pos, d.com)
-        A, b, r = self._A, self._b, self._r0
+        contacts = list(contacts)
+        if not contacts or any(i not in (0, 1) for i in contacts) or len(set(contacts)) != len(contacts):
+            raise ConfigError(f"contacts={contacts!r}: one or both of 0 (left), 1 (right)")
+        if swing is not None and swing[0] in contacts:
+            raise ConfigError(f"swing foot {swing[0]} is also in contacts={contacts!r}")
+        nF = 6 * len(contacts)
+        n = nv + nj + nF
+        iq, it, iF = slice(0, nv), slice(nv, nv + nj), slice(nv + nj, n)
+        J = np.vstack([d.J_feet[i] for i in contacts])
+        Jdv = np.concatenate([d.Jdv_feet[i] for i in contacts])
+        feet = d.foot_pos[contacts]
+        K = ContactForceSolver.matrix(feet, d.com)
+        rows: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []  # (A rows, b, weights)
+
+        def row(cols: slice, A: np.ndarray, b: np.ndarray, weight) -> None:
+            full = np.zeros((A.shape[0], n))
+            full[:, cols] = A
+            rows.append((full, b, np.broadcast_to(np.asarray(weight, float), b.shape)))
+
+        dyn_A = np.hstack([d.M, -d.S, -J.T])  # DYN over x
         if not self.cfg.hard:
-            A[:nv, iq], A[:nv, it], A[:nv, iF], b[:nv] = d.M, -d.S, -J.T, -d.N
-            A[nv:nv + 12, iq], b[nv:nv + 12] = J, -Jdv
-        A[r:r + 3, iF], b[r:r + 3] = K[:3], d.mass * np.asarray(com_acc_des) + [0, 0, d.mass * GRAVITY]
-        A[r + 3:r + 6, iF], b[r + 3:r + 6] = K[3:], hdot_des
-        A[r + 6:r + 9, iq] = d.frame_jacobian(d.torso)[3:]
-        b[r + 6:r + 9] = np.asarray(torso_acc_des) - d.frame_drift(d.torso)[3:]
-        rc = r + 9 + nj
-        Dc = np.zeros((2, 12))
-        for i, p in enumerate(d.foot_pos):  # Eq. (7.11)
-            Dc[0, 6 * i + 2], Dc[0, 6 * i + 4] = p[0] - cop_des[0], -1.0
-            Dc[1, 6 * i + 2], Dc[1, 6 * i + 3] = p[1] - cop_des[1], 1.0
-        A[rc:rc + 2, iF] = Dc
-        C, nc = self._C, self._nc
-        B, c = self._contacts.inequalities(d.foot_rot)
-        C[:nc, iF] = B
-        self._hi[:nc] = c
-        P, p0 = self._P, self._p0
-        if self.cfg.hard:  # τ = M_j q̈ + N_j − J_jᵀ F substituted out: x = P y + p0, y = (q̈, F)
+            rows.append((dyn_A, -d.N, np.full(nv, w["DYN"])))
+            row(iq, J, -Jdv, w["CON"])
+        row(iF, K[:3], d.mass * np.asarray(com_acc_des, float) + [0.0, 0.0, d.mass * GRAVITY], w["COM"])
+        row(iF, K[3:], np.asarray(hdot_des, float), w["ANG"])
+        row(iq, d.frame_jacobian(d.torso)[3:], np.asarray(torso_acc_des, float) - d.frame_drift(d.torso)[3:],
+            w["HIP"])
+        row(it, np.eye(nj), np.zeros(nj), w["TOR"])
+        if cop_des is not None and w["COP"]:
+            Dc = np.zeros((2, nF))
+            for k, p in enumerate(feet):  # Eq. (7.11)
+                Dc[0, 6 * k + 2], Dc[0, 6 * k + 4] = p[0] - cop_des[0], -1.0
+                Dc[1, 6 * k + 2], Dc[1, 6 * k + 3] = p[1] - cop_des[1], 1.0
+            row(iF, Dc, np.zeros(2), w["COP"])
+        if swing is not None:
+            i, acc = swing
+            row(iq, d.J_feet[i], np.asarray(acc, float) - d.Jdv_feet[i], w["SWING"])
+        if posture is not None:
+            pw = np.ones(nj) if posture_weights is None else np.asarray(posture_weights, float)
+            row(slice(6, nv), np.eye(nj), np.asarray(posture, float), w["POSTURE"] * pw)
+        A = np.vstack([r[0] for r in rows])
+        b = np.concatenate([r[1] for r in rows])
+        W2 = np.concatenate([r[2] for r in rows]) ** 2
+        B, c = self._contacts.inequalities(d.foot_rot[contacts])
+        ineq = np.zeros((len(c) + nj, n))
+        ineq[:len(c), iF] = B
+        ineq[len(c):, it] = np.eye(nj)
+        lo = np.concatenate([np.full(len(c), -np.inf), -self.limits])
+        hi = np.concatenate([c, self.limits])
+        n_relax = nj  # rows the relaxed fallback drops: the torque limits, then the joint-range rows
+        if joint_limits is not None:
+            q_min, q_max, T = joint_limits
+            q, qd = d.q[7:], d.v[6:]
+            rng = np.zeros((nj, n))
+            rng[:, 6:nv] = np.eye(nj)
+            ineq = np.vstack([ineq, rng])
+            lo = np.concatenate([lo, np.minimum(2.0 * (q_min - q - qd * T) / T ** 2, 0.0)])
+            hi = np.concatenate([hi, np.maximum(2.0 * (q_max - q - qd * T) / T ** 2, 0.0)])
+            n_relax += nj
+        if self.cfg.hard:
+            # τ = M_j q̈ + N_j − J_jᵀ F substituted out (x = P y + p0, y = (q̈, F)); the floating-base rows of DYN
+            # and CON stay as equalities.
+            P = np.zeros((n, nv + nF))
+            P[iq, :nv] = np.eye(nv)
+            P[iF, nv:] = np.eye(nF)
             P[it, :nv], P[it, nv:] = d.M[6:], -J[:, 6:].T
+            p0 = np.zeros(n)
             p0[it] = d.N[6:]
-            e = nc + nj
-            C[e:e + 6, iq], C[e:e + 6, iF] = d.M[:6], -J[:, :6].T  # floating-base rows of DYN
-            self._lo[e:e + 6] = self._hi[e:e + 6] = -d.N[:6]
-            C[e + 6:e + 18, iq] = J  # CON
-            self._lo[e + 6:e + 18] = self._hi[e + 6:e + 18] = -Jdv
+            eq = np.zeros((6 + len(Jdv), n))
+            eq[:6] = dyn_A[:6]
+            eq[6:, iq] = J
+            ineq = np.vstack([ineq, eq])
+            lo = np.concatenate([lo, -d.N[:6], -Jdv])
+            hi = np.concatenate([hi, -d.N[:6], -Jdv])
+        else:
+            P, p0 = np.eye(n), np.zeros(n)
         Ay, by = A @ P, b - A @ p0
-        Cy, off = C @ P, C @ p0
-        H = 2 * Ay.T @ (self._W2[:, None] * Ay)
+        Cy, off = ineq @ P, ineq @ p0
+        H = 2 * Ay.T @ (W2[:, None] * Ay)
         H[np.diag_indices_from(H)] += 1e-9
-        f = -2 * Ay.T @ (self._W2 * by)
-        res = self._solver.solve(QPProblem.trusted(H, f, Cy, self._lo - off, self._hi - off))
+        f = -2 * Ay.T @ (W2 * by)
+        res = self._solver.solve(QPProblem.trusted(H, f, Cy, lo - off, hi - off))
+        relaxed = False
+        if not res.ok and self.relax_torque_limits:
+            # Fallback 1: the same QP without the torque limits and joint-range rows (the caller clips τ).
+            # Infeasible with them when a foot must stop at once (an impact: CON with a moving foot) or the
+            # stance wrench needs more torque.
+            drop = np.s_[len(c):len(c) + n_relax]
+            res = self._solver.solve(QPProblem.trusted(H, f, np.delete(Cy, drop, axis=0), np.delete(lo - off, drop),
+                                                       np.delete(hi - off, drop)))
+            relaxed = res.ok
         if res.ok:
-            res.x = P @ res.x + p0
-        if res.ok:
-            out = WeightedIDResult(res.x[it], res.x[iq], res.x[iF].reshape(2, 6), res.status.value, True)
+            x = P @ res.x + p0
+            F = np.zeros((2, 6))
+            F[contacts] = x[iF].reshape(len(contacts), 6)
+            out = WeightedIDResult(x[it], x[iq], F, res.status.value, True, relaxed)
             self._last = out
             return out
         if self._last is not None:  # documented fallback: the last good torques

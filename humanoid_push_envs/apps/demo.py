@@ -25,7 +25,8 @@ from hpe_baselines.pd_hold import JointPDHoldPolicy
 from humanoid_push_envs.core.policy import Policy
 from humanoid_push_envs.models import PRESETS
 
-POLICIES = {"reference": "DBFC-VMC ankle strategy", "pd_hold": "joint-PD hold"}
+POLICIES = {"reference": "DBFC-VMC ankle strategy", "pd_hold": "joint-PD hold",
+            "stepping": "PR-MPC + DBFC stepping (experimental)"}
 
 
 def run_episode(model: str, seed: int, duration: float, impulse_range: tuple[float, float],
@@ -38,11 +39,15 @@ def run_episode(model: str, seed: int, duration: float, impulse_range: tuple[flo
         from hpe_baselines.wbc.standing import ankle
 
         pol = ankle(env)
+    elif policy == "stepping":
+        from hpe_baselines.stepping.policy import prmpc_dbfc
+
+        pol = prmpc_dbfc(env)
     else:
         pol = JointPDHoldPolicy.from_env(env)
     obs, info = env.reset(seed=seed)
     series: dict[str, list[float]] = {k: [] for k in ("t", "com_x", "com_y", "cop_x", "cop_y", "force_x", "force_y")}
-    pushes, outcome = [], {"fell": False, "reason": None, "time": None}
+    pushes, steps, outcome = [], [], {"fell": False, "reason": None, "time": None}
     done = False
     while not done:
         action, _ = pol.predict(obs)
@@ -55,6 +60,13 @@ def run_episode(model: str, seed: int, duration: float, impulse_range: tuple[flo
             series[f"com_{axis}"].append(float(info["com_pos"][i]))
             series[f"cop_{axis}"].append(float(info["cop"][i]))
             series[f"force_{axis}"].append(float(info["push"]["force"][i]))
+        last = getattr(pol, "last", {})
+        if "touchdown" in last:
+            steps.append({"time": info["time"], "foot": last["touchdown"], "landed": last["landed"].tolist(),
+                          "planned": last["planned"].tolist()})
+            print(f"  step: t = {info['time']:6.2f} s, {last['touchdown']} foot landed at "
+                  f"({last['landed'][0]:.3f}, {last['landed'][1]:.3f}) m, planned ({last['planned'][0]:.3f}, "
+                  f"{last['planned'][1]:.3f}) m", flush=True)
         if "push_finished" in info:
             rec = info["push_finished"]
             pushes.append(rec)
@@ -65,7 +77,8 @@ def run_episode(model: str, seed: int, duration: float, impulse_range: tuple[flo
     env.close()
     u: Any = env.unwrapped
     mass = float(u.total_mass)
-    return {"model": model, "seed": seed, "mass_kg": mass, "series": series, "pushes": pushes, "outcome": outcome}
+    return {"model": model, "seed": seed, "mass_kg": mass, "series": series, "pushes": pushes, "steps": steps,
+            "outcome": outcome}
 
 
 def plot_episode(result: dict, path: Path) -> None:
@@ -105,7 +118,8 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--impulse-range", type=float, nargs=2, default=(10.0, 40.0), metavar=("LOW", "HIGH"),
                    help="push impulse range (N·s)")
     p.add_argument("--policy", default="reference", choices=sorted(POLICIES),
-                   help="reference: the model-based DBFC-VMC controller; pd_hold: the joint-PD baseline")
+                   help="reference: the model-based DBFC-VMC controller; pd_hold: the joint-PD baseline; "
+                        "stepping: PR-MPC + DBFC, steps when the ankle strategy cannot hold a push (experimental)")
     p.add_argument("--action-mode", default="torque", choices=("torque", "pd"),
                    help="pd works with --policy pd_hold only (the reference policy outputs torques)")
     p.add_argument("--out", type=Path, default=Path("runs/demo"))
@@ -121,8 +135,8 @@ def main(argv: list[str] | None = None) -> int:
         recorder = LazyVideoRecorder()
     if not (math.isfinite(args.duration) and args.duration > 0):
         p.error(f"--duration must be positive, got {args.duration}")
-    if args.policy == "reference" and args.action_mode != "torque":
-        p.error("--action-mode pd needs --policy pd_hold (the reference policy outputs torques)")
+    if args.policy != "pd_hold" and args.action_mode != "torque":
+        p.error("--action-mode pd needs --policy pd_hold (the model-based policies output torques)")
     print(f"HumanoidPush/Stand-v0, model={args.model}, {POLICIES[args.policy]} ({args.action_mode} mode), "
           f"seed {args.seed}, {args.duration:g} s, pushes of {args.impulse_range[0]:g}-{args.impulse_range[1]:g} N·s")
     result = run_episode(args.model, args.seed, args.duration, tuple(args.impulse_range), args.action_mode,
@@ -130,11 +144,11 @@ def main(argv: list[str] | None = None) -> int:
     result["policy"] = args.policy
     o = result["outcome"]
     print(f"fell: {'yes' if o['fell'] else 'no'}" + (f" ({o['reason']} at t = {o['time']:.2f} s)" if o["fell"] else "")
-          + f"; {len(result['pushes'])} push(es) completed")
+          + f"; {len(result['pushes'])} push(es) completed, {len(result['steps'])} step(s) taken")
     args.out.mkdir(parents=True, exist_ok=True)
     plot_path = args.out / "stand_episode.png"
     plot_episode(result, plot_path)
-    summary = {k: result[k] for k in ("model", "policy", "seed", "mass_kg", "pushes", "outcome")}
+    summary = {k: result[k] for k in ("model", "policy", "seed", "mass_kg", "pushes", "steps", "outcome")}
     (args.out / "summary.json").write_text(json.dumps(summary, indent=2))
     print(f"wrote {plot_path} and {args.out / 'summary.json'}")
     if recorder is not None and recorder.recorder is not None:

@@ -1,0 +1,106 @@
+"""Settings of the PR-MPC + DBFC stepping policy (SI units; see :mod:`hpe_baselines.stepping.policy`)."""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass, field
+
+from hpe_baselines.mpc import PRMPCConfig
+from hpe_baselines.mpc.multi_strategy import STRATEGIES
+from hpe_baselines.stepping.contact import ContactDetectorConfig
+from hpe_baselines.wbc.standing import StandingConfig
+from hpe_baselines.wbc.weighted_id import STEPPING_ROWS, TABLE_7_1
+from humanoid_push_envs.core.errors import ConfigError, check_choice, check_range
+
+#: Weights of the stepping force controller's objectives (Eq. 7.12's form). Unlike Table 7.1 (the hip strategy,
+#: which lets the COM drift to use the COP row), the COM is the main task in all three axes; the torso follows
+#: it, the swing foot is nearly a constraint, the posture is a regularizer.
+STEP_WEIGHTS = {"COM": (0.1, 0.1, 0.1), "ANG": 1e-3, "HIP": 1.0, "TOR": 1e-4, "COP": 0.0, "SWING": 10.0,
+                "POSTURE": 1e-2}
+
+
+@dataclass
+class SteppingConfig:
+    """Attributes (SI units):
+        standing: the standing policy used until a step is planned (and its state source, ch. 6).
+        strategies: Multi-Strategy PR-MPC's set (4.4): NS, LS1, RS1, LS2, RS2.
+        mpc: PRMPCConfig overrides (step_time, shift_time, weights, ...).
+        replan: ``"touchdown"`` (4.3.6) or ``"every_tick"`` (the chosen strategy re-optimized every swing tick,
+            the swing foot re-targeted).
+        replan_at_touchdown: plan again at every touchdown even when the capture point is inside the new
+            support (otherwise only when it is outside).
+        liftoff_trigger: also plan when the F/T sensors report a foot off the ground while standing (the robot
+            tips over a foot edge before its capture point leaves the support). Off: measured, it fires on
+            the brief unloading of a foot in pushes the ankle strategy holds, and halves the recoveries.
+        trigger_margin: plan when ξ is farther than this outside the support box (m).
+        xi_gain: k_ξ of the plan's capture-point tracking.
+        momentum_damping: K_H (1/s) of Ḣ_des = −K_H L once stepping; 0 disables.
+        momentum_in_plan: start PR-MPC from the momentum-adjusted COM velocity.
+        swing_clearance: apex of the swing (m; 5.6.5: "a predefined height of 5cm").
+        swing_kp, swing_kd: swing-foot task gains (1/s², 1/s).
+        swing_max_error: the swing task's position error is clipped to this length (m).
+        limit_horizon: T of the force controller's joint-range rows, q + q̇ T + ½ q̈ T² in range (s).
+        landing_speed: past the planned touchdown the swing target keeps descending at this speed (m/s).
+        torso_kp, torso_kd: torso orientation task (1/s², 1/s).
+        posture_kp, posture_kd: joint posture task (1/s², 1/s); leg_posture_weight scales its leg rows.
+        weights: the force controller's objective weights (keys of Table 7.1 + SWING, POSTURE).
+        touchdown_after: fraction of the planned swing before an F/T touchdown counts.
+        min_knee_bend: the COM height is lowered below the standing height where a leg in contact (or the swing
+            leg at its footstep) would otherwise bend its knee less than this (rad).
+        support_scale: the COP region used by the COM tracking and the force controller's COP constraints, as a
+            fraction of the foot (a COP on the edge lets the foot roll over it at the smallest model error).
+    """
+
+    standing: StandingConfig = field(default_factory=StandingConfig)
+    strategies: tuple[str, ...] = tuple(STRATEGIES)
+    mpc: dict = field(default_factory=dict)
+    replan: str = "touchdown"
+    replan_at_touchdown: bool = False
+    liftoff_trigger: bool = False
+    trigger_margin: float = 0.0
+    xi_gain: float = 1.5
+    momentum_damping: float = 2.0
+    momentum_in_plan: bool = True
+    swing_clearance: float = 0.05
+    swing_kp: float = 400.0
+    swing_kd: float = 40.0
+    landing_speed: float = 0.3
+    swing_max_error: float = 0.15
+    limit_horizon: float = 0.05
+    torso_kp: float = 100.0
+    torso_kd: float = 20.0
+    posture_kp: float = 100.0
+    posture_kd: float = 20.0
+    leg_posture_weight: float = 0.1
+    weights: dict = field(default_factory=lambda: dict(STEP_WEIGHTS))
+    touchdown_after: float = 0.5
+    support_scale: float = 0.8
+    min_knee_bend: float = 0.3
+    contact: ContactDetectorConfig = field(default_factory=ContactDetectorConfig)
+
+    def __post_init__(self) -> None:
+        unknown = set(self.strategies) - set(STRATEGIES)
+        if unknown or not self.strategies:
+            raise ConfigError(f"strategies={self.strategies!r}; choose from {list(STRATEGIES)}")
+        fields = {f.name for f in dataclasses.fields(PRMPCConfig)} - {"n_steps", "first_swing", "replan"}
+        bad = set(self.mpc) - fields
+        if bad:
+            raise ConfigError(f"mpc has unknown keys {sorted(bad)}; allowed {sorted(fields)}")
+        check_choice("replan", self.replan, ("touchdown", "every_tick"))
+        allowed = {**TABLE_7_1, **STEPPING_ROWS}
+        bad = set(self.weights) - set(allowed)
+        if bad:
+            raise ConfigError(f"weights has unknown objectives {sorted(bad)}; allowed {sorted(allowed)}")
+        self.weights = {**STEP_WEIGHTS, **self.weights}
+        check_range("trigger_margin", self.trigger_margin, -0.1, 0.5)
+        for name in ("xi_gain", "momentum_damping", "swing_kp", "swing_kd", "torso_kp", "torso_kd", "posture_kp",
+                     "posture_kd"):
+            check_range(name, getattr(self, name), 0.0, 1e5)
+        check_range("swing_clearance", self.swing_clearance, 0.0, 0.3)
+        check_range("swing_max_error", self.swing_max_error, 1e-3, 1.0)
+        check_range("limit_horizon", self.limit_horizon, 1e-3, 1.0)
+        check_range("landing_speed", self.landing_speed, 0.0, 5.0)
+        check_range("leg_posture_weight", self.leg_posture_weight, 0.0, 1e3)
+        check_range("touchdown_after", self.touchdown_after, 0.0, 1.0)
+        check_range("min_knee_bend", self.min_knee_bend, 0.0, 1.5)
+        check_range("support_scale", self.support_scale, 0.1, 1.0)

@@ -1,0 +1,131 @@
+"""The stepping policy's force controller: the tasks of 5.6.5 in the weighted-objective inverse dynamics (7.3).
+
+Per tick, given the desired COM acceleration and the feet in contact:
+
+* COM: C̈_des (all three axes; its horizontal part from the plan's capture point, see the policy);
+* angular momentum: Ḣ_des = −K_H L (``momentum_damping``; weight 0 when it is 0);
+* torso (5.25's role): ω̇_des = K_p e_R − K_d ω toward upright at the feet's mean heading;
+* swing foot (Eq. 5.34): P̈_des = P̈_traj + K_p (P_traj − P) + K_d (Ṗ_traj − Ṗ), the sole kept flat at its
+  lift-off heading; past the planned touchdown the target keeps descending (late touchdown);
+* posture (5.24's role, as an acceleration task): q̈_des = K_p (q_ref − q) − K_d q̇, the upper body toward the
+  home pose, the legs (weighted ``leg_posture_weight``) toward the joint angles of the last touchdown, so
+  the legs are free to do what the COM and the swing foot ask.
+
+Output: τ (N·m) within the torque limits; never NaN (a failed QP returns its last good solution, flagged in
+``diag["wid_ok"]``, and the joint posture PD alone before any success).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pinocchio as pin
+
+from hpe_baselines.wbc.contact_forces import ContactForceSolver
+from hpe_baselines.wbc.swing import SwingTrajectory
+from hpe_baselines.wbc.weighted_id import WeightedIDConfig, WeightedInverseDynamics
+
+
+def _heading(R: np.ndarray) -> float:
+    return float(np.arctan2(R[1, 0], R[0, 0]))
+
+
+class StepTasks:
+    """Builds the rows for :class:`WeightedInverseDynamics` and solves them (see the module docstring)."""
+
+    def __init__(self, stand, cfg):
+        self.cfg = cfg
+        self.dyn, self.limits = stand.dyn, stand.limits
+        self.home = stand.home
+        c = stand.cfg.contact
+        self.wid = WeightedInverseDynamics(stand.dyn, stand.limits, WeightedIDConfig(
+            weights=dict(cfg.weights, ANG=cfg.weights["ANG"] if cfg.momentum_damping else 0.0),
+            contact=dataclasses.replace(stand.cfg.contact, foot_half_length=cfg.support_scale * c.foot_half_length,
+                                        foot_half_width=cfg.support_scale * c.foot_half_width)))
+        names = stand.desc.joint_names
+        self.legs = np.array([any(k in n for k in ("hip", "knee", "ankle")) for n in names])
+        self.posture_weights = np.where(self.legs, cfg.leg_posture_weight, 1.0)
+        self.q_min, self.q_max = np.asarray(stand.desc.joint_ranges, float).T
+        m = stand.dyn.model
+        self._hips = [m.frames[m.getFrameId(f"{s}_thigh")].parentJoint for s in ("l", "r")]
+        self._ankles = [m.frames[m.getFrameId(f"{s}_foot")].parentJoint for s in ("l", "r")]
+        knee = m.frames[m.getFrameId("l_shank")].parentJoint
+        a = float(np.linalg.norm(m.jointPlacements[knee].translation))  # thigh: hip -> knee (m)
+        b = float(np.linalg.norm(m.jointPlacements[self._ankles[0]].translation))  # shank: knee -> ankle
+        #: hip-to-ankle distance with the knee bent by ``min_knee_bend`` (m): the longest leg the COM height uses
+        self.leg_reach = float(np.sqrt(a * a + b * b + 2 * a * b * np.cos(cfg.min_knee_bend)))
+        self.reset()
+
+    def max_com_height(self, d, soles: np.ndarray, hip_shift: np.ndarray | None = None) -> float:
+        """Highest COM z (m, world) that keeps every hip within ``leg_reach`` of its ankle, for the sole
+        centres ``soles`` (2 × 3: left, right; NaN rows are skipped) with the hips moved horizontally by
+        ``hip_shift`` (m) — the LIPM's constant height would straighten the back leg of a long step."""
+        best = np.inf
+        shift = np.zeros(2) if hip_shift is None else hip_shift
+        for i in range(2):
+            if np.isnan(soles[i, 0]):
+                continue
+            hip = d.data.oMi[self._hips[i]].translation
+            ankle_height = d.data.oMi[self._ankles[i]].translation[2] - d.foot_pos[i, 2]
+            dxy = float(np.hypot(*(hip[:2] + shift - soles[i, :2])))
+            reach = np.sqrt(max(self.leg_reach ** 2 - dxy ** 2, 0.0))
+            best = min(best, soles[i, 2] + ankle_height + reach - (hip[2] - d.com[2]))
+        return float(best)
+
+    def reset(self) -> None:
+        self.started = False
+        self.q_ref = self.home.copy()
+        self.last_swing_target: np.ndarray | None = None
+        self._swing_rot: np.ndarray | None = None
+
+    def start(self, d) -> None:
+        """The first step of an episode: the legs' reference becomes their current angles."""
+        self.started = True
+        self.touchdown(d)
+
+    def touchdown(self, d) -> None:
+        self.q_ref[self.legs] = d.q[7:][self.legs]
+        self._swing_rot = None
+
+    def swing_row(self, d, i: int, traj: SwingTrajectory, t: float, late: float) -> tuple[int, np.ndarray]:
+        """(foot, P̈_des (6,)) of Eq. (5.34) for the swinging foot ``i`` (world frame, m/s² and rad/s²)."""
+        c = self.cfg
+        pd, vd, ad = traj.at(t)
+        if late > 0.0:
+            pd = pd - [0.0, 0.0, c.landing_speed * late]
+            vd = vd - [0.0, 0.0, c.landing_speed]
+        if self._swing_rot is None:
+            self._swing_rot = pin.rpy.rpyToMatrix(0.0, 0.0, _heading(d.foot_rot[i]))
+        v6 = d.J_feet[i] @ d.v
+        R = d.foot_rot[i]
+        err = pd - d.foot_pos[i]
+        norm = float(np.linalg.norm(err))
+        if norm > c.swing_max_error:  # a foot far off its path is pulled back at a bounded rate, not flung
+            err *= c.swing_max_error / norm
+        lin = ad + c.swing_kp * err + c.swing_kd * (vd - v6[:3])
+        ang = c.swing_kp * (R @ pin.log3(R.T @ self._swing_rot)) - c.swing_kd * v6[3:]
+        self.last_swing_target = pd
+        return i, np.concatenate([lin, ang])
+
+    def torques(self, d, st, acc: np.ndarray, contacts, swing, cop: np.ndarray, diag: dict) -> np.ndarray:
+        c = self.cfg
+        yaw = float(np.mean([_heading(R) for R in d.foot_rot]))
+        R = d.frame_pose(d.torso).rotation
+        err = R @ pin.log3(R.T @ pin.rpy.rpyToMatrix(0.0, 0.0, yaw))
+        torso_acc = c.torso_kp * err - c.torso_kd * d.frame_velocity(d.torso)[3:]
+        q, qd = st.q[7:], st.v[6:]
+        posture = c.posture_kp * (self.q_ref - q) - c.posture_kd * qd
+        res = self.wid.solve(acc, -c.momentum_damping * d.h[3:], None, torso_acc, contacts, swing, posture,
+                             self.posture_weights, (self.q_min, self.q_max, c.limit_horizon))
+        tau = res.tau
+        if not res.ok and self.wid._last is None:  # nothing solved yet: the joint PD toward the reference
+            tau = 0.1 * self.limits / 0.15 * (self.q_ref - q) - 0.01 * self.limits / 0.15 * qd
+        if not np.all(np.isfinite(tau)):
+            tau = np.zeros_like(tau)
+            diag["nan_fallback"] = True
+        F = res.F[list(contacts)]
+        feet = d.foot_pos[list(contacts)]
+        diag.update(com_acc_des=acc, cop_des=cop, contacts=tuple(contacts), contact_forces=res.F, wid_ok=res.ok,
+                    wid_status=res.status, wrench_solved=ContactForceSolver.matrix(feet, d.com) @ F.ravel())
+        return np.clip(tau, -self.limits, self.limits)
