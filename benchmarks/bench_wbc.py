@@ -21,15 +21,22 @@ import humanoid_push_envs  # noqa: F401
 from hpe_baselines.pd_hold import JointPDHoldPolicy
 from hpe_baselines.wbc.standing import StandingBalancePolicy, StandingConfig
 
+#: ``last["timing"]`` keys of the standing policy and the labels they are printed under
+STANDING_PARTS = {"model": "model update", "qp": "COM feedback + contact or ID QP", "torque": "torque solve + bias"}
 
-def _env():
-    push = dict(impulse_range=(15.0, 15.0), direction_deg=0.0, duration=0.1, first_time=0.5, max_pushes=1,
+
+def _env(impulse: float = 15.0, seconds: float = 60.0):
+    push = dict(impulse_range=(impulse, impulse), direction_deg=0.0, duration=0.1, first_time=0.5, max_pushes=1,
                 body="torso")
-    return gym.make("HumanoidPush/Stand-v0", model="thesis72", push=push, episode_length_s=60.0)
+    return gym.make("HumanoidPush/Stand-v0", model="thesis72", push=push, episode_length_s=seconds)
 
 
-def run(make_policy, ticks: int) -> dict[str, np.ndarray]:
-    env = _env()
+def run(make_policy, ticks: int, parts: dict[str, str] | None = None, impulse: float = 15.0,
+        seconds: float = 60.0) -> dict[str, np.ndarray]:
+    """Drive ``ticks`` control ticks (resetting with the same seed after a fall or the episode end); times of
+    predict, env step and each ``last["timing"]`` part (s)."""
+    parts = STANDING_PARTS if parts is None else parts
+    env = _env(impulse, seconds)
     pol = make_policy(env)
     obs, _ = env.reset(seed=0)
     rows, total, step = [], [], []
@@ -37,19 +44,18 @@ def run(make_policy, ticks: int) -> dict[str, np.ndarray]:
         t0 = time.perf_counter()
         a, _ = pol.predict(obs)
         t1 = time.perf_counter()
-        obs, _, term, _, _ = env.step(a)
+        obs, _, term, trunc, _ = env.step(a)
         step.append(time.perf_counter() - t1)
         total.append(t1 - t0)
         if hasattr(pol, "last"):
-            rows.append([pol.last["timing"][k] for k in ("model", "qp", "torque")])
-        if term:
+            rows.append([pol.last["timing"][k] for k in parts])
+        if term or trunc:
             obs, _ = env.reset(seed=0)
     env.close()
     out = {"predict": np.array(total), "env step": np.array(step)}
     if rows:
         r = np.array(rows)
-        out.update({"model update": r[:, 0], "COM feedback + contact or ID QP": r[:, 1],
-                    "torque solve + bias": r[:, 2]})
+        out.update({label: r[:, i] for i, label in enumerate(parts.values())})
     return out
 
 
