@@ -131,7 +131,7 @@ class SteppingPolicy:
         if plan.strategy != "NS" and len(plan.footsteps):
             self.plan_, self.t0 = plan, self.t
             self.phase, self.swing_foot = "shift", SIDES.index(plan.footstep_feet[0])
-            if self.tasks.started is False:
+            if not self.tasks.started:
                 self.tasks.start(d)
 
     def _reoptimize(self, d, com, com_vel) -> None:
