@@ -3,6 +3,7 @@
     hpe-agents train ppo_lipm --out runs/agents/ppo_lipm      # a shipped config by name, or a YAML path
     hpe-agents resume runs/agents/ppo_lipm --timesteps 100000
     hpe-agents evaluate runs/agents/ppo_lipm --directions 8 --seeds 0 1 2     (any hpe-eval option)
+    hpe-agents sweep ppo_lipm --seeds 0 1 2 --out runs/agents/ppo_lipm_sweep --backend ray [--address ADDR]
 """
 
 from __future__ import annotations
@@ -19,6 +20,22 @@ def _terminate(signum, frame):
     raise KeyboardInterrupt(f"signal {signum}")
 
 
+def _sweep(args) -> int:
+    from hpe_agents.config import load_config
+    from hpe_agents.sweep import SUMMARY_FILE, summary_table, sweep
+    from humanoid_push_envs.core.config_files import find_config
+
+    cfg = load_config(find_config(args.config, "agents"),
+                      {"total_timesteps": args.timesteps} if args.timesteps else None)
+    rows = sweep(cfg, args.out, args.seeds, args.backend, args.address, args.workers, args.cpus_per_run)
+    print(summary_table(rows))
+    print(f"wrote {args.out / SUMMARY_FILE}")
+    failed = [r for r in rows if r["status"] == "error"]
+    for r in failed:
+        print(f"seed {r['seed']} failed: {r['error']}", file=sys.stderr)
+    return 1 if failed else 0
+
+
 def main(argv: list[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     p = argparse.ArgumentParser(prog="hpe-agents", description=__doc__.splitlines()[0])
@@ -32,6 +49,18 @@ def main(argv: list[str] | None = None) -> int:
     r.add_argument("run", type=Path)
     r.add_argument("--timesteps", type=int, required=True)
     r.add_argument("--no-progress", action="store_true")
+    sw = sub.add_parser("sweep", help="train one config for several seeds (OUT/seed_<k>), then a summary table")
+    sw.add_argument("config")
+    sw.add_argument("--seeds", type=int, nargs="+", required=True)
+    sw.add_argument("--out", type=Path, required=True)
+    sw.add_argument("--timesteps", type=int, default=None, help="override total_timesteps")
+    sw.add_argument("--backend", default=None, choices=("serial", "process", "ray"),
+                    help="where the runs train (default: serial, one after another)")
+    sw.add_argument("--address", default=None, help="with --backend ray: an existing Ray cluster's address")
+    sw.add_argument("--workers", type=int, default=None,
+                    help="parallel runs (process backend) or the local Ray's CPUs (ray backend; default all)")
+    sw.add_argument("--cpus-per-run", type=float, default=None,
+                    help="CPUs each Ray task reserves (default: n_envs for a subproc vec env, else 1)")
     e = sub.add_parser("evaluate", help="hpe-eval on the run's env with the saved policy")
     e.add_argument("run", type=Path)
     if argv[:1] == ["evaluate"]:
@@ -48,6 +77,8 @@ def main(argv: list[str] | None = None) -> int:
             cfg = load_config(find_config(args.config, "agents"),
                               {"total_timesteps": args.timesteps} if args.timesteps else None)
             m = train(cfg, args.out, progress_bar=not args.no_progress)
+        elif args.cmd == "sweep":
+            return _sweep(args)
         elif args.cmd == "resume":
             from hpe_agents.train import resume
 

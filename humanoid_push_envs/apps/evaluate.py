@@ -8,6 +8,7 @@
     hpe-eval compare runs/eval/a/results.json runs/eval/b/results.json --out runs/compare  # table + figures
     hpe-eval replay runs/eval/a/results.json --trial 3 --video trial3.mp4   # re-simulate one trial
     hpe-eval --config configs/eval/ankle_thesis72.yaml [--seeds 5 6]   # options from YAML; flags override
+    hpe-eval ... --backend ray [--address ray://HEAD:10001]   # trials as Ray tasks (local Ray, or a cluster)
 
 With ``--out DIR`` every finished trial is journaled in ``DIR/trials.jsonl`` as it finishes; after an
 interruption (Ctrl-C, SIGTERM, a worker that died) ``--resume`` continues without re-running finished trials.
@@ -87,7 +88,13 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--settle-time", type=float, default=1.0, help="time before the push (s)")
     p.add_argument("--recovery-window", type=float, default=3.0)
     p.add_argument("--speed-threshold", type=float, default=0.1)
-    p.add_argument("--workers", type=int, default=None, help="worker processes (default: all cores)")
+    p.add_argument("--workers", type=int, default=None,
+                   help="worker processes (default: all cores); with --backend ray, the local Ray's CPUs")
+    p.add_argument("--backend", default=None, choices=("serial", "process", "ray"),
+                   help="where trials run (default: serial with --workers 1, else process); ray needs the ray extra")
+    p.add_argument("--address", default=None,
+                   help="with --backend ray: an existing Ray cluster (auto, HOST:6379, ray://HOST:10001); "
+                        "default: a local Ray started for this sweep")
     p.add_argument("--out", type=Path, default=None, help="folder for results.json and the plots")
     p.add_argument("--min-success", type=float, default=None, help="gate: success rate at --at-impulse")
     p.add_argument("--at-impulse", type=float, default=None)
@@ -164,7 +171,7 @@ def main(argv: list[str] | None = None) -> int:
         result = evaluate(args.policy, scenario, impulses, directions, args.seeds, rule, bisect=not args.no_bisect,
                           resolution=args.resolution, max_impulse=args.max_impulse, workers=args.workers,
                           progress=not args.quiet, adapter=args.adapter, journal=journal, resume=args.resume,
-                          trial_timeout=args.trial_timeout)
+                          trial_timeout=args.trial_timeout, backend=args.backend, address=args.address)
     except (ConfigError, ValueError) as e:
         print(f"hpe-eval: error: {e}", file=sys.stderr)
         return 2

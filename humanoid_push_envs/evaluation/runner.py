@@ -1,4 +1,5 @@
-"""Running the trials of a sweep: in this process or in spawned workers, journaled, resumable, time-limited.
+"""Running the trials of a sweep on a backend (this process, spawned workers, Ray), journaled, resumable,
+time-limited.
 
 * **Journal** (``trials.jsonl``): each finished trial is appended as one JSON line the moment it finishes, after
   a header line with the sweep's protocol settings (a new sweep into the same file starts it afresh). An
@@ -7,35 +8,31 @@
   (a bisection probe on a grid impulse) is run and counted once.
 * **Timeout**: a trial running longer than ``trial_timeout`` seconds of wall time is stopped (``SIGALRM`` in the
   process running it) and recorded as failed with ``reason="timeout"``.
-* **Shutdown**: workers ignore SIGINT; the driver, on KeyboardInterrupt, SystemExit (the CLIs turn SIGTERM into
-  one) or a dead worker, cancels what is queued and terminates the workers before the error propagates, so no
-  process outlives the sweep.
+* **Shutdown**: process workers ignore SIGINT; the driver, on KeyboardInterrupt, SystemExit (the CLIs turn SIGTERM into
+  one) or a dead worker, cancels what is queued and terminates the workers (Ray: cancels the tasks and stops
+  the local Ray it started) before the error propagates, so no process outlives the sweep.
 """
 
 from __future__ import annotations
 
 import json
-import multiprocessing
 import pickle
 import signal
-from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
-from concurrent.futures.process import BrokenProcessPool
 from pathlib import Path
 from typing import Any
 
 import gymnasium as gym
 
 from humanoid_push_envs.adapter import ADAPTERS
-from humanoid_push_envs.core.errors import ConfigError, HumanoidPushError
+from humanoid_push_envs.core.errors import ConfigError
+from humanoid_push_envs.evaluation.backends import Backend, SweepAborted, backend_name, make_backend
 from humanoid_push_envs.evaluation.policies import policy_factory
 from humanoid_push_envs.evaluation.protocol import TrialRecord, run_trial
 
+__all__ = ["TIMEOUT_REASON", "Journal", "Runner", "SweepAborted", "resolve_factory", "trial_key"]
+
 #: ``TrialRecord.reason`` of a trial stopped by the timeout.
 TIMEOUT_REASON = "timeout"
-
-
-class SweepAborted(HumanoidPushError, RuntimeError):
-    """A sweep stopped before its end (a worker process died); the finished trials are in the journal."""
 
 
 class _TrialTimeout(BaseException):  # BaseException: a policy's ``except Exception`` cannot swallow it
@@ -83,10 +80,6 @@ def _task(args) -> dict:
             signal.setitimer(signal.ITIMER_REAL, 0.0)
 
 
-def _worker_init() -> None:
-    signal.signal(signal.SIGINT, signal.SIG_IGN)  # the driver decides; it terminates the workers itself
-
-
 def trial_key(impulse: float, direction: float, seed: int) -> str:
     return json.dumps([round(float(impulse), 9), round(float(direction), 9), int(seed)])
 
@@ -132,25 +125,27 @@ class Journal:
 
 
 class Runner:
-    """Runs batches of trials serially or on a process pool that lives for the whole sweep."""
+    """Runs batches of trials on one backend (:mod:`humanoid_push_envs.evaluation.backends`) that lives for the
+    whole sweep; finished trials are cached (and journaled), so a trial asked for twice runs once."""
 
     def __init__(self, policy: Any, workers: int, progress: Any, adapter: str | None = None,
-                 trial_timeout: float | None = None, journal: Journal | None = None):
+                 trial_timeout: float | None = None, journal: Journal | None = None, backend: str | None = None,
+                 address: str | None = None):
         self.policy, self.workers, self.progress, self.adapter = policy, workers, progress, adapter
         self.timeout, self.journal = trial_timeout, journal
         self.cache: dict[str, dict] = dict(journal.records) if journal is not None else {}
-        self.pool: ProcessPoolExecutor | None = None
-        if workers > 1:
-            if not isinstance(policy, str):
-                try:
-                    pickle.dumps(policy)
-                except Exception as e:
-                    raise ConfigError(f"the policy object cannot be sent to worker processes ({e}); pass a "
-                                      "'module:attribute' string or workers=1") from None
-            self.pool = ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn"),
-                                            initializer=_worker_init)
+        name = backend_name(backend, workers, address)
+        if name != "serial" and not isinstance(policy, str):
+            try:
+                pickle.dumps(policy)
+            except Exception as e:
+                raise ConfigError(f"the policy object cannot be sent to worker processes ({e}); pass a "
+                                  "'module:attribute' string or the serial backend (workers=1)") from None
+        self.backend: Backend = make_backend(name, workers, address)
 
     def _done(self, key: str, rec: dict) -> None:
+        if key in self.cache:  # delivered twice (a retried task): counted once
+            return
         self.cache[key] = rec
         if self.journal is not None:
             self.journal.add(key, rec)
@@ -166,31 +161,15 @@ class Runner:
                 todo[k] = (self.policy, self.adapter, self.timeout, *t)
         if self.progress is not None:
             self.progress.update(len(tasks) - len(todo))
-        if self.pool is None:
-            for k, args in todo.items():
-                self._done(k, _task(args))
-        else:
-            pending = {self.pool.submit(_task, args): k for k, args in todo.items()}
-            try:
-                while pending:
-                    finished, _ = wait(pending, return_when=FIRST_COMPLETED)
-                    for fut in finished:
-                        self._done(pending.pop(fut), fut.result())
-            except BrokenProcessPool as e:
-                where = f"; the finished trials are in {self.journal.path}" if self.journal else ""
-                raise SweepAborted(f"a worker process died ({e}){where}; resume to run the rest") from None
+        try:
+            self.backend.run(_task, todo, self._done)
+        except SweepAborted as e:
+            where = f"; the finished trials are in {self.journal.path}" if self.journal else ""
+            raise SweepAborted(f"{e}{where}; resume to run the rest") from None
         return [TrialRecord(**self.cache[k]) for k in keys]
 
     def close(self, terminate: bool = False) -> None:
-        """Shut the pool down; ``terminate`` also stops running workers (an interruption)."""
-        if self.pool is not None:
-            workers = list((getattr(self.pool, "_processes", None) or {}).values())  # no public API before 3.14
-            self.pool.shutdown(wait=not terminate, cancel_futures=True)
-            if terminate:
-                for p in workers:
-                    p.terminate()
-                for p in workers:
-                    p.join(5)
-            self.pool = None
+        """Release the backend; ``terminate`` also stops running trials (an interruption)."""
+        self.backend.close(terminate)
         if self.journal is not None:
             self.journal.close()

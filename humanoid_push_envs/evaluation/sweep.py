@@ -1,7 +1,8 @@
 """Sweeps of the protocol: impulse x direction x seed grids, and the maximum recoverable impulse per
-direction by bracketing and bisection. Trials run in worker processes (spawned, one trial per task, results
-in submission order), so a parallel sweep returns exactly what a serial one does for the same seeds; the
-trial execution (journal, resume, timeout, shutdown) is :mod:`humanoid_push_envs.evaluation.runner`'s."""
+direction by bracketing and bisection. Trials run in this process, in spawned worker processes or as Ray
+tasks (one trial per task, results put back in submission order), so a parallel sweep returns exactly what a
+serial one does for the same seeds; the trial execution (journal, resume, timeout, shutdown) is
+:mod:`humanoid_push_envs.evaluation.runner`'s."""
 
 from __future__ import annotations
 
@@ -13,6 +14,7 @@ import gymnasium as gym
 
 from humanoid_push_envs.adapter import ADAPTERS
 from humanoid_push_envs.core.errors import ConfigError, check_choice, check_range
+from humanoid_push_envs.evaluation.backends import backend_name
 from humanoid_push_envs.evaluation.protocol import DEFAULT_RULE, PushScenario, SuccessRule, TrialRecord
 from humanoid_push_envs.evaluation.results import EvaluationResult
 from humanoid_push_envs.evaluation.runner import Journal, Runner, resolve_factory
@@ -23,7 +25,8 @@ def evaluate(policy, scenario: PushScenario, impulses=(), directions=(0.0,), see
              max_impulse: float = 200.0, bisect_success: float = 1.0, workers: int | None = None,
              progress: bool = False, policy_name: str | None = None, adapter: str | None = None,
              journal: str | Path | None = None, resume: bool = False,
-             trial_timeout: float | None = None) -> EvaluationResult:
+             trial_timeout: float | None = None, backend: str | None = None,
+             address: str | None = None) -> EvaluationResult:
     """Evaluate ``policy`` (a ``"module:attribute"`` string, or a picklable policy/factory object).
 
     Args:
@@ -33,7 +36,13 @@ def evaluate(policy, scenario: PushScenario, impulses=(), directions=(0.0,), see
         bisect: also find the maximum recoverable impulse per direction: the largest J whose success rate
             over ``seeds`` is at least ``bisect_success``, bracketed by doubling from 10 N·s up to
             ``max_impulse`` and then bisected to ``resolution`` N·s.
-        workers: worker processes (default: all cores; 1 runs in this process).
+        workers: worker processes (default: all cores; 1 runs in this process); for ``backend="ray"`` without
+            ``address``, the CPUs of the local Ray it starts.
+        backend: ``"serial"``, ``"process"`` (spawned workers) or ``"ray"`` (Ray tasks; the ``ray`` extra);
+            default: serial for one worker, else process. Every backend returns the same records in the same
+            order (:mod:`humanoid_push_envs.evaluation.backends`).
+        address: with ``backend="ray"``, an existing cluster to run on (``"auto"``, ``"HOST:6379"``,
+            ``"ray://HOST:10001"``); None starts a local Ray for this sweep and stops it at the end.
         adapter: ``"hydraulic"`` runs a torque-mode policy through the hydraulic action adapter
             (:func:`humanoid_push_envs.adapter.adapted`); the scenario's env must then be made with
             ``action_mode="hydraulic"``.
@@ -54,7 +63,8 @@ def evaluate(policy, scenario: PushScenario, impulses=(), directions=(0.0,), see
     impulses = [check_range("impulse", j, 0.0, 1e5) for j in impulses]
     if not directions or not seeds:
         raise ConfigError("directions and seeds must not be empty")
-    workers = os.cpu_count() or 1 if workers is None else int(check_range("workers", workers, 1, 256))
+    workers = os.cpu_count() or 1 if workers is None else int(check_range("workers", workers, 1, 4096))
+    backend_name(backend, workers, address)  # a bad backend or a stray address fails here
     bar = None
     if progress:
         from tqdm import tqdm
@@ -71,7 +81,12 @@ def evaluate(policy, scenario: PushScenario, impulses=(), directions=(0.0,), see
               "directions": directions, "seeds": seeds, "bisect": bisect, "resolution": resolution,
               "max_impulse": max_impulse, "bisect_success": bisect_success, "trial_timeout": trial_timeout}
     jour = Journal(journal, header, resume) if journal is not None else None
-    runner = Runner(policy, workers, bar, adapter, trial_timeout, jour)
+    try:
+        runner = Runner(policy, workers, bar, adapter, trial_timeout, jour, backend, address)
+    except BaseException:
+        if jour is not None:
+            jour.close()
+        raise
     interrupted = True
     try:
         grid = runner.run([(scenario, j, d, s, rule) for j in impulses for d in directions for s in seeds])

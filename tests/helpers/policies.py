@@ -47,3 +47,18 @@ def interrupting(env):
     with path.open("a") as f:
         f.write("trial\n")
     return _Const(env.action_space.shape[0])
+
+
+def dies_once(env):
+    """Zero action; the first trial to run (no $HPE_TEST_MARKER yet) creates the marker and kills its worker
+    process, as an out-of-memory kill would: the backend must retry it and count it once."""
+    marker = Path(os.environ["HPE_TEST_MARKER"])
+    if not marker.exists():
+        marker.write_text("died\n")
+        os._exit(1)
+    return counted(env)
+
+
+def slow(env):
+    """Zero action, 5 ms per action: a LIPM trial takes about a second."""
+    return _Const(env.action_space.shape[0], delay=0.005)
