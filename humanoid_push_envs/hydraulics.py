@@ -118,20 +118,28 @@ class HydraulicActuator:
     """``action_mode="hydraulic"``: the action is the offboard feedforward valve command v_ff ∈ [-1, 1]^n (valve
     units), held over the control step; the valve loop and load dynamics run inside every physics step.
 
-    Options (``actuator_options``): ``params`` (:class:`HydraulicParams` or dict of its fields).
+    Options (``actuator_options``): ``params`` (:class:`HydraulicParams` or dict of its fields);
+    ``valve_loop``: ``"auto"`` (default: the numba-compiled loop of :mod:`humanoid_push_envs.valve_loop` when
+    numba is installed, else numpy), ``"numpy"`` (the reference loop, :meth:`ValveModel.integrate`) or
+    ``"numba"`` (an error without numba). Both give the same torques (to 1e-12, tested).
     ``info()`` reports the loads (N) and the valve model's gains.
     """
 
     per_substep = True
 
-    def __init__(self, desc, params=None):
+    def __init__(self, desc, params=None, valve_loop: str = "auto"):
         from humanoid_push_envs.core.errors import config_from_value
+        from humanoid_push_envs.valve_loop import choose, pack
 
         self.params = config_from_value(HydraulicParams, params, "actuator_options.params")
         self.desc = desc
         self.valve = ValveModel(desc.torque_limits, desc.joint_ranges, desc.home_qpos[7:], self.params)
         self._v_ff = np.zeros(len(desc.joint_names))
         self._limits = desc.torque_limits
+        self._kernel = choose(valve_loop)
+        self.valve_loop = "numpy" if self._kernel is None else "numba"
+        self._packed = pack(self.valve, self._limits)
+        self._substeps: tuple[float, float, int] = (-1.0, 0.0, 0)  # (physics dt, valve step h, valve steps)
 
     def reset(self, model, data, rng) -> None:
         self.valve.u[:] = 0.0
@@ -141,8 +149,17 @@ class HydraulicActuator:
         self._v_ff[:] = action
 
     def apply(self, model, data) -> None:
-        tau = self.valve.integrate(self._v_ff, data.qpos[7:], data.qvel[6:], model.opt.timestep)
-        data.ctrl[:] = np.minimum(np.maximum(tau, -self._limits), self._limits)
+        if self._kernel is None:
+            tau = self.valve.integrate(self._v_ff, data.qpos[7:], data.qvel[6:], model.opt.timestep)
+            data.ctrl[:] = np.minimum(np.maximum(tau, -self._limits), self._limits)
+            return
+        dt = model.opt.timestep
+        if dt != self._substeps[0]:
+            n_sub = max(1, math.ceil(dt * VALVE_RATE - 1e-9))  # as ValveModel.integrate
+            self._substeps = (dt, dt / n_sub, n_sub)
+        _, h, n_sub = self._substeps
+        self._kernel(self._packed, self.valve.u, self._v_ff, self.valve.theta_des, data.qpos, data.qvel, data.ctrl,
+                     h, n_sub)
 
     def info(self) -> dict:
         return {"load": self.valve.u.copy(), "v_ff": self._v_ff.copy()}

@@ -85,3 +85,41 @@ def test_parameters_per_joint():
         gym.make("HumanoidPush/Stand-v0", action_mode="hydraulic", actuator_options={"params": {"kp": (0.1, 0.2)}})
     with pytest.raises(ConfigError, match="hydraulic.moment_arm"):
         HydraulicParams(moment_arm=(0.05, -1.0))
+
+
+def _hydraulic_run(valve_loop: str, steps: int, seed: int = 3) -> np.ndarray:
+    """Random valve commands under large random pushes (saturating loads and valves): qpos, torques, loads."""
+    env = gym.make("HumanoidPush/Stand-v0", model="thesis72", action_mode="hydraulic",
+                   actuator_options={"valve_loop": valve_loop, "params": {"valve_bias": 0.02}},
+                   push={"impulse_range": (20.0, 60.0), "first_time": 0.1, "interval_range": (0.3, 0.6)})
+    assert env.unwrapped.actuator.valve_loop == valve_loop
+    env.reset(seed=seed)
+    rng = np.random.default_rng(seed)
+    rows = []
+    for _ in range(steps):
+        _, _, term, trunc, info = env.step(rng.uniform(-1.0, 1.0, env.action_space.shape))
+        d = env.unwrapped.data
+        rows.append(np.concatenate([d.qpos, d.ctrl, info["actuator"]["load"]]))
+        if term or trunc:
+            env.reset(seed=int(rng.integers(1000)))
+    env.close()
+    return np.array(rows)
+
+
+def test_compiled_valve_loop_equals_the_numpy_reference():
+    pytest.importorskip("numba")
+    ref, fast = _hydraulic_run("numpy", 1000), _hydraulic_run("numba", 1000)
+    assert np.isfinite(ref).all() and np.abs(ref[:, -21:]).max() > 1.0  # the loads moved (not a trivial run)
+    np.testing.assert_allclose(fast, ref, rtol=0.0, atol=1e-12)
+
+
+def test_valve_loop_choice_is_checked(monkeypatch):
+    with pytest.raises(ConfigError, match=r"valve_loop='fortran'.*'auto', 'numpy', 'numba'"):
+        gym.make("HumanoidPush/Stand-v0", action_mode="hydraulic", actuator_options={"valve_loop": "fortran"})
+    import humanoid_push_envs.valve_loop as vl
+
+    monkeypatch.setattr(vl, "kernel", lambda: None)  # as without numba
+    with pytest.raises(ConfigError, match=r"needs numba.*\[fast\]"):
+        gym.make("HumanoidPush/Stand-v0", action_mode="hydraulic", actuator_options={"valve_loop": "numba"})
+    env = gym.make("HumanoidPush/Stand-v0", action_mode="hydraulic")  # auto falls back to numpy
+    assert env.unwrapped.actuator.valve_loop == "numpy"
