@@ -2,7 +2,8 @@
 
 For each case the env is stepped N times (the timed pass), then the same seed and actions are replayed
 to record the MuJoCo integration state before every step, and raw ``mj_step`` x substeps is timed from
-each recorded state (restoring the state is not timed). Gymnasium's Humanoid-v5 is measured the same way.
+each recorded state (restoring the state is not timed; in pd and hydraulic mode the raw step keeps the control stored in
+that state, the torques of the step before, so the ratio includes the whole servo or valve loop). Gymnasium's Humanoid-v5 is measured the same way.
 Resets are never timed. One process, one core, cases interleaved over ``--repeats`` rounds; the median
 round is reported, with the ratio env / raw computed within each round.
 
@@ -102,9 +103,20 @@ CASES = [
     {"name": "Stand-v0 torque, random actions", "id": "HumanoidPush/Stand-v0", "actions": "random"},
     {"name": "Stand-v0 pd, zero actions", "id": "HumanoidPush/Stand-v0", "actions": "zero",
      "kwargs": {"action_mode": "pd"}},
-    {"name": "Stand-v0 hydraulic, zero valve commands", "id": "HumanoidPush/Stand-v0", "actions": "zero",
-     "kwargs": {"action_mode": "hydraulic"}},
+    {"name": "Stand-v0 torque, zero actions, info_level=lean", "id": "HumanoidPush/Stand-v0", "actions": "zero",
+     "kwargs": {"info_level": "lean"}},
+    {"name": "Stand-v0 torque, random actions, info_level=lean", "id": "HumanoidPush/Stand-v0",
+     "actions": "random", "kwargs": {"info_level": "lean"}},
+    {"name": "Stand-v0 hydraulic, zero valve commands, numpy valve loop", "id": "HumanoidPush/Stand-v0",
+     "actions": "zero", "kwargs": {"action_mode": "hydraulic", "actuator_options": {"valve_loop": "numpy"}}},
+    {"name": "Stand-v0 hydraulic, zero valve commands, numba valve loop", "id": "HumanoidPush/Stand-v0",
+     "actions": "zero", "kwargs": {"action_mode": "hydraulic", "actuator_options": {"valve_loop": "numba"}}},
+    {"name": "Stand-v0 hydraulic, numba valve loop, info_level=lean", "id": "HumanoidPush/Stand-v0",
+     "actions": "zero", "kwargs": {"action_mode": "hydraulic", "actuator_options": {"valve_loop": "numba"},
+                                   "info_level": "lean"}},
     {"name": "Walk-v0 torque, random actions", "id": "HumanoidPush/Walk-v0", "actions": "random"},
+    {"name": "Walk-v0 torque, random actions, info_level=lean", "id": "HumanoidPush/Walk-v0", "actions": "random",
+     "kwargs": {"info_level": "lean"}},
     {"name": "Gymnasium Humanoid-v5, zero actions", "id": "Humanoid-v5", "actions": "zero"},
     {"name": "Gymnasium Humanoid-v5, random actions", "id": "Humanoid-v5", "actions": "random"},
 ]

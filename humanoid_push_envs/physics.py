@@ -47,6 +47,41 @@ class PhysicsSnapshot:
 SNAPSHOT_FIELDS = tuple(f.name for f in fields(PhysicsSnapshot))
 
 
+class LazySnapshot:
+    """:class:`PhysicsSnapshot`'s fields for the env's ``info_level="lean"`` step: the COM, capture point, sole
+    positions and torso tilt (what rewards and the fall rule read) at once, the contact wrench quantities on
+    access. Valid until the next physics step."""
+
+    __slots__ = ("_p", "com_pos", "com_vel", "capture_point", "foot_pos", "torso_tilt")
+
+    def __init__(self, physics: RobotPhysics):
+        self._p = p = physics
+        self.com_pos, self.com_vel = p._sd[p._com].copy(), p._sd[p._comvel].copy()
+        self.capture_point = p._capture_point_xy(self.com_pos, self.com_vel)
+        self.foot_pos = p._site[p.soles]
+        self.torso_tilt = p.torso_tilt()
+
+    @property
+    def cop(self) -> np.ndarray:
+        return np.array(self._p._cop_scalars(*self._p._wrench_scalars())[0])
+
+    @property
+    def foot_cop(self) -> np.ndarray:
+        return np.array(self._p._cop_scalars(*self._p._wrench_scalars())[1])
+
+    @property
+    def foot_contact(self) -> np.ndarray:
+        return np.array(self._p._cop_scalars(*self._p._wrench_scalars())[2])
+
+    @property
+    def foot_quat(self) -> np.ndarray:
+        return self._p._xquat[self._p.feet]
+
+    @property
+    def foot_force(self) -> np.ndarray:
+        return self._p._cfrc[self._p.feet, 3:]
+
+
 class RobotPhysics:
     """Accessors over one env's ``(model, data)``; indices are resolved once."""
 
@@ -169,19 +204,26 @@ class RobotPhysics:
         cop, foot_cop, contact = self._cop_scalars(*self._wrench_scalars())
         return np.array(cop), np.array(foot_cop), np.array(contact)
 
+    def _capture_point_xy(self, com: np.ndarray, com_vel: np.ndarray) -> np.ndarray:
+        """ξ = x + ẋ/ω on the ground (2,), Eq. (3.13), in scalar arithmetic."""
+        x, y, z = com.tolist()
+        omega = lipm_omega(z, self.gravity)
+        vx, vy, _ = com_vel.tolist()
+        return np.array((capture_point(x, vx, omega), capture_point(y, vy, omega)))
+
     def snapshot(self) -> PhysicsSnapshot:
         """All privileged quantities of the current state, as fresh arrays (see the env's ``info``)."""
         sd = self._sd
         com, com_vel = sd[self._com].copy(), sd[self._comvel].copy()  # never alias simulator memory
-        forces, moments, soles = self._wrench_scalars()
-        cop, foot_cop, contact = self._cop_scalars(forces, moments, soles)
-        x, y, z = com.tolist()
-        omega = lipm_omega(z, self.gravity)
-        vx, vy, _ = com_vel.tolist()
-        return PhysicsSnapshot(com, com_vel, np.array(cop),
-                               np.array((capture_point(x, vx, omega), capture_point(y, vy, omega))),
+        cop, foot_cop, contact = self._cop_scalars(*self._wrench_scalars())
+        return PhysicsSnapshot(com, com_vel, np.array(cop), self._capture_point_xy(com, com_vel),
                                self._site[self.soles], self._xquat[self.feet], np.array(contact),
                                self._cfrc[self.feet, 3:], np.array(foot_cop), self.torso_tilt())
+
+    def lazy_snapshot(self) -> LazySnapshot:
+        """The fields of :meth:`snapshot`, each computed on first access: for use within one env step only
+        (the values are those of the state at access time, not at creation)."""
+        return LazySnapshot(self)
 
     def fall_contact(self) -> bool:
         """True when a non-foot geom touches the floor."""

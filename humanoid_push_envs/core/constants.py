@@ -10,3 +10,7 @@ GRAVITY = 9.81
 #: Lowest COM height (m) used for the LIPM frequency ω = √(g / z) of a measured state. Below it (a robot lying
 #: on the floor) the capture point is meaningless anyway; the clamp only keeps ω finite.
 MIN_COM_HEIGHT = 0.05
+
+#: The envs' ``info_level`` choices: ``"full"`` (the privileged truth in ``info``, the default) and ``"lean"`` (only
+#: ``time``, ``physics_diverged``, ``action_clipped`` and, when they happen, ``termination`` and ``push_finished``).
+INFO_LEVELS = ("full", "lean")

@@ -43,6 +43,8 @@ def validate_action(action: Any, shape: tuple[int, ...], names: Sequence[str] | 
         what = "complex" if raw.dtype.kind == "c" else f"of dtype {raw.dtype}"
         raise ActionError(f"action must be real numbers, got {what} values")
     a = raw.astype(np.float64)  # always a copy: the caller's array is never aliased or changed
+    if low == -high and a.size and float(np.abs(a).max()) <= high:  # the common case in one reduction (NaN fails)
+        return a, False
     lo, hi = (float(a.min()), float(a.max())) if a.size else (0.0, 0.0)  # NaN and inf propagate through both
     if not (math.isfinite(lo) and math.isfinite(hi)):
         bad_idx = np.flatnonzero(~np.isfinite(a)).tolist()

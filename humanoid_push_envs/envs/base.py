@@ -27,10 +27,12 @@ from humanoid_push_envs.core.errors import (
     ConfigError,
     PhysicsDivergedError,
     ResetNeededError,
+    check_choice,
     check_keys,
     check_range,
     merge_weights,
 )
+from humanoid_push_envs.core.constants import INFO_LEVELS
 from humanoid_push_envs.core.geometry import cross
 from humanoid_push_envs.envs.actions import validate_action
 from humanoid_push_envs.model_error import Latency, ModelErrorConfig, apply_com_offset
@@ -63,6 +65,11 @@ class HumanoidPushEnv(gym.Env, metaclass=abc.ABCMeta):
         reward_weights: overrides of the task's reward weights (unknown names rejected).
         model_error: :class:`ModelError` or dict: COM offset of the simulated robot against the nominal model,
             a constant hose force on the pelvis, observation latency (see :mod:`humanoid_push_envs.model_error`).
+        info_level: ``"full"`` (default): ``info`` carries the privileged truth of :class:`PhysicsSnapshot`, the
+            push, reward terms, actuator and model-error entries (what the evaluation protocol and the
+            controllers' diagnostics read); ``"lean"``: only ``time``, ``physics_diverged``, ``action_clipped``
+            and, when they happen, ``termination`` and ``push_finished`` (for training loops that never read
+            the rest: the step costs less). The physics, observations, rewards and terminations are identical.
         render_mode: ``None``, ``"rgb_array"`` or ``"human"``; ``width``/``height`` in pixels.
     """
 
@@ -75,7 +82,8 @@ class HumanoidPushEnv(gym.Env, metaclass=abc.ABCMeta):
                  action_mode: str = "torque", actuator_options: dict | None = None, push: Any = None,
                  sensor_noise: Any = None, joint_velocity_sensing: bool = True, reset_noise_scale: float = 0.01,
                  fall_height_fraction: float = 0.6, max_tilt: float = 1.0, reward_weights: dict | None = None,
-                 model_error: Any = None, render_mode: str | None = None, width: int = 640, height: int = 480):
+                 model_error: Any = None, info_level: str = "full", render_mode: str | None = None, width: int = 640,
+                 height: int = 480):
         self._kwargs = {k: v for k, v in locals().items() if k not in ("self", "__class__")}
         self.params = resolve_params(model)
         self.desc = describe(self.params)
@@ -95,6 +103,8 @@ class HumanoidPushEnv(gym.Env, metaclass=abc.ABCMeta):
                                                 lo_open=True, hi_open=True)
         self.max_tilt = check_range("max_tilt", max_tilt, 0.0, math.pi / 2, lo_open=True)
         self.reward_weights = merge_weights(self.DEFAULT_REWARD_WEIGHTS, reward_weights)
+        self.info_level = check_choice("info_level", info_level, INFO_LEVELS)
+        self._full_info = info_level == "full"
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ConfigError(f"render_mode={render_mode!r}; choose None or one of {self.metadata['render_modes']}")
         self.render_mode = render_mode
@@ -140,7 +150,7 @@ class HumanoidPushEnv(gym.Env, metaclass=abc.ABCMeta):
     # --- construction ----------------------------------------------------------------------------
     def _build_sim(self) -> None:
         self.model = self.desc.make_model()
-        self.model.opt.timestep = self.control_dt / self.n_substeps
+        self.model.opt.timestep = self._physics_dt = self.control_dt / self.n_substeps
         apply_com_offset(self.model, self.desc.total_mass, self.model_error.com_offset)
         self.data = mujoco.MjData(self.model)
         self.physics = RobotPhysics(self.model, self.data, self.desc)
@@ -208,7 +218,7 @@ class HumanoidPushEnv(gym.Env, metaclass=abc.ABCMeta):
         mujoco.mj_forward(m, d)
         self._diverged = False
         obs = self._latency.reset(self._observe())
-        info = self._info(self.physics.snapshot(), None, {})
+        info = self._info(self.physics.snapshot(), None, {}) if self._full_info else self._lean_info()
         return obs.copy(), info
 
     def step(self, action):
@@ -219,7 +229,7 @@ class HumanoidPushEnv(gym.Env, metaclass=abc.ABCMeta):
         a, clipped = validate_action(action, self.action_space.shape, self.joint_names)
         m, d, push, act = self.model, self.data, self._push, self._actuator
         act.set_action(a)
-        dt = m.opt.timestep
+        dt = self._physics_dt
         body = self._push_body
         finished = None
         force = None
@@ -254,10 +264,16 @@ class HumanoidPushEnv(gym.Env, metaclass=abc.ABCMeta):
         obs = self._observe()
         if self._latency.steps:
             obs = self._latency.push(obs).copy()
-        snap = self.physics.snapshot()
-        terms = self._reward_terms(snap, a)
-        reason = self._fall_reason(snap)
-        info = self._info(snap, force, terms)
+        if self._full_info:
+            snap: Any = self.physics.snapshot()
+            terms = self._reward_terms(snap, a)
+            reason = self._fall_reason(snap)
+            info = self._info(snap, force, terms)
+        else:  # the same reward and fall rule, from only the quantities they read
+            snap = self.physics.lazy_snapshot()
+            terms = self._reward_terms(snap, a)
+            reason = self._fall_reason(snap)
+            info = self._lean_info()
         info["action_clipped"] = clipped
         if finished is not None:
             info["push_finished"] = finished.as_dict()
@@ -306,6 +322,11 @@ class HumanoidPushEnv(gym.Env, metaclass=abc.ABCMeta):
                                "sensor_offsets": dict(me["sensor_offsets"])}
         info["physics_diverged"] = False
         self._last_info = info  # the last finite state's info, reused if the next step diverges
+        return info
+
+    def _lean_info(self) -> dict[str, Any]:
+        info = {"time": float(self.data.time), "physics_diverged": False}
+        self._last_info = info
         return info
 
     def _fall_reason(self, snap: PhysicsSnapshot) -> str | None:

@@ -12,12 +12,14 @@ from __future__ import annotations
 
 import abc
 import math
+import operator
 from typing import Any
 
 import gymnasium as gym
 import numpy as np
 
 from humanoid_push_envs.core.capture import capture_point
+from humanoid_push_envs.core.constants import INFO_LEVELS
 from humanoid_push_envs.core.errors import (
     ActionError,
     ConfigError,
@@ -57,6 +59,9 @@ class SimpleModelPushEnv(gym.Env, metaclass=abc.ABCMeta):
         push: :class:`PushConfig` or dict (impulses on the point mass).
         reset_noise_scale: initial COM position noise, uniform ±scale (m), and speed noise N(0, scale²) m/s.
         reward_weights: overrides of the named reward terms.
+        info_level: ``"full"`` (default: COM, COP, capture point, push and reward terms in ``info``) or
+            ``"lean"`` (only ``time``, ``physics_diverged``, ``action_clipped`` and, when they happen,
+            ``termination`` and ``push_finished``); the dynamics, observations and rewards are identical.
     """
 
     metadata: dict = {"render_modes": []}
@@ -68,8 +73,10 @@ class SimpleModelPushEnv(gym.Env, metaclass=abc.ABCMeta):
 
     def __init__(self, model: Any = "primus", control_dt: float = 0.01, action_mode: str = "rate",
                  max_cop_rate: float = 2.0, push=None, reset_noise_scale: float = 0.0,
-                 reward_weights: dict | None = None):
+                 reward_weights: dict | None = None, info_level: str = "full"):
         self.params: SimpleModelParams = simple_params(model)
+        self.info_level = check_choice("info_level", info_level, INFO_LEVELS)
+        self._full_info = info_level == "full"
         self.control_dt = check_range("control_dt", control_dt, 1e-4, 0.1)
         self.action_mode = check_choice("action_mode", action_mode, self.ACTION_MODES)
         self.max_cop_rate = check_range("max_cop_rate", max_cop_rate, 0.0, 100.0, lo_open=True)
@@ -152,7 +159,7 @@ class SimpleModelPushEnv(gym.Env, metaclass=abc.ABCMeta):
         self._push.reset()
         self._reset_state(self.np_random, options)
         self._episode = True
-        return self._obs(), self._info(None, {})
+        return self._obs(), self._info(None, {}) if self._full_info else {"time": 0.0, "physics_diverged": False}
 
 
     def _validate(self, action) -> tuple[list[float], bool]:
@@ -194,9 +201,12 @@ class SimpleModelPushEnv(gym.Env, metaclass=abc.ABCMeta):
         w = self.reward_weights
         ex, ey = xi[0] - cx, xi[1] - cy
         terms = {"alive": w["alive"], "capture_point": -w["capture_point"] * (ex * ex + ey * ey),
-                 "effort": -w["effort"] * sum(v * v for v in a) / len(a)}
+                 "effort": -w["effort"] * sum(map(operator.mul, a, a)) / len(a)}
         reason = self._fall_reason(xi)
-        info = self._info(force, terms, (x, y, vx, vy), xi)
+        if self._full_info:
+            info = self._info(force, terms, (x, y, vx, vy), xi)
+        else:
+            info = {"time": self._time, "physics_diverged": False}
         info["action_clipped"] = clipped
         if finished is not None:
             info["push_finished"] = finished.as_dict()

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from humanoid_push_envs.core.errors import check_range
@@ -154,18 +156,28 @@ def _hull(points: np.ndarray) -> np.ndarray:
     return np.array(lower[:-1] + upper[:-1])
 
 
-def _project(point: np.ndarray, poly: np.ndarray) -> tuple[np.ndarray, float]:
-    """Closest point of a convex CCW polygon to ``point`` and the distance (0 inside)."""
-    v, w = poly, np.roll(poly, -1, axis=0)
-    e = w - v
-    rel = point - v
-    if np.all(e[:, 0] * rel[:, 1] - e[:, 1] * rel[:, 0] >= 0):
-        return point.copy(), 0.0
-    t = np.clip(np.einsum("ij,ij->i", rel, e) / np.einsum("ij,ij->i", e, e), 0.0, 1.0)
-    cand = v + t[:, None] * e
-    d = np.linalg.norm(cand - point, axis=1)
-    k = int(np.argmin(d))
-    return cand[k], float(d[k])
+def _project(px: float, py: float, poly: list) -> tuple[float, float, float]:
+    """Closest point of a convex CCW polygon (a list of (x, y) vertices) to (px, py), and the distance (0
+    inside). Plain floats: on a few vertices several times faster than numpy."""
+    n = len(poly)
+    edges = []
+    inside = True
+    for i in range(n):
+        vx, vy = poly[i]
+        wx, wy = poly[(i + 1) % n]
+        ex, ey, rx, ry = wx - vx, wy - vy, px - vx, py - vy
+        inside = inside and ex * ry - ey * rx >= 0
+        edges.append((vx, vy, ex, ey, rx, ry))
+    if inside:
+        return px, py, 0.0
+    best = (0.0, 0.0, math.inf)
+    for vx, vy, ex, ey, rx, ry in edges:
+        t = min(1.0, max(0.0, (rx * ex + ry * ey) / (ex * ex + ey * ey)))
+        cx, cy = vx + t * ex, vy + t * ey
+        d = math.sqrt((cx - px) ** 2 + (cy - py) ** 2)
+        if d < best[2]:  # the first of equal distances, as argmin
+            best = (cx, cy, d)
+    return best
 
 
 class LIPMStepEnv(LIPMEnv):
@@ -214,6 +226,7 @@ class LIPMStepEnv(LIPMEnv):
     def _update_support(self) -> None:
         down = [0, 1] if self._swing < 0 else [1 - self._swing]
         self._poly = _hull(np.vstack([self.feet[i] + self._corners for i in down]))
+        self._vertices = [tuple(v) for v in self._poly.tolist()]
         lo, hi = self._poly.min(axis=0), self._poly.max(axis=0)
         self._lim = ((float(lo[0]), float(hi[0])), (float(lo[1]), float(hi[1])))
         self._centre = tuple(self.feet[down].mean(axis=0).tolist())
@@ -224,7 +237,10 @@ class LIPMStepEnv(LIPMEnv):
         self._halfplanes = list(zip(normals.tolist(), np.einsum("ij,ij->i", normals, v).tolist()))
 
     def _inside(self, x: float, y: float) -> bool:
-        return all(nx * x + ny * y <= b + 1e-12 for (nx, ny), b in self._halfplanes)
+        for (nx, ny), b in self._halfplanes:  # a plain loop: faster than all() over a generator
+            if nx * x + ny * y > b + 1e-12:
+                return False
+        return True
 
     def _advance(self, a, accel) -> None:
         if self._swing < 0 and abs(a[5]) > 0.5:
@@ -247,8 +263,7 @@ class LIPMStepEnv(LIPMEnv):
     def _clamp_cop(self) -> None:
         s = self._s
         if not self._inside(s[2], s[5]):
-            (s[2], s[5]), _ = _project(np.array([s[2], s[5]]), self._poly)
-            s[2], s[5] = float(s[2]), float(s[5])
+            s[2], s[5], _ = _project(s[2], s[5], self._vertices)
 
     def _observation(self):
         s, f = self._s, self.feet
@@ -262,7 +277,7 @@ class LIPMStepEnv(LIPMEnv):
     def _fall_reason(self, xi):
         if self._inside(*xi):
             return None
-        _, d = _project(np.array(xi), self._poly)
+        _, _, d = _project(xi[0], xi[1], self._vertices)
         if d > self.max_step_length:
             return "capture_point_beyond_step_reach"
         return None

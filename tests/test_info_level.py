@@ -1,0 +1,66 @@
+"""``info_level="lean"``: the same physics, observations, rewards and terminations as ``"full"``, a small info."""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+from humanoid_push_envs.core.errors import ConfigError
+
+PUSH = {"impulse_range": (20.0, 60.0), "first_time": 0.1, "interval_range": (0.3, 0.8)}
+
+
+def _rollout(env_id: str, level: str, steps: int, mode: str = "torque") -> tuple[list, list]:
+    env = gym.make(env_id, model="thesis72", info_level=level, push=PUSH, action_mode=mode)
+    rng = np.random.default_rng(7)
+    obs, info = env.reset(seed=11)
+    rows, infos = [], [info]
+    for _ in range(steps):
+        obs, r, term, trunc, info = env.step(rng.uniform(-1.2, 1.2, env.action_space.shape))
+        rows.append((obs.copy(), r, term, trunc, env.unwrapped.data.qpos.copy(), info.get("termination")))
+        infos.append(info)
+        if term or trunc:
+            obs, info = env.reset(seed=int(rng.integers(100)))
+    env.close()
+    return rows, infos
+
+
+@pytest.mark.parametrize("env_id,mode", [("HumanoidPush/Stand-v0", "torque"), ("HumanoidPush/Walk-v0", "torque"),
+                                         ("HumanoidPush/Stand-v0", "hydraulic")])
+def test_lean_info_changes_nothing_but_the_info(env_id, mode):
+    full, full_infos = _rollout(env_id, "full", 1500, mode)
+    lean, lean_infos = _rollout(env_id, "lean", 1500, mode)
+    assert sum(r[2] for r in full) >= 1  # falls happened: terminations are compared too
+    for f, ln in zip(full, lean):
+        np.testing.assert_array_equal(f[0], ln[0])
+        np.testing.assert_array_equal(f[4], ln[4])
+        assert f[1:4] == ln[1:4] and f[5] == ln[5]
+    assert any("push_finished" in i for i in lean_infos)
+    for fi, li in zip(full_infos, lean_infos):
+        assert set(li) <= {"time", "physics_diverged", "action_clipped", "termination", "push_finished"}
+        assert all(np.array_equal(li[k], fi[k]) for k in li)  # the lean entries are the full ones
+
+
+def test_info_level_is_checked():
+    with pytest.raises(ConfigError, match=r"info_level='tiny'.*'full', 'lean'"):
+        gym.make("HumanoidPush/Stand-v0", info_level="tiny")
+
+
+@pytest.mark.parametrize("env_id", ["HumanoidPush/LIPM-v0", "HumanoidPush/LIPMFlywheel-v0",
+                                    "HumanoidPush/LIPMStep-v0"])
+def test_simple_model_envs_lean_info_changes_nothing_but_the_info(env_id):
+    def rollout(level):
+        env = gym.make(env_id, info_level=level, action_mode="target", push=PUSH)
+        rng = np.random.default_rng(3)
+        obs, _ = env.reset(seed=5)
+        out = []
+        for _ in range(3000):
+            obs, r, term, trunc, info = env.step(rng.uniform(-1.1, 1.1, env.action_space.shape))
+            out.append((obs.tolist(), r, term, trunc, info.get("termination"), "push_finished" in info))
+            if term or trunc:
+                obs, _ = env.reset(seed=int(rng.integers(100)))
+        return out
+
+    full, lean = rollout("full"), rollout("lean")
+    assert full == lean and any(row[2] for row in full)
