@@ -2,10 +2,11 @@
 
 For each case the env is stepped N times (the timed pass), then the same seed and actions are replayed
 to record the MuJoCo integration state before every step, and raw ``mj_step`` x substeps is timed from
-each recorded state (restoring the state is not timed; in pd and hydraulic mode the raw step keeps the control stored in
-that state, the torques of the step before, so the ratio includes the whole servo or valve loop). Gymnasium's Humanoid-v5 is measured the same way.
-Resets are never timed. One process, one core, cases interleaved over ``--repeats`` rounds; the median
-round is reported, with the ratio env / raw computed within each round.
+each recorded state (restoring the state is not timed; in pd and hydraulic mode the raw step keeps the
+control stored in that state, the torques of the step before, so the ratio includes the whole servo or valve
+loop). Gymnasium's Humanoid-v5 is measured the same way. Resets are never timed. One process, one core, cases
+interleaved over ``--repeats`` rounds; the median round is reported, with the ratio env / raw computed within
+each round.
 
     python benchmarks/bench_env_throughput.py --steps 4000 --repeats 3 --json runs/bench_env.json
 """

@@ -52,7 +52,7 @@ class LazySnapshot:
     positions and torso tilt (what rewards and the fall rule read) at once, the contact wrench quantities on
     access. Valid until the next physics step."""
 
-    __slots__ = ("_p", "com_pos", "com_vel", "capture_point", "foot_pos", "torso_tilt")
+    __slots__ = ("_p", "capture_point", "com_pos", "com_vel", "foot_pos", "torso_tilt")
 
     def __init__(self, physics: RobotPhysics):
         self._p = p = physics

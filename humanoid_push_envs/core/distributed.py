@@ -55,6 +55,7 @@ class RayConnection:
         if num_cpus is not None:
             num_cpus = int(check_range("num_cpus", num_cpus, 1, 4096))
         self.started = False
+        self.local = False  # True when this object started a local Ray (it stops it, workers included, on close)
         if self.ray.is_initialized():  # the caller's own ray.init(): use it, leave it running
             return
         kwargs: dict[str, Any] = dict(include_dashboard=False, logging_level=logging.WARNING,
@@ -73,6 +74,7 @@ class RayConnection:
             if main and previous is not None:
                 signal.signal(signal.SIGTERM, previous)
         self.started = True
+        self.local = address is None
 
     def cpus(self) -> int:
         """CPUs the cluster has now (at least 1)."""

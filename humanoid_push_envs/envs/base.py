@@ -23,6 +23,7 @@ import mujoco
 import numpy as np
 
 from humanoid_push_envs.actuators import make_actuator
+from humanoid_push_envs.core.constants import INFO_LEVELS
 from humanoid_push_envs.core.errors import (
     ConfigError,
     PhysicsDivergedError,
@@ -32,7 +33,6 @@ from humanoid_push_envs.core.errors import (
     check_range,
     merge_weights,
 )
-from humanoid_push_envs.core.constants import INFO_LEVELS
 from humanoid_push_envs.core.geometry import cross
 from humanoid_push_envs.envs.actions import validate_action
 from humanoid_push_envs.model_error import Latency, ModelErrorConfig, apply_com_offset

@@ -123,10 +123,13 @@ class RayBackend:
     def close(self, terminate: bool = False) -> None:
         if self.conn is None:
             return
-        if terminate:
+        if terminate and not self.conn.local:
+            # On a cluster that outlives the sweep, stop the queued and running tasks. A local Ray started for
+            # the sweep is shut down with its workers instead: force-cancelling a task whose reply is in flight
+            # can trip an internal check of Ray (2.60) and abort the driver.
             for ref in self._pending:
                 try:
-                    self.ray.cancel(ref, force=True)
+                    self.ray.cancel(ref, force=False)
                 except Exception:  # already finished or gone: nothing to stop
                     pass
         self._pending = {}
