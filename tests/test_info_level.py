@@ -64,3 +64,33 @@ def test_simple_model_envs_lean_info_changes_nothing_but_the_info(env_id):
 
     full, lean = rollout("full"), rollout("lean")
     assert full == lean and any(row[2] for row in full)
+
+
+@pytest.mark.parametrize("mode", ["torque", "pd", "hydraulic"])
+def test_skipping_substep_sensors_changes_nothing(monkeypatch, mode):
+    """Sensors are evaluated in the last physics step of a control step only: the same trajectory, sensor data,
+    observations and info as evaluating them in every physics step."""
+    from humanoid_push_envs.envs.base import HumanoidPushEnv
+
+    def rollout():
+        env = gym.make("HumanoidPush/Stand-v0", model="thesis72", push=PUSH, action_mode=mode,
+                       sensor_noise={"joint_pos": 1e-3, "ft_force": 1.0})
+        rng = np.random.default_rng(2)
+        env.reset(seed=4)
+        out = []
+        for _ in range(600):
+            obs, r, term, trunc, info = env.step(rng.uniform(-0.5, 0.5, env.action_space.shape))
+            d = env.unwrapped.data
+            out.append((obs.copy(), r, term, d.sensordata.copy(), d.qpos.copy(), d.cfrc_ext.copy(),
+                        info["cop"].copy(), info["foot_contact"].copy()))
+            if term or trunc:
+                env.reset(seed=int(rng.integers(100)))
+        return out
+
+    assert HumanoidPushEnv.SKIP_SUBSTEP_SENSORS
+    skipped = rollout()
+    monkeypatch.setattr(HumanoidPushEnv, "SKIP_SUBSTEP_SENSORS", False)
+    every = rollout()
+    for a, b in zip(skipped, every):
+        for x, y in zip(a, b):
+            np.testing.assert_array_equal(x, y)

@@ -42,9 +42,13 @@ def validate_action(action: Any, shape: tuple[int, ...], names: Sequence[str] | 
     if raw.dtype.kind not in "biuf":
         what = "complex" if raw.dtype.kind == "c" else f"of dtype {raw.dtype}"
         raise ActionError(f"action must be real numbers, got {what} values")
+    if raw.dtype.kind == "f" and raw.ndim == 1 and raw.size:  # the common case, in plain floats (faster on ~20)
+        vals = raw.tolist()
+        # A finite sum means every entry is finite (one inf or NaN makes the sum inf or NaN; an overflowing sum of
+        # huge finite values only sends them down the general path, which decides exactly).
+        if math.isfinite(sum(vals)) and low <= min(vals) and max(vals) <= high:
+            return raw.astype(np.float64), False  # always a copy: the caller's array is never aliased or changed
     a = raw.astype(np.float64)  # always a copy: the caller's array is never aliased or changed
-    if low == -high and a.size and float(np.abs(a).max()) <= high:  # the common case in one reduction (NaN fails)
-        return a, False
     lo, hi = (float(a.min()), float(a.max())) if a.size else (0.0, 0.0)  # NaN and inf propagate through both
     if not (math.isfinite(lo) and math.isfinite(hi)):
         bad_idx = np.flatnonzero(~np.isfinite(a)).tolist()

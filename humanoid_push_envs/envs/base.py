@@ -47,6 +47,9 @@ _DIVERGENCE_WARNINGS = (mujoco.mjtWarning.mjWARN_BADQACC, mujoco.mjtWarning.mjWA
                         mujoco.mjtWarning.mjWARN_BADQVEL, mujoco.mjtWarning.mjWARN_BADCTRL)
 
 
+_SENSOR_FLAG = int(mujoco.mjtDisableBit.mjDSBL_SENSOR)
+
+
 class HumanoidPushEnv(gym.Env, metaclass=abc.ABCMeta):
     """A generated force-controlled humanoid under random pushes.
 
@@ -75,6 +78,9 @@ class HumanoidPushEnv(gym.Env, metaclass=abc.ABCMeta):
 
     metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 50}
     DEFAULT_REWARD_WEIGHTS: dict[str, float] = {}
+    #: Sensors are evaluated only in the last physics step of a control step (the observation and the
+    #: privileged truth read them only then; the trajectory does not depend on them). False: in every one.
+    SKIP_SUBSTEP_SENSORS = True
     #: The keys ``reset(options=...)`` accepts (a misspelt one is an error, never ignored).
     RESET_OPTIONS: tuple[str, ...] = ()
 
@@ -179,6 +185,7 @@ class HumanoidPushEnv(gym.Env, metaclass=abc.ABCMeta):
         self._latency = Latency(self.model_error.latency)
         self._model_error_info = {**self.model_error.as_dict(), "sensor_noise": dataclasses.asdict(self.sensor_noise)}
         self._xpos, self._xmat = self.data.xpos, self.data.xmat  # views, taken once (see RobotPhysics)
+        self._opt = self.model.opt  # the MjOption view, taken once (an attribute access builds a new object)
         self._warning_view = self.data.warning.number  # (mjNWARNING,) counters, a view into MjData
         self._home_pelvis_z = float(self.desc.home_qpos[2])
         self._renderer = None
@@ -238,7 +245,13 @@ class HumanoidPushEnv(gym.Env, metaclass=abc.ABCMeta):
             act.apply(m, d)
         t_end = d.time + (self.n_substeps - 0.5) * dt
         warned = self._warning_counts()
-        for _ in range(self.n_substeps):
+        opt, last = self._opt, self.n_substeps - 1
+        flags = opt.disableflags
+        for i in range(self.n_substeps):
+            if i < last and self.SKIP_SUBSTEP_SENSORS:  # nobody reads these substeps' sensors: skip them
+                opt.disableflags = flags | _SENSOR_FLAG
+            else:
+                opt.disableflags = flags
             if push.active or d.time + dt > push.next_start:
                 force, done = push.force(d.time, dt, self.physics.heading, self.np_random)
                 finished = done or finished
@@ -253,8 +266,11 @@ class HumanoidPushEnv(gym.Env, metaclass=abc.ABCMeta):
                 self._xfrc_set = False
             if per_substep:
                 act.apply(m, d)
-            mujoco.mj_step2(m, d)
-            mujoco.mj_step1(m, d)
+            try:
+                mujoco.mj_step2(m, d)
+                mujoco.mj_step1(m, d)
+            finally:
+                opt.disableflags = flags
         # MuJoCo resets the data (time included) when it meets a non-finite or huge position, velocity or
         # acceleration, and zeroes bad controls: a time that went backwards, or a divergence warning counter
         # that grew during this step (also a reset in the first substep of an episode), signals it.
@@ -359,7 +375,7 @@ class HumanoidPushEnv(gym.Env, metaclass=abc.ABCMeta):
     # --- pickling: rebuild the model from its description, restore the full integration state ---------------
     def __getstate__(self):
         state = {k: v for k, v in self.__dict__.items()
-                 if k not in ("model", "data", "physics", "_renderer", "_sensors", "_actuator", "_warning_view")}
+                 if k not in ("model", "data", "physics", "_renderer", "_sensors", "_actuator", "_warning_view", "_opt")}
         state["_mj_state"] = self._get_mj_state()
         state["_actuator_state"] = self._actuator.__dict__.copy()
         return state
