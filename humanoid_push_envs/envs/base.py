@@ -375,7 +375,8 @@ class HumanoidPushEnv(gym.Env, metaclass=abc.ABCMeta):
     # --- pickling: rebuild the model from its description, restore the full integration state ---------------
     def __getstate__(self):
         state = {k: v for k, v in self.__dict__.items()
-                 if k not in ("model", "data", "physics", "_renderer", "_sensors", "_actuator", "_warning_view", "_opt")}
+                 if k not in ("model", "data", "physics", "_renderer", "_sensors", "_actuator", "_warning_view",
+                              "_opt")}
         state["_mj_state"] = self._get_mj_state()
         state["_actuator_state"] = self._actuator.__dict__.copy()
         return state
