@@ -79,6 +79,7 @@ class SimpleModelPushEnv(gym.Env, metaclass=abc.ABCMeta):
         self._full_info = info_level == "full"
         self.control_dt = check_range("control_dt", control_dt, 1e-4, 0.1)
         self.action_mode = check_choice("action_mode", action_mode, self.ACTION_MODES)
+        self._rate_mode = action_mode == "rate"
         self.max_cop_rate = check_range("max_cop_rate", max_cop_rate, 0.0, 100.0, lo_open=True)
         self.push_config = PushConfig.from_value(push)
         if self.push_config.body != "torso" or self.push_config.point is not None:
@@ -141,7 +142,7 @@ class SimpleModelPushEnv(gym.Env, metaclass=abc.ABCMeta):
     def _cop_rate(self, a_cop: list, cop: float, lo: float, hi: float, i: int) -> float:
         """COP rate (m/s) for one axis from the action, limited so that the COP stays in [lo, hi]."""
         r, dt = self.max_cop_rate, self.control_dt
-        if self.action_mode == "rate":
+        if self._rate_mode:
             u = a_cop[i] * r
         else:
             target = lo + (a_cop[i] + 1.0) * 0.5 * (hi - lo)
@@ -196,7 +197,8 @@ class SimpleModelPushEnv(gym.Env, metaclass=abc.ABCMeta):
         self._advance(a, accel)
         self._time += dt
         x, y, vx, vy = self._com()
-        xi = (capture_point(x, vx, self.omega), capture_point(y, vy, self.omega))
+        om = self.omega
+        xi = (x + vx / om, y + vy / om)  # capture_point's scalar path, Eq. (3.13), inlined: the hot line
         cx, cy = self._support_centre()
         w = self.reward_weights
         ex, ey = xi[0] - cx, xi[1] - cy

@@ -113,15 +113,14 @@ class LIPMFlywheelEnv(LIPMEnv):
 
     def _advance(self, a, accel) -> None:
         p, dt, fw = self.params, self.control_dt, self._fw
-        tx, ty = a[2] * p.tau_max, a[3] * p.tau_max
+        tau_max, inertia = p.tau_max, p.flywheel_inertia
+        tx, ty = a[2] * tau_max, a[3] * tau_max
         k = 1.0 / (p.mass * p.com_height)
         super()._advance(a, (accel[0] - k * tx, accel[1] - k * ty))
-        out = []
-        for i, tau in ((0, tx), (1, ty)):
-            acc = tau / p.flywheel_inertia
-            th, thd = fw[i] + fw[2 + i] * dt + 0.5 * acc * dt * dt, fw[2 + i] + acc * dt
-            out.append(flywheel_limit_clip(p, th, thd))
-        self._fw = [out[0][0], out[1][0], out[0][1], out[1][1]]
+        ax, ay = tx / inertia, ty / inertia
+        thx, thdx = flywheel_limit_clip(p, fw[0] + fw[2] * dt + 0.5 * ax * dt * dt, fw[2] + ax * dt)
+        thy, thdy = flywheel_limit_clip(p, fw[1] + fw[3] * dt + 0.5 * ay * dt * dt, fw[3] + ay * dt)
+        self._fw = [thx, thy, thdx, thdy]
 
     def _observation(self):
         return super()._observation() + self._fw
