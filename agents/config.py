@@ -15,7 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from humanoid_push_envs.core.config_files import load_yaml_mapping
-from humanoid_push_envs.core.errors import ConfigError, check_choice
+from humanoid_push_envs.core.errors import ConfigError, check_choice, check_range
 
 ALGOS = ("PPO", "SAC")
 
@@ -60,6 +60,31 @@ class ResidualSpec:
 
 
 @dataclass
+class CurriculumSpec:
+    """Push-impulse curriculum: the training envs' ``push.impulse_range`` (N·s) moves linearly from
+    ``impulse_start`` to ``impulse_end`` over the first ``fraction`` of ``total_timesteps`` (updated every
+    ``every`` env steps), then stays at ``impulse_end`` (:mod:`hpe_agents.curriculum`)."""
+
+    impulse_start: list = field(default_factory=lambda: [0.0, 10.0])
+    impulse_end: list = field(default_factory=lambda: [10.0, 30.0])
+    fraction: float = 0.8
+    every: int = 10_000
+
+    def __post_init__(self) -> None:
+        for name in ("impulse_start", "impulse_end"):
+            v = getattr(self, name)
+            if (not isinstance(v, (list, tuple)) or len(v) != 2 or not all(isinstance(x, (int, float))
+                                                                            and not isinstance(x, bool) for x in v)
+                    or not 0.0 <= v[0] <= v[1] <= 1e4):
+                raise ConfigError(f"curriculum.{name} must be [low, high] N·s with 0 <= low <= high <= 1e4, "
+                                  f"got {v!r}")
+            setattr(self, name, [float(x) for x in v])
+        check_range("curriculum.fraction", self.fraction, 0.0, 1.0, lo_open=True)
+        if self.every < 1:
+            raise ConfigError(f"curriculum.every={self.every} must be >= 1 (env steps)")
+
+
+@dataclass
 class TrainConfig:
     algo: str
     env: EnvSpec
@@ -74,6 +99,7 @@ class TrainConfig:
     eval: EvalSpec = field(default_factory=EvalSpec)
     checkpoint_freq: int = 50_000
     residual: ResidualSpec | None = None
+    curriculum: CurriculumSpec | None = None
     device: str = "cpu"
 
     def __post_init__(self) -> None:

@@ -121,7 +121,13 @@ def _train(cfg: TrainConfig, out: Path, venv, eval_env, resume: bool, extra_time
         model = _model(cfg, venv, out / "tb")
     steps = extra_timesteps if resume and extra_timesteps else cfg.total_timesteps
     per_env = lambda k: max(1, k // cfg.n_envs)
+    schedule = []
+    if cfg.curriculum is not None:
+        from hpe_agents.curriculum import ImpulseCurriculum
+
+        schedule.append(ImpulseCurriculum(cfg.curriculum, cfg.total_timesteps))
     callbacks = CallbackList([
+        *schedule,
         CheckpointCallback(per_env(cfg.checkpoint_freq), str(out / "checkpoints"), name_prefix="model",
                            save_vecnormalize=True),
         EvalCallback(eval_env, n_eval_episodes=cfg.eval.n_episodes, eval_freq=per_env(cfg.eval.freq),

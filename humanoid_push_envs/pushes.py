@@ -9,6 +9,7 @@ robot's heading (pelvis yaw) when the push starts: 0° pushes forward (+x of the
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Callable
 from dataclasses import asdict, dataclass, field
@@ -137,6 +138,11 @@ class PushScheduler:
     _start: float = 0.0
     applied: float = 0.0  # impulse applied so far by the current (or last) push, N·s
     history: list[PushRecord] = field(default_factory=list)
+
+    def with_impulse_range(self, impulse_range) -> PushConfig:
+        """Use ``impulse_range`` (low, high) N·s from the next push on; returns the new (validated) config."""
+        self.config = dataclasses.replace(self.config, impulse_range=tuple(impulse_range))
+        return self.config
 
     def reset(self) -> None:
         self.index, self.active, self.applied = -1, False, 0.0

@@ -4,6 +4,7 @@
     hpe-agents resume runs/agents/ppo_lipm --timesteps 100000
     hpe-agents evaluate runs/agents/ppo_lipm --directions 8 --seeds 0 1 2     (any hpe-eval option)
     hpe-agents sweep ppo_lipm --seeds 0 1 2 --out runs/agents/ppo_lipm_sweep --backend ray [--address ADDR]
+    hpe-agents zoo-conf ppo    # the path of the shipped RL Baselines3 Zoo hyperparameters (rl_zoo3.train -conf)
 """
 
 from __future__ import annotations
@@ -61,6 +62,8 @@ def main(argv: list[str] | None = None) -> int:
                     help="parallel runs (process backend) or the local Ray's CPUs (ray backend; default all)")
     sw.add_argument("--cpus-per-run", type=float, default=None,
                     help="CPUs each Ray task reserves (default: n_envs for a subproc vec env, else 1)")
+    z = sub.add_parser("zoo-conf", help="print the path of the shipped rl-zoo3 hyperparameter file of an algorithm")
+    z.add_argument("algo", help="ppo")
     e = sub.add_parser("evaluate", help="hpe-eval on the run's env with the saved policy")
     e.add_argument("run", type=Path)
     if argv[:1] == ["evaluate"]:
@@ -79,6 +82,11 @@ def main(argv: list[str] | None = None) -> int:
             m = train(cfg, args.out, progress_bar=not args.no_progress)
         elif args.cmd == "sweep":
             return _sweep(args)
+        elif args.cmd == "zoo-conf":
+            from humanoid_push_envs.core.config_files import find_config
+
+            print(find_config(args.algo, "zoo"))
+            return 0
         elif args.cmd == "resume":
             from hpe_agents.train import resume
 
@@ -93,7 +101,8 @@ def main(argv: list[str] | None = None) -> int:
             run = run_dir_of(args.run)
             cfg = load_config(run / CONFIG_FILE)
             # Training-time push schedule and episode length are the protocol's to set.
-            kwargs = {k: v for k, v in cfg.env.kwargs.items() if k not in ("push", "episode_length_s")}
+            # (and the info level: the protocol reads the full privileged info).
+            kwargs = {k: v for k, v in cfg.env.kwargs.items() if k not in ("push", "episode_length_s", "info_level")}
             base = ["--policy", str(run), "--env", cfg.env.id, "--env-kwargs", json.dumps(kwargs)]
             return eval_main(base + rest)
     except ConfigError as err:

@@ -17,7 +17,7 @@ import yaml
 from humanoid_push_envs.core.errors import ConfigError
 
 #: The folders of the shipped configs (package ``humanoid_push_envs.configs``, the repo's ``configs/``).
-CONFIG_KINDS = ("agents", "controllers", "envs", "eval")
+CONFIG_KINDS = ("agents", "controllers", "envs", "eval", "zoo")
 
 
 def shipped_configs(kind: str) -> dict[str, Path]:

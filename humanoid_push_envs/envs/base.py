@@ -153,6 +153,11 @@ class HumanoidPushEnv(gym.Env, metaclass=abc.ABCMeta):
         """Joint torque limits τ_max (N·m), in ``joint_names`` order (a copy)."""
         return self.desc.torque_limits.copy()
 
+    def set_push_impulse_range(self, impulse_range) -> None:
+        """Draw the next pushes' impulses from ``impulse_range`` (low, high) N·s (a training curriculum; checked as
+        ``push.impulse_range``); the rest of the push configuration is kept."""
+        self.push_config = self._push.with_impulse_range(impulse_range)
+
     # --- construction ----------------------------------------------------------------------------
     def _build_sim(self) -> None:
         self.model = self.desc.make_model()

@@ -107,6 +107,11 @@ class SimpleModelPushEnv(gym.Env, metaclass=abc.ABCMeta):
         COP commands of ``action_mode="target"`` span, and the one controllers aim inside."""
         return self._lim
 
+    def set_push_impulse_range(self, impulse_range) -> None:
+        """Draw the next pushes' impulses from ``impulse_range`` (low, high) N·s (a training curriculum; checked as
+        ``push.impulse_range``); the rest of the push configuration is kept."""
+        self.push_config = self._push.with_impulse_range(impulse_range)
+
     # --- hooks --------------------------------------------------------------------------------------
     @abc.abstractmethod
     def _obs_groups(self) -> list[tuple[str, int]]: ...

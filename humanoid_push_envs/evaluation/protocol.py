@@ -46,6 +46,9 @@ class PushScenario:
                               f"{sorted(k for k in gym.registry if k.startswith('HumanoidPush/'))}")
         if "push" in self.env_kwargs or "episode_length_s" in self.env_kwargs:
             raise ConfigError("env_kwargs must not set 'push' or 'episode_length_s': the protocol sets them")
+        if self.env_kwargs.get("info_level", "full") != "full":
+            raise ConfigError(f"env_kwargs info_level={self.env_kwargs['info_level']!r}: the protocol reads the "
+                              "privileged info (COM, feet, pushes); leave it at 'full'")
         check_range("duration", self.duration, 1e-4, 10.0)
         check_choice("shape", self.shape, PULSE_SHAPES)
         check_range("settle_time", self.settle_time, 0.0, 100.0)
