@@ -126,6 +126,7 @@ class HydraulicActuator:
     """
 
     per_substep = True
+    TRANSIENT = ("_bound",)  # attributes the env does not pickle
 
     def __init__(self, desc, params=None, valve_loop: str = "auto"):
         from humanoid_push_envs.core.errors import config_from_value
@@ -139,7 +140,7 @@ class HydraulicActuator:
         self._kernel = choose(valve_loop)
         self.valve_loop = "numpy" if self._kernel is None else "numba"
         self._packed = pack(self.valve, self._limits)
-        self._substeps: tuple[float, float, int] = (-1.0, 0.0, 0)  # (physics dt, valve step h, valve steps)
+        self._bound: tuple = (None,)  # (MjData, its qpos, qvel, ctrl views, valve step h, valve steps)
 
     def reset(self, model, data, rng) -> None:
         self.valve.u[:] = 0.0
@@ -153,13 +154,12 @@ class HydraulicActuator:
             tau = self.valve.integrate(self._v_ff, data.qpos[7:], data.qvel[6:], model.opt.timestep)
             data.ctrl[:] = np.minimum(np.maximum(tau, -self._limits), self._limits)
             return
-        dt = model.opt.timestep
-        if dt != self._substeps[0]:
+        if data is not self._bound[0]:  # the views and valve steps of this MjData, taken once (the env's
+            dt = model.opt.timestep     # timestep is fixed when it builds the model)
             n_sub = max(1, math.ceil(dt * VALVE_RATE - 1e-9))  # as ValveModel.integrate
-            self._substeps = (dt, dt / n_sub, n_sub)
-        _, h, n_sub = self._substeps
-        self._kernel(self._packed, self.valve.u, self._v_ff, self.valve.theta_des, data.qpos, data.qvel, data.ctrl,
-                     h, n_sub)
+            self._bound = (data, data.qpos, data.qvel, data.ctrl, dt / n_sub, n_sub)
+        _, qpos, qvel, ctrl, h, n_sub = self._bound
+        self._kernel(self._packed, self.valve.u, self._v_ff, self.valve.theta_des, qpos, qvel, ctrl, h, n_sub)
 
     def info(self) -> dict:
         return {"load": self.valve.u.copy(), "v_ff": self._v_ff.copy()}

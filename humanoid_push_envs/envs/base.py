@@ -383,7 +383,8 @@ class HumanoidPushEnv(gym.Env, metaclass=abc.ABCMeta):
                  if k not in ("model", "data", "physics", "_renderer", "_sensors", "_actuator", "_warning_view",
                               "_opt")}
         state["_mj_state"] = self._get_mj_state()
-        state["_actuator_state"] = self._actuator.__dict__.copy()
+        skip = getattr(self._actuator, "TRANSIENT", ())  # views into this MjData: rebuilt after unpickling
+        state["_actuator_state"] = {k: v for k, v in self._actuator.__dict__.items() if k not in skip}
         return state
 
     def __setstate__(self, state):
