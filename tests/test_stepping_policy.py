@@ -98,7 +98,8 @@ class _ForcedContact:
 def test_touchdown_early_and_late_advances_the_plan_on_the_real_touchdown(late):
     env = _env(26.0, seconds=2.0)
     pol = SteppingPolicy(env)
-    pol.contact = _ForcedContact(pol, 0.1 if late else 0.25, late)
+    swing = pol.cfg.step_time  # the planned swing lasts one step time
+    pol.contact = _ForcedContact(pol, 0.1 if late else 0.7 * swing, late)
     below = []
 
     def hook(p, info):
@@ -110,8 +111,8 @@ def test_touchdown_early_and_late_advances_the_plan_on_the_real_touchdown(late):
     if late:  # 0.1 s after the planned touchdown; meanwhile the swing target kept descending below the ground
         assert first["touchdown_error"] == pytest.approx(0.1, abs=0.01)
         assert below and all(below)
-    else:  # 0.25 s into a 0.4 s swing: the plan advances at once
-        assert first["touchdown_error"] == pytest.approx(0.25 - 0.4, abs=0.01)
+    else:  # 70 % into the swing: the plan advances at once
+        assert first["touchdown_error"] == pytest.approx(-0.3 * swing, abs=0.01)
     nxt = log[log.index(first)]
     assert nxt["phase"] in ("balance", "shift")
 

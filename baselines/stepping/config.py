@@ -24,7 +24,13 @@ class SteppingConfig:
     """Attributes (SI units):
         standing: the standing policy used until a step is planned (and its state source, ch. 6).
         strategies: Multi-Strategy PR-MPC's set (4.4): NS, LS1, RS1, LS2, RS2.
-        mpc: PRMPCConfig overrides (step_time, shift_time, weights, ...).
+        step_time: single-support duration of each planned step (s; PR-MPC's ``step_time``, a multiple of its
+            ``dt``). **Decision:** 0.25 s, not the 0.4 s of Table 4.1's model column (the thesis does not give
+            its simulation's step time): on the humanoid a 0.4 s swing lets the COM run over and past the
+            stance foot (a forward push of 26 N·s reached 0.8 m/s forward and 0.6 m/s sideways by touchdown) and
+            every push above ~26 N·s forward fell; 0.3 s and 0.25 s recover up to ~36 and ~40 N·s forward with
+            one step (measured, see the stepping issue's notes).
+        mpc: other PRMPCConfig overrides (shift_time, weights, ...).
         replan: ``"touchdown"`` (4.3.6) or ``"every_tick"`` (the chosen strategy re-optimized every swing tick,
             the swing foot re-targeted).
         replan_at_touchdown: plan again at every touchdown even when the capture point is inside the new
@@ -53,6 +59,7 @@ class SteppingConfig:
 
     standing: StandingConfig = field(default_factory=StandingConfig)
     strategies: tuple[str, ...] = tuple(STRATEGIES)
+    step_time: float = 0.25
     mpc: dict = field(default_factory=dict)
     replan: str = "touchdown"
     replan_at_touchdown: bool = False
@@ -82,11 +89,13 @@ class SteppingConfig:
         unknown = set(self.strategies) - set(STRATEGIES)
         if unknown or not self.strategies:
             raise ConfigError(f"strategies={self.strategies!r}; choose from {list(STRATEGIES)}")
-        fields = {f.name for f in dataclasses.fields(PRMPCConfig)} - {"n_steps", "first_swing", "replan"}
+        fields = {f.name for f in dataclasses.fields(PRMPCConfig)} - {"n_steps", "first_swing", "replan",
+                                                                      "step_time"}
         bad = set(self.mpc) - fields
         if bad:
             raise ConfigError(f"mpc has unknown keys {sorted(bad)}; allowed {sorted(fields)}")
         check_choice("replan", self.replan, ("touchdown", "every_tick"))
+        check_range("step_time", self.step_time, 0.05, 2.0)
         allowed = {**TABLE_7_1, **STEPPING_ROWS}
         bad = set(self.weights) - set(allowed)
         if bad:

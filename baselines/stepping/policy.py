@@ -80,7 +80,8 @@ class SteppingPolicy:
         self.foot_half = np.array([full.foot_half_length, full.foot_half_width])
         # Measured: planning with the force controller's smaller COP region (support_scale, 4.3.2's "smaller-than-
         # actual-size feet") recovers less (forward 30 N·s fails), so PR-MPC plans with the real feet by default.
-        self.mpc = MultiStrategyPRMPC(PRMPCConfig(replan="touchdown", **self.cfg.mpc), params=p,
+        self.mpc = MultiStrategyPRMPC(PRMPCConfig(replan="touchdown", step_time=self.cfg.step_time, **self.cfg.mpc),
+                                      params=p,
                                       strategies=self.cfg.strategies)
         self.mpc_cfg = next(iter(self.mpc.controllers.values())).cfg
         self.contact = FootContactDetector.from_env(env, self.cfg.contact)
