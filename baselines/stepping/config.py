@@ -41,7 +41,9 @@ class SteppingConfig:
         trigger_margin: plan when ξ is farther than this outside the support box (m).
         xi_gain: k_ξ of the plan's capture-point tracking.
         momentum_damping: K_H (1/s) of Ḣ_des = −K_H L once stepping; 0 disables.
-        momentum_in_plan: start PR-MPC from the momentum-adjusted COM velocity.
+        momentum_in_plan: start PR-MPC from the momentum-adjusted COM velocity ẋ + L_y/(m z), ẏ − L_x/(m z).
+            Off by default (measured with 0.25 s steps: it lowers every direction's maximum by 3-19 N·s; the
+            damping alone changes the maxima by at most ±0.3 N·s, the bisection's resolution).
         swing_clearance: apex of the swing (m; 5.6.5: "a predefined height of 5cm").
         swing_kp, swing_kd: swing-foot task gains (1/s², 1/s).
         swing_max_error: the swing task's position error is clipped to this length (m).
@@ -67,7 +69,7 @@ class SteppingConfig:
     trigger_margin: float = 0.0
     xi_gain: float = 1.5
     momentum_damping: float = 2.0
-    momentum_in_plan: bool = True
+    momentum_in_plan: bool = False
     swing_clearance: float = 0.05
     swing_kp: float = 400.0
     swing_kd: float = 40.0

@@ -9,11 +9,10 @@ the feet unable to hold the capture point.
                 -> force control on the feet in contact with the swing foot's acceleration row (5.34) and a
                    posture row toward the IK pose (7.2.1) -> torque-mode action
 
-**Status: experimental.** It recovers pushes the ankle strategy cannot (forward up to ~30 N·s on thesis72,
-against the ankle strategy's ~20), lands the swing foot within a few mm of the planned footstep, and never
-outputs NaN; but it does not yet reach the thesis's 2-step 42 N·s, and backward it recovers less than the ankle
-strategy alone (PR-MPC's objective, the COM at rest over the midpoint of the final feet, asks for long
-diagonal steps that the legs then cannot hold). See the stepping issue's notes for the measured tables.
+**Status: experimental.** With 0.25 s steps (``SteppingConfig.step_time``) it recovers 40-51 N·s in every
+direction on thesis72 (forward 43, backward 51; the ankle strategy: 20-34), lands the swing foot within
+millimetres of the planned footstep and never outputs NaN. See the stepping issue's notes for the measured
+tables and what is still weak.
 
 Phases: ``stand`` (the standing DBFC-VMC ankle policy, unchanged: pushes it holds never cause a step),
 ``shift`` (double support, the COP moves onto the stance foot), ``swing`` (single support, until the F/T
@@ -35,9 +34,10 @@ torso (5.25), the swing foot (5.34), a joint posture (5.24's role, toward the IK
 
 **Angular momentum (8.1's missing piece, an option).** A push high on the torso gives the body centroidal
 angular momentum L that PR-MPC's point mass does not see. Two uses, each switchable: the force controller
-damps it, Ḣ_des = −K_H L (``momentum_damping``); and the plan starts from the momentum-adjusted COM velocity
-ẋ + L_y / (m z), ẏ − L_x / (m z): stopping the body's rotation with ground moments hands that momentum to the
-COM, so the step goes where the capture point *will* be (``momentum_in_plan``).
+damps it, Ḣ_des = −K_H L (``momentum_damping``, on by default); and the plan can start from the
+momentum-adjusted COM velocity ẋ + L_y / (m z), ẏ − L_x / (m z) (stopping the body's rotation with ground
+moments hands that momentum to the COM; ``momentum_in_plan``, off by default: measured, it makes PR-MPC ask
+for longer steps than the robot needs and lowers every direction's maximum; ``prmpc_dbfc_momentum_plan``).
 """
 
 from __future__ import annotations
@@ -294,6 +294,11 @@ def prmpc_dbfc_one_step(env) -> SteppingPolicy:
 def prmpc_dbfc_no_momentum(env) -> SteppingPolicy:
     """Without the angular-momentum additions (no Ḣ damping while stepping, the plain COM velocity in PR-MPC)."""
     return SteppingPolicy(env, SteppingConfig(momentum_damping=0.0, momentum_in_plan=False))
+
+
+def prmpc_dbfc_momentum_plan(env) -> SteppingPolicy:
+    """Both angular-momentum additions: Ḣ damping and the momentum-adjusted COM velocity as PR-MPC's start."""
+    return SteppingPolicy(env, SteppingConfig(momentum_in_plan=True))
 
 
 def prmpc_dbfc_estimated(env) -> SteppingPolicy:
