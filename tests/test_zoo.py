@@ -3,12 +3,16 @@ hyperparameters (``hpe-agents zoo-conf ppo``)."""
 
 from __future__ import annotations
 
+import importlib.util
 import subprocess
 import sys
 
 import pytest
 
-pytest.importorskip("rl_zoo3")
+# Never imported here: rl_zoo3 replaces gymnasium.wrappers.TimeLimit with its own class on import, which would
+# break pickling of every env made later in this process. It runs in a subprocess.
+if importlib.util.find_spec("rl_zoo3") is None:
+    pytest.skip("rl-zoo3 is not installed (the rl extra)", allow_module_level=True)
 
 from humanoid_push_envs.core.config_files import find_config
 from humanoid_push_envs.core.errors import ConfigError
