@@ -1,0 +1,65 @@
+"""Footstep placement and steps per push of the stepping policy over a fixed set of pushes (run by hand).
+
+    python -m hpe_baselines.stepping.landings            # thesis72, 10 pushes of 28-40 N·s x seeds 0 1 2
+
+Each push is a 0.1 s mid-torso push at 1 s of a 4.15 s Stand-v0 episode (the protocol's timing); a trial is
+recovered when the robot has not fallen and its COM moves slower than 0.1 m/s at the end. For the recovered
+trials it prints the distance between each planned and landed footstep (``SteppingPolicy.landings``) and how
+many steps each took.
+"""
+
+from __future__ import annotations
+
+import argparse
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+
+import humanoid_push_envs  # noqa: F401  (registers the ids)
+from hpe_baselines.stepping.policy import SteppingPolicy
+
+#: (impulse N·s, direction deg): forward, backward and diagonal pushes the ankle strategy cannot hold.
+PUSHES = ((28, 0), (34, 0), (38, 0), (30, 180), (36, 180), (40, 180), (28, 45), (28, 315), (29, 135), (29, 225))
+
+
+def run(model: str = "thesis72", seeds=(0, 1, 2)) -> tuple[list[float], list[int], int]:
+    """(landing errors m, steps per recovered trial, number of trials)."""
+    errors: list[float] = []
+    steps: list[int] = []
+    for impulse, direction in PUSHES:
+        for seed in seeds:
+            push = dict(impulse_range=(impulse, impulse), direction_deg=direction, duration=0.1, first_time=1.0,
+                        max_pushes=1)
+            env = gym.make("HumanoidPush/Stand-v0", model=model, push=push, episode_length_s=4.15)
+            policy = SteppingPolicy(env)
+            obs, _ = env.reset(seed=seed)
+            fell, info = False, dict[str, Any]()
+            for _ in range(1660):
+                action, _ = policy.predict(obs)
+                obs, _, fell, _, info = env.step(action)
+                if fell:
+                    break
+            env.close()
+            if not fell and float(np.hypot(*info["com_vel"][:2])) < 0.1:
+                steps.append(policy.steps)
+                errors += [float(np.hypot(*(planned - landed))) for planned, landed in policy.landings]
+    return errors, steps, len(PUSHES) * len(seeds)
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--model", default="thesis72")
+    ap.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
+    args = ap.parse_args()
+    errors, steps, n = run(args.model, args.seeds)
+    counts = dict(zip(*np.unique(steps, return_counts=True))) if steps else {}
+    print(f"recovered {len(steps)} of {n} trials; steps per recovered trial: "
+          f"{ {int(k): int(v) for k, v in counts.items()} }")
+    if errors:
+        e = np.array(errors) * 1000
+        print(f"{len(e)} landings: planned vs landed footstep median {np.median(e):.1f} mm, max {e.max():.1f} mm")
+
+
+if __name__ == "__main__":
+    main()
