@@ -42,7 +42,7 @@ class SteppingConfig:
         xi_gain: k_ξ of the plan's capture-point tracking.
         momentum_damping: K_H (1/s) of Ḣ_des = −K_H L once stepping; 0 disables.
         momentum_in_plan: start PR-MPC from the momentum-adjusted COM velocity ẋ + L_y/(m z), ẏ − L_x/(m z).
-            Off by default (measured with 0.25 s steps: it lowers every direction's maximum by 3-19 N·s; the
+            Off by default (measured with 0.25 s steps: it lowers every direction's maximum by 3-12 N·s; the
             damping alone changes the maxima by at most ±0.3 N·s, the bisection's resolution).
         swing_clearance: apex of the swing (m; 5.6.5: "a predefined height of 5cm").
         swing_kp, swing_kd: swing-foot task gains (1/s², 1/s).
