@@ -52,7 +52,7 @@ class LazySnapshot:
     positions and torso tilt (what rewards and the fall rule read) at once, the contact wrench quantities on
     access. Valid until the next physics step."""
 
-    __slots__ = ("_p", "capture_point", "com_pos", "com_vel", "foot_pos", "torso_tilt")
+    __slots__ = ("_cop", "_p", "capture_point", "com_pos", "com_vel", "foot_pos", "torso_tilt")
 
     def __init__(self, physics: RobotPhysics):
         self._p = p = physics
@@ -60,18 +60,25 @@ class LazySnapshot:
         self.capture_point = p._capture_point_xy(self.com_pos, self.com_vel)
         self.foot_pos = p._site[p.soles]
         self.torso_tilt = p.torso_tilt()
+        self._cop: tuple[list, list, list] | None = None
+
+    def _cop_scalars(self) -> tuple[list, list, list]:
+        """(total COP, per-foot COPs, contact flags), computed once on first access."""
+        if self._cop is None:
+            self._cop = self._p._cop_scalars(*self._p._wrench_scalars())
+        return self._cop
 
     @property
     def cop(self) -> np.ndarray:
-        return np.array(self._p._cop_scalars(*self._p._wrench_scalars())[0])
+        return np.array(self._cop_scalars()[0])
 
     @property
     def foot_cop(self) -> np.ndarray:
-        return np.array(self._p._cop_scalars(*self._p._wrench_scalars())[1])
+        return np.array(self._cop_scalars()[1])
 
     @property
     def foot_contact(self) -> np.ndarray:
-        return np.array(self._p._cop_scalars(*self._p._wrench_scalars())[2])
+        return np.array(self._cop_scalars()[2])
 
     @property
     def foot_quat(self) -> np.ndarray:
@@ -221,8 +228,8 @@ class RobotPhysics:
                                self._cfrc[self.feet, 3:], np.array(foot_cop), self.torso_tilt())
 
     def lazy_snapshot(self) -> LazySnapshot:
-        """The fields of :meth:`snapshot`, each computed on first access: for use within one env step only
-        (the values are those of the state at access time, not at creation)."""
+        """The fields of :meth:`snapshot`, the contact wrench quantities computed only when read: for use
+        within one env step only (:class:`LazySnapshot`)."""
         return LazySnapshot(self)
 
     def fall_contact(self) -> bool:

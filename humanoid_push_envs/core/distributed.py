@@ -76,10 +76,6 @@ class RayConnection:
         self.started = True
         self.local = address is None
 
-    def cpus(self) -> int:
-        """CPUs the cluster has now (at least 1)."""
-        return max(1, int(self.ray.cluster_resources().get("CPU", 1)))
-
     def close(self) -> None:
         if self.started and self.ray.is_initialized():
             self.ray.shutdown()

@@ -254,9 +254,7 @@ class HumanoidPushEnv(gym.Env, metaclass=abc.ABCMeta):
         flags = opt.disableflags
         for i in range(self.n_substeps):
             if i < last and self.SKIP_SUBSTEP_SENSORS:  # nobody reads these substeps' sensors: skip them
-                opt.disableflags = flags | _SENSOR_FLAG
-            else:
-                opt.disableflags = flags
+                opt.disableflags = flags | _SENSOR_FLAG  # (restored after the substep, below)
             if push.active or d.time + dt > push.next_start:
                 force, done = push.force(d.time, dt, self.physics.heading, self.np_random)
                 finished = done or finished

@@ -165,7 +165,7 @@ class SimpleModelPushEnv(gym.Env, metaclass=abc.ABCMeta):
         self._push.reset()
         self._reset_state(self.np_random, options)
         self._episode = True
-        return self._obs(), self._info(None, {}) if self._full_info else {"time": 0.0, "physics_diverged": False}
+        return self._obs(), self._info(None, {}) if self._full_info else self._lean_info()
 
 
     def _validate(self, action) -> tuple[list[float], bool]:
@@ -210,10 +210,7 @@ class SimpleModelPushEnv(gym.Env, metaclass=abc.ABCMeta):
         terms = {"alive": w["alive"], "capture_point": -w["capture_point"] * (ex * ex + ey * ey),
                  "effort": -w["effort"] * sum(map(operator.mul, a, a)) / len(a)}
         reason = self._fall_reason(xi)
-        if self._full_info:
-            info = self._info(force, terms, (x, y, vx, vy), xi)
-        else:
-            info = {"time": self._time, "physics_diverged": False}
+        info = self._info(force, terms, (x, y, vx, vy), xi) if self._full_info else self._lean_info()
         info["action_clipped"] = clipped
         if finished is not None:
             info["push_finished"] = finished.as_dict()
@@ -222,6 +219,9 @@ class SimpleModelPushEnv(gym.Env, metaclass=abc.ABCMeta):
             self._episode = False  # a fall ends the episode: further steps are refused until reset()
         return self._obs(), terms["alive"] + terms["capture_point"] + terms["effort"], reason is not None, \
             False, info
+
+    def _lean_info(self) -> dict:
+        return {"time": self._time, "physics_diverged": False}
 
     def _obs(self) -> np.ndarray:
         return np.array(self._observation(), dtype=np.float32)
