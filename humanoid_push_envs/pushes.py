@@ -56,6 +56,11 @@ class PushConfig:
         first_time: start time of the first push (settle time after reset), s.
         interval_range: (low, high) of the gap between the end of a push and the start of the next, s.
         max_pushes: stop after this many pushes (``None``: no limit).
+        gait_phase: phase-locked pushes: ``(support, fraction)`` or ``"support:fraction"`` — each push, once its
+            time has come (``first_time``, then the interval), waits for the env's gait clock
+            (:mod:`humanoid_push_envs.gait`, from the F/T sensors) to be in ``support`` (``"left"`` / ``"right"``:
+            single support on that foot; ``"double"``) with at least ``fraction`` ∈ [0, 1) of the phase's
+            expected duration elapsed, and starts at that control step. ``None`` (default): by time only.
     """
 
     enabled: bool = True
@@ -68,8 +73,11 @@ class PushConfig:
     first_time: float = 1.0
     interval_range: tuple[float, float] = (2.0, 3.0)
     max_pushes: int | None = None
+    gait_phase: tuple[str, float] | None = None
 
     def __post_init__(self) -> None:
+        if self.gait_phase is not None:
+            object.__setattr__(self, "gait_phase", parse_gait_phase(self.gait_phase))
         check_bool("push.enabled", self.enabled)
         if not isinstance(self.body, str):
             raise ConfigError(f"push.body={self.body!r} must be a body name (a string)")
@@ -90,6 +98,25 @@ class PushConfig:
     def from_value(cls, value: PushConfig | dict | None) -> PushConfig:
         """Accept a config, a dict of fields (unknown keys rejected) or ``None`` (defaults)."""
         return config_from_value(cls, value, "push")
+
+
+GAIT_SUPPORTS = ("left", "right", "double")
+
+
+def parse_gait_phase(value) -> tuple[str, float]:
+    """``(support, fraction)`` from a pair or a ``"support:fraction"`` string (``push.gait_phase``)."""
+    if isinstance(value, str):
+        support, sep, frac = value.partition(":")
+        value = (support, frac if sep else None)
+    try:
+        support, fraction = value
+        fraction = float(fraction)
+    except (TypeError, ValueError):
+        raise ConfigError(f"push.gait_phase={value!r} must be (support, fraction) or 'support:fraction', e.g. "
+                          f"'left:0.5'") from None
+    check_choice("push.gait_phase support", support, GAIT_SUPPORTS)
+    check_range("push.gait_phase fraction", fraction, 0.0, 1.0, hi_open=True)
+    return str(support), fraction
 
 
 @dataclass
@@ -138,6 +165,8 @@ class PushScheduler:
     _start: float = 0.0
     applied: float = 0.0  # impulse applied so far by the current (or last) push, N·s
     history: list[PushRecord] = field(default_factory=list)
+    #: a push may begin only while this is true (the env sets it each control step for phase-locked pushes)
+    gate: bool = True
 
     def with_impulse_range(self, impulse_range) -> PushConfig:
         """Use ``impulse_range`` (low, high) N·s from the next push on; returns the new (validated) config."""
@@ -160,8 +189,8 @@ class PushScheduler:
         ``heading()`` gives the pelvis yaw (rad); it is called only when a push starts in this step.
         """
         c = self.config
-        if not self.active and t + dt > self.next_start:
-            self._begin(heading(), rng)
+        if not self.active and t + dt > self.next_start and self.gate:
+            self._begin(heading(), rng, t)
         if not self.active:
             return None, None
         j = pulse_impulse(c.shape, self._impulse, c.duration, t - self._start, t + dt - self._start)
@@ -171,11 +200,11 @@ class PushScheduler:
             finished = self._finish(rng)
         return self._dir_world * (j / dt), finished
 
-    def _begin(self, heading: float, rng: np.random.Generator) -> None:
+    def _begin(self, heading: float, rng: np.random.Generator, t: float) -> None:
         c = self.config
         self.index += 1
         self.active = True
-        self._start = self.next_start
+        self._start = max(self.next_start, t)  # later than planned only when a gait-phase gate held it back
         self._impulse = float(rng.uniform(*c.impulse_range))
         self._direction = float(rng.uniform(0.0, 360.0)) if c.direction_deg is None else float(c.direction_deg)
         ang = heading + math.radians(self._direction)
@@ -203,5 +232,6 @@ class PushScheduler:
             "target_impulse": self._impulse if self.index >= 0 else 0.0,
             "direction_deg": self._direction if self.index >= 0 else 0.0,
             "index": self.index,
+            "start_time": self._start if self.index >= 0 else math.nan,
             "next_start": self.next_start,
         }

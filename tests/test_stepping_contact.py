@@ -6,7 +6,7 @@ import gymnasium as gym
 import numpy as np
 import pytest
 
-from hpe_baselines.stepping import ContactDetectorConfig, FootContactDetector
+from humanoid_push_envs.contact import ContactDetectorConfig, FootContactDetector
 from humanoid_push_envs.core.errors import ConfigError
 from humanoid_push_envs.sensors import ObservationLayout
 

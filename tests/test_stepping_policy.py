@@ -10,10 +10,10 @@ import numpy as np
 import pytest
 
 from hpe_baselines.stepping.config import SteppingConfig
-from hpe_baselines.stepping.contact import ContactEvents
 from hpe_baselines.stepping.policy import SteppingPolicy
 from hpe_baselines.wbc.standing import ankle
 from hpe_baselines.wbc.swing import SwingTrajectory
+from humanoid_push_envs.contact import ContactEvents
 from humanoid_push_envs.core.errors import ConfigError
 
 

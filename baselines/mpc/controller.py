@@ -77,7 +77,7 @@ class PRMPC:
             t += self.cfg.phase_resolution
         return len(self._cache)
 
-    def _theta(self, pq: PhaseQP, X, left, right, swing, disturbance, alpha):
+    def _theta(self, pq: PhaseQP, X, left, right, swing, disturbance, alpha, desired_velocity=None):
         X = np.asarray(X, dtype=float)
         if X.shape != (2, self.pred.n):
             raise ConfigError(f"state X must have shape (2, {self.pred.n}) (per axis {self.model.state_names}), "
@@ -91,29 +91,41 @@ class PRMPC:
             if w.shape != (N, 2):
                 raise ConfigError(f"disturbance must be a ({N}, 2) array of accelerations (m/s²), got {w.shape}")
         a, b = (left, right) if swing == "left" else (right, left)
-        theta = pq.lay.pack(X, w, a, b, self._vd)
+        vd = self._vd if desired_velocity is None else self._desired(desired_velocity)
+        theta = pq.lay.pack(X, w, a, b, vd)
         if not np.isfinite(theta).all():
             bad = [n for n, v in (("X", X), ("left", left), ("right", right), ("disturbance", w))
                    if not np.isfinite(v).all()]
             raise NumericalError(f"PR-MPC input {', '.join(bad)} contains NaN or inf")
         return theta, w
 
-    def qp(self, X, left, right, elapsed: float = 0.0, disturbance=None, alpha: float = 1.0) -> QPProblem:
+    @staticmethod
+    def _desired(v) -> np.ndarray:
+        v = np.asarray(v, dtype=float)
+        if v.shape != (2,) or not np.isfinite(v).all() or np.abs(v).max() > 5.0:
+            raise ConfigError(f"desired_velocity={v.tolist()!r} must be a finite (vx, vy) within ±5 m/s")
+        return v
+
+    def qp(self, X, left, right, elapsed: float = 0.0, disturbance=None, alpha: float = 1.0,
+           desired_velocity=None) -> QPProblem:
         """The QP for this state, as a :class:`QPProblem` (H, f, A, l, u), for inspection."""
         pq, swing = self.phase_qp(elapsed)
-        theta, _ = self._theta(pq, X, left, right, swing, disturbance, alpha)
+        theta, _ = self._theta(pq, X, left, right, swing, disturbance, alpha, desired_velocity)
         return pq.problem(theta)
 
     # -- solving ----------------------------------------------------------------------------------
-    def plan(self, X, left, right, elapsed: float = 0.0, disturbance=None, alpha: float = 1.0) -> MPCPlan:
+    def plan(self, X, left, right, elapsed: float = 0.0, disturbance=None, alpha: float = 1.0,
+             desired_velocity=None) -> MPCPlan:
         """Solve PR-MPC from per-axis model state X (2 × n), the feet centres and the manoeuvre time.
 
         ``disturbance`` (N × 2, m/s², scaled by α) is the known perturbation trajectory of Eq. (4.41).
+        ``desired_velocity`` (vx, vy) m/s overrides the config's walking velocity of Eq. (4.40) for this solve
+        (it enters the QP's parameter vector: a changing command costs no refactorization).
         Never returns NaN; a failed QP gives a softened, previous or hold plan (see :class:`PlanStatus`).
         """
         t0 = time.perf_counter()
         pq, swing = self.phase_qp(elapsed)
-        theta, w = self._theta(pq, X, left, right, swing, disturbance, alpha)
+        theta, w = self._theta(pq, X, left, right, swing, disturbance, alpha, desired_velocity)
         f, lo, hi = pq.data(theta)
         res = pq.solver.solve(f, lo, hi)
         t_qp = time.perf_counter()

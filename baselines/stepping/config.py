@@ -7,9 +7,9 @@ from dataclasses import dataclass, field
 
 from hpe_baselines.mpc import PRMPCConfig
 from hpe_baselines.mpc.multi_strategy import STRATEGIES
-from hpe_baselines.stepping.contact import ContactDetectorConfig
 from hpe_baselines.wbc.standing import StandingConfig
 from hpe_baselines.wbc.weighted_id import STEPPING_ROWS, TABLE_7_1
+from humanoid_push_envs.contact import ContactDetectorConfig
 from humanoid_push_envs.core.errors import ConfigError, check_choice, check_range
 
 #: Weights of the stepping force controller's objectives (Eq. 7.12's form). Unlike Table 7.1 (the hip strategy,
@@ -40,6 +40,11 @@ class SteppingConfig:
             the brief unloading of a foot in pushes the ankle strategy holds, and halves the recoveries.
         trigger_margin: plan when ξ is farther than this outside the support box (m).
         xi_gain: k_ξ of the plan's capture-point tracking.
+        cop_lead: the COM tracking reads the plan's COP this far ahead of now (s). A plan re-optimized on every
+            tick starts from the current COP (the model's COP state), so read at "now" it gives that COP back
+            and the COP never moves but through the capture-point error; a lead of a tick or two applies the
+            plan's COP rate. 0 (the stepping default, with which its tables were measured): the COP moves
+            only at the step; the walker uses a lead (its double support must move the COP).
         momentum_damping: K_H (1/s) of Ḣ_des = −K_H L once stepping; 0 disables.
         momentum_in_plan: start PR-MPC from the momentum-adjusted COM velocity ẋ + L_y/(m z), ẏ − L_x/(m z).
             Off by default (measured with 0.25 s steps: it lowers every direction's maximum by 3-12 N·s; the
@@ -68,6 +73,7 @@ class SteppingConfig:
     liftoff_trigger: bool = False
     trigger_margin: float = 0.0
     xi_gain: float = 1.5
+    cop_lead: float = 0.0
     momentum_damping: float = 2.0
     momentum_in_plan: bool = False
     swing_clearance: float = 0.05
@@ -103,6 +109,7 @@ class SteppingConfig:
         if bad:
             raise ConfigError(f"weights has unknown objectives {sorted(bad)}; allowed {sorted(allowed)}")
         self.weights = {**STEP_WEIGHTS, **self.weights}
+        check_range("cop_lead", self.cop_lead, 0.0, 0.1)
         check_range("trigger_margin", self.trigger_margin, -0.1, 0.5)
         for name in ("xi_gain", "momentum_damping", "swing_kp", "swing_kd", "torso_kp", "torso_kd", "posture_kp",
                      "posture_kd"):

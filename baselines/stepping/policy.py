@@ -50,10 +50,10 @@ from hpe_baselines.mpc import PRMPCConfig, lipm_state
 from hpe_baselines.mpc.multi_strategy import MultiStrategyPRMPC
 from hpe_baselines.mpc.plan import MPCPlan
 from hpe_baselines.stepping.config import SteppingConfig
-from hpe_baselines.stepping.contact import FootContactDetector
 from hpe_baselines.stepping.tasks import StepTasks
 from hpe_baselines.wbc.standing import StandingBalancePolicy, StandingConfig
 from hpe_baselines.wbc.swing import SwingTrajectory
+from humanoid_push_envs.contact import FootContactDetector
 from humanoid_push_envs.core.capture import capture_point, lipm_omega
 from humanoid_push_envs.core.errors import ConfigError
 from humanoid_push_envs.models.simple import simple_params
@@ -141,18 +141,48 @@ class SteppingPolicy:
         swing foot re-targeted)."""
         plan = self.plan_
         assert plan is not None and self.swing_foot is not None
-        mpc = self.mpc.controllers[plan.strategy]
+        mpc = self._controller(plan.strategy)
         e = self.t - self.t0
+        if self.phase == "swing" and e >= float(plan.touchdown_times[0]) - 1e-9:
+            return  # a late touchdown: the plan from now on is the next step's, the foot keeps its footstep
         feet = d.foot_pos[:, :2].copy()
         if self.traj is not None:
             feet[self.swing_foot] = self.traj.start[:2]
         cop = self.last.get("cop_des", com[:2])
-        new = mpc.plan(self._plan_state(d, com, com_vel, cop), tuple(feet[0]), tuple(feet[1]), e)
-        if new.ok:  # plan times are manoeuvre times: t0 stays
+        new = mpc.plan(self._plan_state(d, com, com_vel, cop), tuple(feet[0]), tuple(feet[1]), e,
+                       **self._plan_options())
+        # Same number of footsteps left, or the solve fell past the planned touchdown (a late foot) onto the next
+        # step's phase, whose first footstep belongs to the other foot. Plan times are manoeuvre times: t0 stays.
+        if new.ok and len(new.footsteps) == len(plan.footsteps):
             new.strategy = plan.strategy
             self.plan_ = new
             if self.traj is not None:
                 self.traj = self.traj.retarget(self.t, np.array([*new.footsteps[0], self.traj.end[2]]))
+
+    def _controller(self, strategy: str):
+        """The PR-MPC that re-optimizes the plan of ``strategy``."""
+        return self.mpc.controllers[strategy]
+
+    def _liftoff_time(self, plan: MPCPlan) -> float:
+        """Manoeuvre time (s) at which the swing foot lifts off: the end of PR-MPC's shift phase."""
+        return self._controller(plan.strategy).cfg.shift_time
+
+    def _plan_options(self) -> dict:
+        """Extra keyword arguments of each re-optimization (the walker's desired velocity)."""
+        return {}
+
+    def _decide(self, obs, d, com, com_vel, xi, ev) -> None:
+        """Plan or re-optimize for this tick (before the phase machine runs): standing or balancing, plan
+        when ξ leaves the support (or, with ``liftoff_trigger``, a foot leaves the ground); during the weight
+        shift (and every swing tick with ``replan="every_tick"``) re-optimize the chosen strategy."""
+        s = self.stand
+        lifted = self.cfg.liftoff_trigger and not all(ev.contact)  # a foot stood on left the ground (F/T)
+        beyond = self._support_violation(d, xi) > self.cfg.trigger_margin
+        if self.phase in ("stand", "balance") and (lifted or beyond):
+            cop = s.last.get("cop_des", com[:2]) if self.phase == "stand" else self.last.get("cop_des", com[:2])
+            self._replan(d, com, com_vel, cop)
+        elif self.phase == "shift" or (self.phase == "swing" and self.cfg.replan == "every_tick"):
+            self._reoptimize(d, com, com_vel)
 
     # -- one tick -------------------------------------------------------------------------------------
     def predict(self, observation, state=None, episode_start=None, deterministic: bool = True):
@@ -177,13 +207,7 @@ class SteppingPolicy:
         t_state = time.perf_counter()
         height = com[2] - d.foot_pos[:, 2].mean()
         xi = capture_point(com[:2], com_vel[:2], lipm_omega(height))
-        lifted = self.cfg.liftoff_trigger and not all(ev.contact)  # a foot stood on left the ground (F/T)
-        beyond = self._support_violation(d, xi) > self.cfg.trigger_margin
-        if self.phase in ("stand", "balance") and (lifted or beyond):
-            cop = s.last.get("cop_des", com[:2]) if self.phase == "stand" else self.last.get("cop_des", com[:2])
-            self._replan(d, com, com_vel, cop)
-        elif self.phase == "shift" or (self.phase == "swing" and self.cfg.replan == "every_tick"):
-            self._reoptimize(d, com, com_vel)
+        self._decide(obs, d, com, com_vel, xi, ev)
         t_plan = time.perf_counter()
         diag: dict = {"contact": ev.contact, "capture_point": xi}
         if self.phase == "stand":
@@ -207,7 +231,8 @@ class SteppingPolicy:
         return (tau / s.limits).astype(np.float32), state
 
     def _track(self, d, plan: MPCPlan | None, e: float, com, com_vel, feet: list[int]):
-        """COP_des = COP_plan(t) + (1 + k_ξ)(ξ − ξ_plan(t)), clamped to the feet in contact; C̈ = ω² (C − COP).
+        """COP_des = COP_plan(t + t_lead) + (1 + k_ξ)(ξ − ξ_plan(t)), clamped to the feet in contact;
+        C̈ = ω² (C − COP). ``t_lead`` = ``cop_lead`` (see :class:`SteppingConfig`).
 
         The capture-point error then decays at k_ξ ω (ξ̇ = ω (ξ − COP)). Unlike the COM PD of Eq. (5.33), which
         asks for a COP outside the foot as soon as the state leaves the plan, this is feasible by construction
@@ -219,7 +244,7 @@ class SteppingPolicy:
             ref = xi_plan = d.foot_pos[feet, :2].mean(axis=0)
         else:
             p, v, _ = plan.com_at(e)
-            ref, xi_plan = plan.cop_at(e), capture_point(p, v, omega)
+            ref, xi_plan = plan.cop_at(e + self.cfg.cop_lead), capture_point(p, v, omega)
         lo, hi = self._support_box(d, feet, self.cfg.support_scale)
         cop = np.clip(ref + (1.0 + self.cfg.xi_gain) * (xi - xi_plan), lo, hi)
         return omega ** 2 * (com[:2] - cop), cop
@@ -242,7 +267,7 @@ class SteppingPolicy:
             return (0, 1), None, acc, cop
         assert plan is not None and self.swing_foot is not None
         i = self.swing_foot
-        t_shift, t_down = self.mpc_cfg.shift_time, float(plan.touchdown_times[0])
+        t_shift, t_down = self._liftoff_time(plan), float(plan.touchdown_times[0])
         if self.phase == "shift" and e >= t_shift - 1e-9:
             self.phase = "swing"
             end = np.array([*plan.footsteps[0], d.foot_pos[1 - i, 2]])
@@ -263,8 +288,8 @@ class SteppingPolicy:
         diag["swing_target"] = self.tasks.last_swing_target
         return (1 - i,), swing, acc, cop
 
-    def _touchdown(self, d, com, com_vel, plan: MPCPlan, e: float, diag: dict) -> None:
-        """F/T touchdown (early or late): record it, replan from the new feet (4.3.6)."""
+    def _land(self, d, plan: MPCPlan, e: float, diag: dict) -> None:
+        """Record an F/T touchdown (early or late) and make the landed foot a stance foot: phase ``balance``."""
         i = self.swing_foot
         assert i is not None
         self.steps += 1
@@ -275,6 +300,10 @@ class SteppingPolicy:
         self.phase, self.plan_, self.swing_foot, self.traj = "balance", None, None, None
         self.t0 = self.t
         self.tasks.touchdown(d)
+
+    def _touchdown(self, d, com, com_vel, plan: MPCPlan, e: float, diag: dict) -> None:
+        """F/T touchdown: record it, replan from the new feet when ξ is outside them (4.3.6)."""
+        self._land(d, plan, e, diag)
         lo, hi = self._support_box(d, (0, 1))
         xi = capture_point(com[:2], com_vel[:2], lipm_omega(com[2] - d.foot_pos[:, 2].mean()))
         if self._support_violation(d, xi) > self.cfg.trigger_margin or self.cfg.replan_at_touchdown:

@@ -4,9 +4,9 @@ Per tick, given the desired COM acceleration and the feet in contact:
 
 * COM: C̈_des (all three axes; its horizontal part from the plan's capture point, see the policy);
 * angular momentum: Ḣ_des = −K_H L (``momentum_damping``; weight 0 when it is 0);
-* torso (5.25's role): ω̇_des = K_p e_R − K_d ω toward upright at the feet's mean heading;
+* torso (5.25's role): ω̇_des = K_p e_R − K_d ω toward upright at the feet's mean heading (or ``heading``);
 * swing foot (Eq. 5.34): P̈_des = P̈_traj + K_p (P_traj − P) + K_d (Ṗ_traj − Ṗ), the sole kept flat at its
-  lift-off heading; past the planned touchdown the target keeps descending (late touchdown);
+  lift-off heading (or ``heading``); past the planned touchdown the target keeps descending (late touchdown);
 * posture (5.24's role, as an acceleration task): q̈_des = K_p (q_ref − q) − K_d q̇, the upper body toward the
   home pose, the legs (weighted ``leg_posture_weight``) toward the joint angles of the last touchdown, so
   the legs are free to do what the COM and the swing foot ask.
@@ -74,6 +74,9 @@ class StepTasks:
         return float(best)
 
     def reset(self) -> None:
+        #: a fixed heading (rad, world yaw) for the torso and the swing foot (the walker's walking direction);
+        #: ``None``: the torso follows the feet's mean heading and a swing foot keeps its lift-off heading
+        self.heading: float | None = None
         self.started = False
         self.q_ref = self.home.copy()
         self.last_swing_target: np.ndarray | None = None
@@ -96,7 +99,8 @@ class StepTasks:
             pd = pd - [0.0, 0.0, c.landing_speed * late]
             vd = vd - [0.0, 0.0, c.landing_speed]
         if self._swing_rot is None:
-            self._swing_rot = pin.rpy.rpyToMatrix(0.0, 0.0, _heading(d.foot_rot[i]))
+            yaw = _heading(d.foot_rot[i]) if self.heading is None else self.heading
+            self._swing_rot = pin.rpy.rpyToMatrix(0.0, 0.0, yaw)
         v6 = d.J_feet[i] @ d.v
         R = d.foot_rot[i]
         err = pd - d.foot_pos[i]
@@ -110,7 +114,7 @@ class StepTasks:
 
     def torques(self, d, st, acc: np.ndarray, contacts, swing, cop: np.ndarray, diag: dict) -> np.ndarray:
         c = self.cfg
-        yaw = float(np.mean([_heading(R) for R in d.foot_rot]))
+        yaw = float(np.mean([_heading(R) for R in d.foot_rot])) if self.heading is None else self.heading
         R = d.frame_pose(d.torso).rotation
         err = R @ pin.log3(R.T @ pin.rpy.rpyToMatrix(0.0, 0.0, yaw))
         torso_acc = c.torso_kp * err - c.torso_kd * d.frame_velocity(d.torso)[3:]

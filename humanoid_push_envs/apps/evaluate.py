@@ -88,6 +88,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--settle-time", type=float, default=1.0, help="time before the push (s)")
     p.add_argument("--recovery-window", type=float, default=3.0)
     p.add_argument("--speed-threshold", type=float, default=0.1)
+    p.add_argument("--success", default="rest", choices=("rest", "upright"),
+                   help="rest: no fall and at rest at the end of the window (standing); upright: no fall (walking)")
+    p.add_argument("--gait-phase", default=None,
+                   help="phase-locked push, 'support:fraction' from the env's F/T gait clock: 'left:0.5' is 50 %% "
+                        "into the left single support, 'double:0.5' mid double support (after --settle-time)")
     p.add_argument("--workers", type=int, default=None,
                    help="worker processes (default: all cores); with --backend ray, the local Ray's CPUs")
     p.add_argument("--backend", default=None, choices=("serial", "process", "ray"),
@@ -148,8 +153,8 @@ def main(argv: list[str] | None = None) -> int:
         if args.adapter is not None:
             env_kwargs.setdefault("action_mode", args.adapter)
         scenario = PushScenario(env_id=args.env, env_kwargs=env_kwargs, duration=args.duration, shape=args.shape,
-                                settle_time=args.settle_time)
-        rule = SuccessRule(args.recovery_window, args.speed_threshold)
+                                settle_time=args.settle_time, gait_phase=args.gait_phase)
+        rule = SuccessRule(args.recovery_window, args.speed_threshold, args.success)
         baseline = None
         if args.baseline is not None:
             if not args.baseline.is_file():

@@ -23,6 +23,7 @@ import mujoco
 import numpy as np
 
 from humanoid_push_envs.actuators import make_actuator
+from humanoid_push_envs.contact import FootContactDetector
 from humanoid_push_envs.core.constants import INFO_LEVELS
 from humanoid_push_envs.core.errors import (
     ConfigError,
@@ -35,6 +36,8 @@ from humanoid_push_envs.core.errors import (
 )
 from humanoid_push_envs.core.geometry import cross
 from humanoid_push_envs.envs.actions import validate_action
+from humanoid_push_envs.envs.pickling import PicklableSim
+from humanoid_push_envs.gait import GaitTracker
 from humanoid_push_envs.model_error import Latency, ModelErrorConfig, apply_com_offset
 from humanoid_push_envs.models import describe, resolve_params
 from humanoid_push_envs.physics import PhysicsSnapshot, RobotPhysics
@@ -50,7 +53,7 @@ _DIVERGENCE_WARNINGS = (mujoco.mjtWarning.mjWARN_BADQACC, mujoco.mjtWarning.mjWA
 _SENSOR_FLAG = int(mujoco.mjtDisableBit.mjDSBL_SENSOR)
 
 
-class HumanoidPushEnv(gym.Env, metaclass=abc.ABCMeta):
+class HumanoidPushEnv(PicklableSim, gym.Env, metaclass=abc.ABCMeta):
     """A generated force-controlled humanoid under random pushes.
 
     Args:
@@ -182,6 +185,8 @@ class HumanoidPushEnv(gym.Env, metaclass=abc.ABCMeta):
         else:
             self._push_local = np.zeros(3)
         self._push = PushScheduler(cfg, self.desc.total_mass)
+        self._gait = GaitTracker(FootContactDetector(self.desc.sensor_slices, self.desc.total_mass,
+                                                     float(self.model.body("l_foot").mass[0])))
         # The push body's wrench when no push acts: the hose force if the pushed body is the pelvis.
         self._hose_body = self.model.body("pelvis").id
         self._rest_wrench = np.zeros(6)
@@ -228,6 +233,7 @@ class HumanoidPushEnv(gym.Env, metaclass=abc.ABCMeta):
         self._actuator.reset(m, d, rng)
         self._task_reset(rng, options)
         mujoco.mj_forward(m, d)
+        self._gait.reset(d.sensordata, d.time)
         self._diverged = False
         obs = self._latency.reset(self._observe())
         info = self._info(self.physics.snapshot(), None, {}) if self._full_info else self._lean_info()
@@ -245,6 +251,9 @@ class HumanoidPushEnv(gym.Env, metaclass=abc.ABCMeta):
         body = self._push_body
         finished = None
         force = None
+        lock = push.config.gait_phase
+        if lock is not None:
+            push.gate = self._gait.matches(*lock)
         per_substep = act.per_substep
         if not per_substep:
             act.apply(m, d)
@@ -280,6 +289,7 @@ class HumanoidPushEnv(gym.Env, metaclass=abc.ABCMeta):
         now = self._warning_counts()
         if d.time < t_end or (now != warned and any(now[i] > warned[i] for i in _DIVERGENCE_WARNINGS)):
             return self._diverged_step(warned)
+        self._gait.update(d.sensordata, d.time)
         obs = self._observe()
         if self._latency.steps:
             obs = self._latency.push(obs).copy()
@@ -334,6 +344,7 @@ class HumanoidPushEnv(gym.Env, metaclass=abc.ABCMeta):
         info = snap.as_info()
         info["time"] = float(self.data.time)
         info["push"] = self._push.state(force, self._push_point())
+        info["gait"] = self._gait.info()
         info["reward_terms"] = terms
         info["actuator"] = self._actuator.info()
         me = self._model_error_info  # fresh containers each step: an info never aliases another
@@ -374,34 +385,3 @@ class HumanoidPushEnv(gym.Env, metaclass=abc.ABCMeta):
         if self._renderer is not None:
             self._renderer.close()
             self._renderer = None
-
-    # --- pickling: rebuild the model from its description, restore the full integration state ---------------
-    def __getstate__(self):
-        state = {k: v for k, v in self.__dict__.items()
-                 if k not in ("model", "data", "physics", "_renderer", "_sensors", "_actuator", "_warning_view",
-                              "_opt")}
-        state["_mj_state"] = self._get_mj_state()
-        skip = getattr(self._actuator, "TRANSIENT", ())  # views into this MjData: rebuilt after unpickling
-        state["_actuator_state"] = {k: v for k, v in self._actuator.__dict__.items() if k not in skip}
-        return state
-
-    def __setstate__(self, state):
-        mj_state = state.pop("_mj_state")
-        actuator_state = state.pop("_actuator_state")
-        self.__dict__.update(state)
-        self._build_sim_keep_push()
-        self._actuator.__dict__.update(actuator_state)
-        mujoco.mj_setState(self.model, self.data, mj_state, mujoco.mjtState.mjSTATE_INTEGRATION)
-        mujoco.mj_forward(self.model, self.data)
-
-    def _get_mj_state(self) -> np.ndarray:
-        spec = mujoco.mjtState.mjSTATE_INTEGRATION
-        out = np.empty(mujoco.mj_stateSize(self.model, spec))
-        mujoco.mj_getState(self.model, self.data, out, spec)
-        return out
-
-    def _build_sim_keep_push(self) -> None:
-        push = self._push
-        self._build_sim()
-        self._push = push
-        self.push_history = push.history

@@ -5,10 +5,15 @@ impulse J (N·s) in a fixed horizontal direction (degrees relative to the robot'
 90 = left) at the pushed body's point, and watches a recovery window after the push ends.
 
 Success rule (:class:`SuccessRule`): no fall and no physics divergence from the reset until
-``recovery_window`` seconds after the push ends, and the horizontal COM speed below ``speed_threshold`` at
-the end of the window (standing). Failure reasons: ``"fall"`` (the env terminated; its
-``info["termination"]`` is kept), ``"fall_before_push"``, ``"diverged"``, ``"not_recovered"`` (still moving
-at the end of the window), ``"policy_error"`` (an exception, NaN or a wrong shape from the policy).
+``recovery_window`` seconds after the push ends, and (criterion ``"rest"``, standing) the horizontal COM speed
+below ``speed_threshold`` at the end of the window; criterion ``"upright"`` (walking) drops the speed test.
+Failure reasons: ``"fall"`` (the env terminated; its ``info["termination"]`` is kept), ``"fall_before_push"``,
+``"diverged"``, ``"not_recovered"`` (still moving at the end of the window), ``"push_not_applied"`` (a
+phase-locked push whose gait phase did not come within ``MAX_PHASE_WAIT``), ``"policy_error"`` (an
+exception, NaN or a wrong shape from the policy).
+
+A phase-locked push (``PushScenario.gait_phase``) starts at the first control step after ``settle_time`` at which
+the env's gait clock is in the named phase; the window is measured from the push's real start.
 """
 
 from __future__ import annotations
@@ -25,7 +30,7 @@ import humanoid_push_envs  # noqa: F401  (registers the ids)
 from humanoid_push_envs.core.errors import ConfigError, PolicyError, check_choice, check_range
 from humanoid_push_envs.core.policy import Policy, as_policy, reset_policy
 from humanoid_push_envs.evaluation.steps import StepCounter
-from humanoid_push_envs.pushes import PULSE_SHAPES
+from humanoid_push_envs.pushes import PULSE_SHAPES, parse_gait_phase
 
 
 @dataclass(frozen=True)
@@ -39,6 +44,9 @@ class PushScenario:
     duration: float = 0.1  # s
     shape: str = "rect"
     settle_time: float = 1.0  # s from reset to the push (standing); for Walk-v0, the push time
+    #: a phase-locked push (MuJoCo envs): "left:0.5" = at 50 % of the left single support (env's F/T gait clock,
+    #: :mod:`humanoid_push_envs.gait`), the first such moment after ``settle_time``; None: at ``settle_time``
+    gait_phase: str | None = None
 
     def __post_init__(self) -> None:
         if self.env_id not in gym.registry:
@@ -52,6 +60,11 @@ class PushScenario:
         check_range("duration", self.duration, 1e-4, 10.0)
         check_choice("shape", self.shape, PULSE_SHAPES)
         check_range("settle_time", self.settle_time, 0.0, 100.0)
+        if self.gait_phase is not None:
+            if self.env_id.startswith("HumanoidPush/LIPM"):
+                raise ConfigError(f"gait_phase={self.gait_phase!r}: the simple-model envs have no feet to time it")
+            support, fraction = parse_gait_phase(self.gait_phase)
+            object.__setattr__(self, "gait_phase", f"{support}:{fraction:g}")
 
     def push_config(self, impulse: float, direction_deg: float) -> dict:
         cfg = {"impulse_range": (impulse, impulse), "direction_deg": direction_deg, "duration": self.duration,
@@ -59,20 +72,32 @@ class PushScenario:
         if not self.env_id.startswith("HumanoidPush/LIPM"):
             cfg["body"] = self.body
             cfg["point"] = self.point
+        if self.gait_phase is not None:
+            cfg["gait_phase"] = self.gait_phase
         return cfg
 
     def as_dict(self) -> dict:
         return dataclasses.asdict(self)
 
 
+#: ``"rest"``: no fall and at rest at the end of the window (standing); ``"upright"``: no fall until the end of
+#: the window (walking, where the robot keeps moving)
+CRITERIA = ("rest", "upright")
+#: the longest wait for a phase-locked push's gait phase after ``settle_time`` (s); a push that never came is a
+#: failure with reason ``"push_not_applied"``
+MAX_PHASE_WAIT = 2.0
+
+
 @dataclass(frozen=True)
 class SuccessRule:
     recovery_window: float = 3.0  # s after the push ends
-    speed_threshold: float = 0.1  # m/s, horizontal COM speed at the end of the window
+    speed_threshold: float = 0.1  # m/s, horizontal COM speed at the end of the window ("rest" only)
+    criterion: str = "rest"
 
     def __post_init__(self) -> None:
         check_range("recovery_window", self.recovery_window, 0.0, 100.0, lo_open=True)
         check_range("speed_threshold", self.speed_threshold, 0.0, 10.0, lo_open=True)
+        check_choice("criterion", self.criterion, CRITERIA)
 
 
 #: The protocol's default success rule (3 s window, 0.1 m/s).
@@ -118,7 +143,8 @@ def run_trial(scenario: PushScenario, policy_factory, impulse: float, direction_
               rule: SuccessRule = DEFAULT_RULE, observer=None) -> TrialRecord:
     """Run one trial. ``policy_factory(env)`` returns a fresh policy (SB3 ``predict`` or a callable);
     ``observer(env, info)``, when given, sees every step (a video recorder, a logger) and changes nothing."""
-    length = scenario.settle_time + scenario.duration + rule.recovery_window + 0.05
+    wait = MAX_PHASE_WAIT if scenario.gait_phase is not None else 0.0
+    length = scenario.settle_time + wait + scenario.duration + rule.recovery_window + 0.05
     env = gym.make(scenario.env_id, **scenario.env_kwargs, push=scenario.push_config(impulse, direction_deg),
                    episode_length_s=length)
     u: Any = env.unwrapped
@@ -126,6 +152,7 @@ def run_trial(scenario: PushScenario, policy_factory, impulse: float, direction_
     push_start = scenario.settle_time
     push_end = push_start + scenario.duration
     window_end = push_end + rule.recovery_window
+    started = scenario.gait_phase is None  # a phase-locked push's times are known once it starts
     try:
         policy = as_policy(policy_factory(env))
         reset_policy(policy)
@@ -156,24 +183,35 @@ def run_trial(scenario: PushScenario, policy_factory, impulse: float, direction_
         if info.get("physics_diverged"):
             reason, detail = "diverged", ",".join(info.get("mujoco_warnings", []))
             break
-        if t >= push_start:
+        if not started:
+            if info["push"]["index"] >= 0:
+                started = True
+                push_start = float(info["push"]["start_time"])
+                push_end = push_start + scenario.duration
+                window_end = push_end + rule.recovery_window
+            elif t >= scenario.settle_time + wait:
+                reason, detail = "push_not_applied", f"gait phase {scenario.gait_phase} not reached by {t:.2f} s"
+                break
+        if started and t >= push_start:
             if com0 is None:
                 com0 = info["com_pos"][:2].copy()
             peak = max(peak, float(np.hypot(*(info["com_pos"][:2] - com0))))
             steps.update(info)
         if terminated:
-            reason = "fall" if t >= push_start else "fall_before_push"
+            reason = "fall" if started and t >= push_start else "fall_before_push"
             detail = info.get("termination")
             break
-        if t >= push_end:
+        if started and t >= push_end:
             speed = float(np.hypot(*info["com_vel"][:2]))
             slow_since = (slow_since if slow_since is not None else t) if speed < rule.speed_threshold else None
-        if t >= window_end - 1e-9 or truncated:
-            if slow_since is None:
+        if (started and t >= window_end - 1e-9) or truncated:
+            if slow_since is None and rule.criterion == "rest":
                 reason = "not_recovered"
             break
     env.close()
     ttr = None if slow_since is None or reason is not None else max(0.0, slow_since - push_end)
+    if not started and reason is None:  # the episode ended before the push could come
+        reason, detail = "push_not_applied", f"gait phase {scenario.gait_phase} not reached by {t:.2f} s"
     return TrialRecord(target_impulse=impulse, impulse=applied, direction_deg=direction_deg, seed=seed,
                        success=reason is None, reason=reason,
                        detail=detail, delta_v=applied / mass, peak_com_offset=peak, steps_taken=steps.count,

@@ -124,10 +124,12 @@ class EvaluationResult:
         d = json.loads(Path(path).read_text())
         if d.get("format_version") != FORMAT_VERSION:
             raise ValueError(f"{path}: unsupported results format {d.get('format_version')!r}")
-        scenario = d["scenario"]
+        # Fields added after a file was written take their defaults (the protocol those runs used).
+        scenario = {"gait_phase": None, **d["scenario"]}
         if scenario.get("point") is not None:
             scenario["point"] = tuple(scenario["point"])
-        return cls(d["policy"], scenario, d["rule"], d["mass"], d["impulses"], d["directions"], d["seeds"],
+        rule = {"criterion": "rest", **d["rule"]}
+        return cls(d["policy"], scenario, rule, d["mass"], d["impulses"], d["directions"], d["seeds"],
                    [TrialRecord(**r) for r in d["records"]], [TrialRecord(**r) for r in d["bisection_records"]],
                    {float(k): v for k, v in d["maxima"].items()}, d["resolution"], d["bisect_success"],
                    d.get("adapter"))

@@ -1,0 +1,83 @@
+"""Settings of the PR-MPC walking policy (SI units; see :mod:`hpe_baselines.walking.policy`)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from hpe_baselines.stepping.config import SteppingConfig
+from humanoid_push_envs.core.errors import ConfigError, check_choice, check_range
+
+
+def _walking_stepping() -> SteppingConfig:
+    return SteppingConfig(replan="every_tick", cop_lead=0.005)
+
+
+@dataclass
+class WalkingConfig:
+    """Attributes (SI units):
+        stepping: the stepping policy underneath: the standing policy before the first step and after
+            stopping, the push-recovery steps while standing, the force controller, the swing and the contact
+            detector. ``replan="every_tick"`` by default: the walking plan is re-optimized on every
+            tick, the swing foot re-targeted (4.6.3's footsteps moved after a push, Fig. 4.6).
+        step_time, double_support_time: the single- and double-support time of each walking step (s; fixed
+            ahead of time, 4.3.1); their sum, the step period, must be a multiple of PR-MPC's dt (0.05 s).
+        lookahead: footsteps planned ahead by the walking PR-MPC (5.6.5: three), 1..3.
+        speed: a fixed commanded forward speed (m/s, along the robot's heading); ``None`` (default): read
+            the env's ``command`` observation (``Walk-v0``), or 0 where there is none.
+        in_place: at a zero command keep stepping in place (4.6.2) instead of stopping to stand.
+        stop_speed: commands with |v| below this are zero (m/s).
+        w_com, w_vel, w_input, w_step: the walking PR-MPC's weights w1-w4 (Eq. 4.17: COM position toward the
+            final feet, COM velocity toward v_des, COP rate, footstep against its reference; with the
+            capture-point objective w_com weighs the capture point and w_vel is unused).
+        max_stance_width: PR-MPC's footstep reach (m).
+        objective: the walking PR-MPC's objective: ``"com"`` (Eq. 4.17 with Ċ_des = v_des; default) or
+            ``"capture_point"`` (Eqs. 4.37-4.40, the thesis's forward walking). **Decision:** Eq. 4.40's goal is
+            constant within each support phase (the stance foot + v_des/ω), so it asks the capture point to
+            stand still through every single support; closed loop on the exact LIPM (0.35 s steps, 3
+            footsteps ahead) it walks at 0.10 m/s for a 0.4 m/s command, while 4.17's velocity term tracks
+            0.2/0.4/0.6 m/s to ±0.005 m/s (measured; see the walking notes). The position term (weight
+            ``w_com``, small) keeps the COM between the final feet laterally.
+        start_shift_time: the double support before the first step of a walk (s; a multiple of PR-MPC's dt):
+            gait initiation needs time to move the COM toward the stance foot (the COP goes to the swing foot
+            first), which the 0.1 s shift between walking steps does not give.
+    """
+
+    stepping: SteppingConfig = field(default_factory=_walking_stepping)
+    step_time: float = 0.25
+    double_support_time: float = 0.1
+    lookahead: int = 3
+    speed: float | None = None
+    in_place: bool = False
+    stop_speed: float = 0.02
+    w_com: float = 0.1
+    w_vel: float = 1.0
+    w_input: float = 1e-3
+    w_step: float = 1e-2
+    max_stance_width: float = 0.5
+    objective: str = "com"
+    start_shift_time: float = 0.3
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.stepping, SteppingConfig):
+            raise ConfigError(f"stepping must be a SteppingConfig, got {type(self.stepping).__name__}")
+        if not isinstance(self.lookahead, int) or not 1 <= self.lookahead <= 3:
+            raise ConfigError(f"lookahead={self.lookahead!r} must be an integer in [1, 3] (footsteps)")
+        if self.speed is not None:
+            check_range("speed", self.speed, -1.0, 2.0)
+        if not isinstance(self.in_place, bool):
+            raise ConfigError(f"in_place={self.in_place!r} must be True or False")
+        check_range("stop_speed", self.stop_speed, 0.0, 0.5)
+        check_range("w_com", self.w_com, 0.0, 1e9)
+        check_range("w_vel", self.w_vel, 0.0, 1e9)
+        check_range("w_input", self.w_input, 0.0, 1e9, lo_open=True)
+        check_range("w_step", self.w_step, 0.0, 1e9)
+        check_range("max_stance_width", self.max_stance_width, 0.2, 3.0)
+        check_range("step_time", self.step_time, 0.05, 2.0)
+        check_range("double_support_time", self.double_support_time, 0.0, 1.0)
+        period = self.step_time + self.double_support_time
+        if abs(period / 0.05 - round(period / 0.05)) > 1e-9:
+            raise ConfigError(f"step_time + double_support_time = {period!r} s must be a multiple of 0.05 s "
+                              "(PR-MPC's dt)")
+        check_range("start_shift_time", self.start_shift_time, 0.05, 2.0)
+        check_choice("objective", self.objective, ("com", "capture_point"))
+        check_choice("stepping.replan", self.stepping.replan, ("touchdown", "every_tick"))

@@ -1,0 +1,188 @@
+"""The PR-MPC walking policy (thesis 4.3.7, 4.6.2-4.6.3, 5.6.5): continuous footstep planning at a commanded
+velocity on the stepping policy's force controller.
+
+    command (obs ``command`` or a fixed speed) -> v_des = v · heading
+    double support (``shift``): PR-MPC with the capture-point walking objective (Eq. 4.40), ``lookahead``
+        footsteps ahead, fixed timing (4.3.1), re-optimized every tick
+    single support (``swing``): the first planned footstep tracked by the swing foot, re-targeted every tick
+        (``stepping.replan="every_tick"``: 4.6.3's footsteps moved after a push)
+    F/T touchdown -> the next step starts at once, the other foot swinging (the manoeuvre clock restarts)
+
+A walk starts from standing when the command is non-zero (the stance foot is the one nearer the capture point)
+and stops when it is zero again: at the next touchdown the walker hands over to the stepping policy's
+``balance`` phase (capture point regulated to the centre of the feet; a push-recovery step when it is outside).
+``in_place=True`` walks in place at a zero command instead (4.6.2: "continuously asking the robot to perform a
+two-step push recovery").
+
+**Gait clock.** ``gait`` (also ``last["gait"]``): ``support`` (``"double"``, or the stance foot ``"left"`` /
+``"right"``), ``stance`` and ``swing`` feet, ``phase`` ∈ [0, 1) through the current step (double support, then
+single support, on the fixed timing) and ``step`` (steps since the walk began); ``phase`` is ``None`` while
+standing.
+
+**Decisions.** The walking plan uses the stepping policy's step timing (one timing for push-recovery steps and
+walking steps); the thesis's walking replanned "just after each touchdown" (5.6.5) — here every tick by default
+(``replan="touchdown"`` is the option), which measured steadier on the humanoid's compliant contacts.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from hpe_baselines.mpc import PRMPC, PRMPCConfig
+from hpe_baselines.mpc.plan import MPCPlan
+from hpe_baselines.stepping.policy import SIDES, SteppingPolicy
+from hpe_baselines.walking.config import WalkingConfig
+from humanoid_push_envs.models.simple import simple_params
+
+#: strategy names of the walking plans, by the foot that swings first
+WALK_STRATEGIES = {"left": "WL", "right": "WR"}
+#: the first step of a walk (the longer gait-initiation shift)
+START_STRATEGIES = {"left": "WL0", "right": "WR0"}
+_WALK_NAMES = {**{v: (k, False) for k, v in WALK_STRATEGIES.items()},
+               **{v: (k, True) for k, v in START_STRATEGIES.items()}}
+
+
+class WalkingPolicy(SteppingPolicy):
+    """PR-MPC walking on a ``"torque"``-mode HumanoidPush env (SB3 ``predict``); see the module docstring.
+
+    ``walking`` is true from the first walking step until the stop; ``gait`` is the gait clock.
+    """
+
+    def __init__(self, env, cfg: WalkingConfig | None = None):
+        self.wcfg = cfg or WalkingConfig()
+        super().__init__(env, self.wcfg.stepping)
+        u = env.unwrapped
+        w = self.wcfg
+        #: the step period T = double + single support (s); PR-MPC plans steps T apart with the weight moved at
+        #: touchdown (4.3.2's instant transfer), and the executed step spends its first ``double_support_time``
+        #: of T in double support before lift-off, so plan and execution share one clock
+        self.cycle = w.step_time + w.double_support_time
+        base = PRMPCConfig(**self.cfg.mpc).replace(
+            objective=w.objective, n_steps=w.lookahead, step_time=self.cycle, replan="every_tick",
+            w_com=w.w_com, w_vel=w.w_vel, w_input=w.w_input, w_step=w.w_step, max_stance_width=w.max_stance_width)
+        p = simple_params(u.desc.params)
+        self.walk = {(side, start): PRMPC(base.replace(first_swing=side, shift_time=w.start_shift_time if start
+                                                       else 0.0), params=p)
+                     for side in SIDES for start in (False, True)}
+        layout = u.obs_layout
+        self._cmd = layout["command"].start if "command" in layout else None
+
+    @classmethod
+    def from_env(cls, env, **kwargs) -> WalkingPolicy:
+        return cls(env, WalkingConfig(**kwargs))
+
+    def reset(self) -> None:
+        super().reset()
+        self.walking = False
+        self.walk_steps = 0
+        self._vd = np.zeros(2)
+        self._speed = 0.0
+
+    # -- the command --------------------------------------------------------------------------------
+    def command(self, obs: np.ndarray) -> float:
+        """Commanded forward speed (m/s): the fixed ``speed``, else the observation's ``command``, else 0."""
+        if self.wcfg.speed is not None:
+            return float(self.wcfg.speed)
+        return 0.0 if self._cmd is None else float(obs[self._cmd])
+
+    def _wants_to_walk(self) -> bool:
+        return abs(self._speed) >= self.wcfg.stop_speed or self.wcfg.in_place
+
+    @staticmethod
+    def _heading(d) -> float:
+        R = d.foot_rot
+        return float(np.mean([math.atan2(r[1, 0], r[0, 0]) for r in R]))
+
+    # -- decisions ----------------------------------------------------------------------------------
+    def _controller(self, strategy: str):
+        if strategy in _WALK_NAMES:
+            return self.walk[_WALK_NAMES[strategy]]
+        return super()._controller(strategy)
+
+    def _liftoff_time(self, plan: MPCPlan) -> float:
+        if plan.strategy in WALK_STRATEGIES.values():
+            return self.wcfg.double_support_time
+        return super()._liftoff_time(plan)
+
+    def _plan_options(self) -> dict:
+        if self.plan_ is not None and self.plan_.strategy in _WALK_NAMES:
+            return {"desired_velocity": self._vd}
+        return {}
+
+    def _decide(self, obs, d, com, com_vel, xi, ev) -> None:
+        speed = self.command(obs)
+        if not math.isfinite(speed):
+            speed = 0.0
+        h = self._heading(d) if self.tasks.heading is None else self.tasks.heading
+        self._speed = speed
+        self._vd = speed * np.array([math.cos(h), math.sin(h)])
+        if self.phase in ("stand", "balance") and self._wants_to_walk():
+            stance = int(np.argmin(np.linalg.norm(d.foot_pos[:, :2] - xi, axis=1)))
+            self._start_step(d, com, com_vel, 1 - stance, start=True)
+            return
+        super()._decide(obs, d, com, com_vel, xi, ev)
+
+    def _start_step(self, d, com, com_vel, swing: int, start: bool = False) -> None:
+        """Plan a walking step with foot ``swing`` swinging first, from now (manoeuvre time 0): ``shift``
+        (``start``: the first step of a walk, after the longer gait-initiation shift)."""
+        lo, hi = self._support_box(d, (0, 1))
+        cop = np.clip(self.last.get("cop_des", com[:2]), lo, hi)
+        plan = self.walk[SIDES[swing], start].plan(self._plan_state(d, com, com_vel, cop), tuple(d.foot_pos[0, :2]),
+                                           tuple(d.foot_pos[1, :2]), 0.0, desired_velocity=self._vd)
+        if not len(plan.footsteps):  # a HOLD plan has no footsteps: keep the current phase this tick
+            return
+        plan.strategy = (START_STRATEGIES if start else WALK_STRATEGIES)[SIDES[swing]]
+        self.plan_, self.t0 = plan, self.t
+        self.phase, self.swing_foot = "shift", swing
+        if not self.walking:  # the walk's direction: the heading at its start, held by torso and feet
+            self.tasks.heading = self._heading(d)
+        self.walking = True
+        if not self.tasks.started:
+            self.tasks.start(d)
+
+    def _touchdown(self, d, com, com_vel, plan: MPCPlan, e: float, diag: dict) -> None:
+        """A walking step's touchdown starts the next step (the other foot) or, at a zero command, the stop."""
+        if not (self.walking and plan.strategy in _WALK_NAMES):
+            return super()._touchdown(d, com, com_vel, plan, e, diag)
+        landed = self.swing_foot
+        assert landed is not None
+        self.walk_steps += 1
+        if self._wants_to_walk():
+            self._land(d, plan, e, diag)
+            self._start_step(d, com, com_vel, 1 - landed)
+        else:
+            self.walking = False
+            super()._touchdown(d, com, com_vel, plan, e, diag)
+
+    # -- the gait clock -----------------------------------------------------------------------------
+    @property
+    def gait(self) -> dict:
+        """The gait clock (see the module docstring)."""
+        if not (self.walking and self.phase in ("shift", "swing") and self.swing_foot is not None):
+            return {"support": "double", "stance": None, "swing": None, "phase": None, "step": self.walk_steps}
+        assert self.plan_ is not None
+        e = self.t - self.t0
+        period = float(self.plan_.touchdown_times[0])  # the first step's double support + swing (s)
+        stance = SIDES[1 - self.swing_foot]
+        return {"support": "double" if self.phase == "shift" else stance, "stance": stance,
+                "swing": SIDES[self.swing_foot], "phase": min(max(e / period, 0.0), 1.0 - 1e-9),
+                "step": self.walk_steps}
+
+    def predict(self, observation, state=None, episode_start=None, deterministic: bool = True):
+        action, state = super().predict(observation, state, episode_start, deterministic)
+        self.last["gait"] = self.gait
+        self.last["desired_velocity"] = self._vd.copy()
+        return action, state
+
+
+def prmpc_walk(env) -> WalkingPolicy:
+    """PR-MPC walking at the env's commanded speed (``Walk-v0``'s ``command``), privileged state; stops to stand
+    at a zero command."""
+    return WalkingPolicy(env)
+
+
+def prmpc_walk_in_place(env) -> WalkingPolicy:
+    """The same, stepping in place at a zero command (4.6.2)."""
+    return WalkingPolicy(env, WalkingConfig(in_place=True))
