@@ -6,12 +6,13 @@ contact detector as the controllers (:mod:`humanoid_push_envs.contact`, with its
 noise-free sensor values, once per control step, and times the phases:
 
 * ``support``: the current support phase; ``time_in_support`` (s) since it began;
-* ``phase``: ``time_in_support`` / the duration of the last *completed* phase of the same kind — 0 at its start,
+* ``phase``: ``time_in_support`` / the duration of the last *completed* phase of the same kind (at least
+  ``MIN_PHASE_DURATION`` long: shorter ones are contact chatter) — 0 at its start,
   about 1 at its expected end (it may pass 1 when a phase lasts longer than the one before); ``None`` until one
   phase of that kind has been seen from start to end (so the stance at reset never counts).
 
 ``matches(support, fraction)`` is what a phase-locked push waits for (:class:`~humanoid_push_envs.pushes.PushConfig`'s
-``gait_phase``): the current phase is ``support`` and its ``phase`` has reached ``fraction``.
+``gait_phase``): true at the one update where ``support``'s ``phase`` reaches ``fraction``.
 """
 
 from __future__ import annotations
@@ -19,6 +20,9 @@ from __future__ import annotations
 from humanoid_push_envs.contact import FootContactDetector
 
 SUPPORTS = ("double", "left", "right", "flight")
+#: a completed phase shorter than this (s) is contact chatter (a foot bouncing at touchdown) and does not set the
+#: expected duration of its kind
+MIN_PHASE_DURATION = 0.05
 
 
 class GaitTracker:
@@ -36,6 +40,7 @@ class GaitTracker:
         self.transitions = 0
         self.contact = (True, True)
         self.now = t
+        self._prev: tuple[str, float | None] = (self.support, None)  # (support, phase) one update ago
 
     def reset(self, sensordata, t: float) -> None:
         """Start an episode from the current sensor values at time ``t`` (s)."""
@@ -46,9 +51,10 @@ class GaitTracker:
     def update(self, sensordata, t: float) -> None:
         """One control step's sensor values at time ``t`` (s)."""
         ev = self.detector.update(sensordata)
+        self._prev = (self.support, self.phase)
         self.now, self.contact = t, ev.contact
         if ev.phase != self.support:
-            if self._complete:
+            if self._complete and t - self.since >= MIN_PHASE_DURATION:
                 self.durations[self.support] = t - self.since
             self.support, self.since, self._complete = ev.phase, t, True
             self.transitions += 1
@@ -59,11 +65,16 @@ class GaitTracker:
         return None if not T else (self.now - self.since) / T
 
     def matches(self, support: str, fraction: float) -> bool:
-        """True when in ``support`` with ``phase`` ≥ ``fraction`` (a completed phase of that kind seen)."""
+        """True at the update where ``support``'s ``phase`` reaches ``fraction`` (a completed phase of that kind
+        seen): the phase is ``support``, ``phase`` ≥ ``fraction`` and it was below at the update before (or the
+        phase began at this update). Once per phase: a push that has to wait goes to the next such phase."""
         if self.support != support or not self._complete:
             return False
         p = self.phase
-        return p is not None and p >= fraction
+        if p is None or p < fraction:
+            return False
+        before, p_before = self._prev
+        return before != support or p_before is None or p_before < fraction
 
     def info(self) -> dict:
         """The ``info["gait"]`` entry (fresh containers)."""

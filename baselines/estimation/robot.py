@@ -36,6 +36,17 @@ class EstimatedState:
     support_origin: np.ndarray  # (3,) in the pelvis-origin frame
 
 
+@dataclass
+class FootMeasurements:
+    """One observation's kinematics and F/T data, in the pelvis-origin world-aligned frame (m, N)."""
+
+    com: np.ndarray  # (3,) COM from forward kinematics
+    soles: np.ndarray  # (2, 3) sole centres, left first
+    cops: np.ndarray  # (2, 2) each foot's COP (the ankle's projection when unloaded)
+    loads: np.ndarray  # (2,) vertical ground loads (N, ≥ 0)
+    force: np.ndarray  # (2,) total horizontal ground force (N)
+
+
 class StateEstimator:
     """One interface for the reference policies: ``reset(obs)``, then ``update(obs) -> EstimatedState``.
 
@@ -56,7 +67,8 @@ class StateEstimator:
         self._filters: list[KalmanFilter] = []
 
     # --- measurements -----------------------------------------------------------------------------
-    def _measure(self, obs: np.ndarray):
+    def measure_feet(self, obs: np.ndarray) -> FootMeasurements:
+        """Kinematics (Eqs. 6.29-6.31) and the per-foot F/T COPs and loads (Eq. 6.33) of one observation."""
         L = self.layout
         q = self.robot.q_from_sensors(obs[L["joint_pos"]], obs[L["imu_quat"]])
         k = self.robot.kinematics(q)
@@ -77,12 +89,14 @@ class StateEstimator:
             fw = R @ f
             fz.append(max(fw[2], 0.0))
             fx.append(fw[:2])
-        loads = np.array(fz)
-        origin = k["soles"].mean(axis=0)
-        total = loads.sum()
-        cop = (np.array(cops)[:, :2] * loads[:, None]).sum(axis=0) / total if total > 1e-6 else origin[:2]
-        force = np.sum(fx, axis=0)  # total horizontal ground force (N), world-aligned
-        return k["com"] - origin, cop - origin[:2], force, origin
+        return FootMeasurements(k["com"], k["soles"], np.array(cops)[:, :2], np.array(fz), np.sum(fx, axis=0))
+
+    def _measure(self, obs: np.ndarray):
+        m = self.measure_feet(obs)
+        origin = m.soles.mean(axis=0)
+        total = m.loads.sum()
+        cop = (m.cops * m.loads[:, None]).sum(axis=0) / total if total > 1e-6 else origin[:2]
+        return m.com - origin, cop - origin[:2], m.force, origin
 
     # --- filter ------------------------------------------------------------------------------------
     def reset(self, obs: np.ndarray) -> EstimatedState:

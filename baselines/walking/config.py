@@ -5,11 +5,13 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from hpe_baselines.stepping.config import SteppingConfig
+from hpe_baselines.wbc.standing import StandingConfig
 from humanoid_push_envs.core.errors import ConfigError, check_choice, check_range
 
 
-def _walking_stepping() -> SteppingConfig:
-    return SteppingConfig(replan="every_tick", cop_lead=0.005)
+def walking_stepping(standing: StandingConfig | None = None) -> SteppingConfig:
+    """The walker's default stepping settings (on ``standing``, default the privileged-state standing policy)."""
+    return SteppingConfig(standing=standing or StandingConfig(), replan="every_tick", cop_lead=0.005)
 
 
 @dataclass
@@ -42,7 +44,7 @@ class WalkingConfig:
             first), which the 0.1 s shift between walking steps does not give.
     """
 
-    stepping: SteppingConfig = field(default_factory=_walking_stepping)
+    stepping: SteppingConfig = field(default_factory=walking_stepping)
     step_time: float = 0.25
     double_support_time: float = 0.1
     lookahead: int = 3

@@ -33,7 +33,8 @@ import numpy as np
 from hpe_baselines.mpc import PRMPC, PRMPCConfig
 from hpe_baselines.mpc.plan import MPCPlan
 from hpe_baselines.stepping.policy import SIDES, SteppingPolicy
-from hpe_baselines.walking.config import WalkingConfig
+from hpe_baselines.walking.config import WalkingConfig, walking_stepping
+from hpe_baselines.wbc.standing import StandingConfig
 from humanoid_push_envs.models.simple import simple_params
 
 #: strategy names of the walking plans, by the foot that swings first
@@ -186,3 +187,9 @@ def prmpc_walk(env) -> WalkingPolicy:
 def prmpc_walk_in_place(env) -> WalkingPolicy:
     """The same, stepping in place at a zero command (4.6.2)."""
     return WalkingPolicy(env, WalkingConfig(in_place=True))
+
+
+def prmpc_walk_estimated(env) -> WalkingPolicy:
+    """The walker on the robot's own sensors: the feet-extension EKF of 6.6 fed by kinematics, IMU and F/T
+    (:class:`~hpe_baselines.wbc.state.FeetEKFState`) instead of the privileged state."""
+    return WalkingPolicy(env, WalkingConfig(stepping=walking_stepping(StandingConfig(state="feet_ekf"))))

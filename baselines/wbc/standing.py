@@ -31,7 +31,7 @@ from hpe_baselines.wbc.contact_forces import ContactForceConfig, ContactForceSol
 from hpe_baselines.wbc.dbfc import DBFC, CopIntegral, task_com_wrench, torso_posture
 from hpe_baselines.wbc.dynamics import ModelMismatch, RobotDynamics
 from hpe_baselines.wbc.hip import HipStrategy
-from hpe_baselines.wbc.state import PrivilegedState, SensorState
+from hpe_baselines.wbc.state import FeetEKFState, PrivilegedState, SensorState
 from hpe_baselines.wbc.weighted_id import WeightedIDConfig, WeightedInverseDynamics
 from humanoid_push_envs.core.capture import capture_point, lipm_omega
 from humanoid_push_envs.core.constants import GRAVITY
@@ -66,7 +66,7 @@ class StandingConfig:
     def __post_init__(self) -> None:
         check_choice("strategy", self.strategy, ("ankle", "hip"))
         check_choice("feedback", self.feedback, ("capture_point", "com_pd"))
-        check_choice("state", self.state, ("privileged", "estimated"))
+        check_choice("state", self.state, ("privileged", "estimated", "feet_ekf"))
         check_choice("hip_plan", self.hip_plan, ("flywheel", "capture_point"))
         for name in ("k_xi", "com_kp", "com_kd", "height_kp", "height_kd", "momentum_damping", "torso_kp",
                      "torso_kd", "joint_kp_scale", "joint_kd_ratio", "cop_ki"):
@@ -108,7 +108,8 @@ class StandingBalancePolicy:
         self.wid = WeightedInverseDynamics(self.dyn, self.limits, WeightedIDConfig(
             weights=cfg.hip_weights, contact=cfg.contact)) if cfg.strategy == "hip" else None
         self.hip = HipStrategy(cfg, self.com_feedback, u.desc.params) if cfg.strategy == "hip" else None
-        self.source = PrivilegedState(env) if cfg.state == "privileged" else SensorState(env)
+        sources = {"privileged": PrivilegedState, "estimated": SensorState, "feet_ekf": FeetEKFState}
+        self.source = sources[cfg.state](env)
         self.cop_integral = CopIntegral(cfg.cop_ki, cfg.cop_t0)
         self.last: dict = {}
         self._height: float | None = None

@@ -13,6 +13,7 @@ Both return Pinocchio (q, v) and the horizontal COM state the balance feedback u
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -41,24 +42,24 @@ class PrivilegedState:
         return RobotState(mujoco_to_pin_q(self.data.qpos), mujoco_velocity_to_pin(self.data.qpos, self.data.qvel))
 
 
-class SensorState:
-    name = "estimated"
+class _SensorQV:
+    """Configuration and velocity from the robot's sensors: joint angles and speeds (differenced when the
+    robot has no joint-speed sensing), IMU orientation and gyro; the base position and linear velocity are
+    left to the subclass."""
 
-    def __init__(self, env, **estimator_kwargs):
-        from hpe_baselines.estimation.robot import StateEstimator
+    estimator: Any  # the subclass's estimator, with reset(obs) and update(obs)
 
+    def __init__(self, env):
         u = env.unwrapped
         self.layout, self.dt = u.obs_layout, u.control_dt
-        self.estimator = StateEstimator(env, **estimator_kwargs)
         self._prev_q: np.ndarray | None = None
 
     def reset(self, obs) -> None:
         self.estimator.reset(np.asarray(obs, float))
         self._prev_q = None
 
-    def read(self, obs, dyn: RobotDynamics) -> RobotState:
+    def _qv(self, obs: np.ndarray, dyn: RobotDynamics) -> tuple[np.ndarray, np.ndarray]:
         L = self.layout
-        obs = np.asarray(obs, float)
         qj = obs[L["joint_pos"]]
         w, x, y, z = obs[L["imu_quat"]] / np.linalg.norm(obs[L["imu_quat"]])
         q = np.zeros(dyn.model.nq)
@@ -72,10 +73,58 @@ class SensorState:
         v = np.zeros(dyn.nv)
         v[3:6] = obs[L["imu_gyro"]]
         v[6:] = qdj
-        # base linear velocity from the no-slip feet: J_b,lin v_lin = −(J v)|_{v_lin = 0}
-        J = np.vstack(dyn.foot_jacobians(q))
-        v[:3] = np.linalg.lstsq(J[:, :3], -J @ v, rcond=None)[0]
+        return q, v
+
+    @staticmethod
+    def _no_slip_velocity(dyn: RobotDynamics, q: np.ndarray, v: np.ndarray, weights=(1.0, 1.0)) -> np.ndarray:
+        """Base linear velocity from feet that do not slip: weighted least squares of J_b,lin v_lin = −(J v)|_{v_lin
+        = 0} over the feet (``weights``: per foot, 0 drops it)."""
+        Js = dyn.foot_jacobians(q)
+        J = np.vstack([w * Ji for w, Ji in zip(weights, Js)])
+        return np.linalg.lstsq(J[:, :3], -J @ v, rcond=None)[0]
+
+
+class SensorState(_SensorQV):
+    name = "estimated"
+
+    def __init__(self, env, **estimator_kwargs):
+        from hpe_baselines.estimation.robot import StateEstimator
+
+        super().__init__(env)
+        self.estimator = StateEstimator(env, **estimator_kwargs)
+
+    def read(self, obs, dyn: RobotDynamics) -> RobotState:
+        obs = np.asarray(obs, float)
+        q, v = self._qv(obs, dyn)
+        v[:3] = self._no_slip_velocity(dyn, q, v)
         dyn.update(q, v)
         est = self.estimator.update(obs)
         origin = 0.5 * (dyn.foot_pos[0, :2] + dyn.foot_pos[1, :2])  # the estimator's support frame origin
         return RobotState(q, v, est.com_pos + origin, est.com_vel, updated=True)
+
+
+class FeetEKFState(_SensorQV):
+    """The robot's sensors through the walking estimator (6.6, :mod:`hpe_baselines.estimation.walking`): the
+    pelvis placed where the feet EKF puts the COM (a world frame in which the loaded foot stays put), the base
+    linear velocity from the loaded feet (each foot weighted by its load share; an unloaded foot swings), the
+    COM position and velocity fed back from the EKF."""
+
+    name = "feet_ekf"
+    MIN_LOAD_SHARE = 0.1  # a foot carrying less of the weight is not used for the no-slip velocity
+
+    def __init__(self, env, **ekf_kwargs):
+        from hpe_baselines.estimation.walking import WalkingStateEstimator
+
+        super().__init__(env)
+        self.estimator = WalkingStateEstimator(env, **ekf_kwargs)
+
+    def read(self, obs, dyn: RobotDynamics) -> RobotState:
+        obs = np.asarray(obs, float)
+        est = self.estimator.update(obs)
+        q, v = self._qv(obs, dyn)
+        q[:3] = est.pelvis
+        a = min(1.0, max(0.0, est.alpha))
+        weights = tuple(w if w >= self.MIN_LOAD_SHARE else 0.0 for w in (a, 1.0 - a))
+        v[:3] = self._no_slip_velocity(dyn, q, v, weights)
+        dyn.update(q, v)
+        return RobotState(q, v, est.com_pos, est.com_vel, updated=True)

@@ -19,14 +19,24 @@ class WalkEnv(HumanoidPushEnv):
             [-1, 2]. ``reset(options={"command_speed": v})`` fixes it for one episode.
         tracking_sigma: width of the speed-tracking kernel (m/s).
 
-    Reward terms: ``alive`` (w), ``velocity_tracking`` = w·exp(-((v_fwd - v_cmd)/σ)²) with v_fwd the COM
-    velocity along the pelvis heading, ``lateral_velocity`` = -w·v_lat², ``upright`` = -w·tilt²,
-    ``effort`` = -w·mean(a²).
+    Reward terms (per control step; each weight w from ``reward_weights``):
+
+    * ``alive`` = w: staying up (an episode ends at a fall, see the base env's fall rule);
+    * ``velocity_tracking`` = w·exp(−((v_fwd − v_cmd)/σ)²): v_fwd the COM velocity along the pelvis heading (m/s),
+      σ = ``tracking_sigma``; 1·w at the commanded speed, w/e at σ off;
+    * ``lateral_velocity`` = −w·v_lat²: COM velocity across the heading (m/s), walking straight;
+    * ``upright`` = −w·tilt²: torso tilt from vertical (rad);
+    * ``foot_slip`` = −w·Σ |v_xy|² over the feet in contact now and at the previous step: the horizontal speed of a
+      loaded sole (m/s, from its displacement over the control step) — a walking gait plants its feet;
+    * ``effort`` = −w·mean(a²): the normalized action.
+
+    The walking reference's return on this reward is reported in the walking notes, next to which RL walkers can
+    be put; all terms are bounded per step except the quadratic penalties, which stay small on a walk.
     """
 
     RESET_OPTIONS = ("command_speed",)
     DEFAULT_REWARD_WEIGHTS = {"alive": 0.5, "velocity_tracking": 1.0, "lateral_velocity": 0.5, "upright": 1.0,
-                              "effort": 0.01}
+                              "foot_slip": 1.0, "effort": 0.01}
 
     def __init__(self, *args, command_speed_range: tuple[float, float] = (0.0, 0.6), tracking_sigma: float = 0.25,
                  **kwargs):
@@ -42,6 +52,11 @@ class WalkEnv(HumanoidPushEnv):
         super().__init__(*args, **kwargs)
         self._kwargs.update(command_speed_range=self.command_speed_range, tracking_sigma=self.tracking_sigma)
 
+    def set_command_speed(self, speed: float) -> None:
+        """Change the commanded forward speed (m/s, in [-1, 2]) from the next observation on, within an episode
+        (a start-stop protocol, a speed schedule); the next reset samples or takes it anew."""
+        self.command_speed = check_range("command_speed", speed, -1.0, 2.0)
+
     def _task_obs_groups(self) -> list[tuple[str, int]]:
         return [("command", 1)]
 
@@ -51,6 +66,7 @@ class WalkEnv(HumanoidPushEnv):
             self.command_speed = check_range("options['command_speed']", options["command_speed"], lo, hi)
         else:
             self.command_speed = float(rng.uniform(*self.command_speed_range))
+        self._prev_feet: tuple[np.ndarray, np.ndarray] | None = None
 
     def _task_obs(self, out: np.ndarray) -> None:
         out[self.obs_layout["command"]] = self.command_speed
@@ -67,10 +83,19 @@ class WalkEnv(HumanoidPushEnv):
         v_fwd = math.cos(h) * v[0] + math.sin(h) * v[1]
         v_lat = -math.sin(h) * v[0] + math.cos(h) * v[1]
         err = (v_fwd - self.command_speed) / self.tracking_sigma
+        feet, contact = np.array(snap.foot_pos[:, :2]), np.array(snap.foot_contact, dtype=bool)
+        slip = 0.0
+        if self._prev_feet is not None:
+            both = contact & self._prev_feet[1]
+            if both.any():
+                v = (feet[both] - self._prev_feet[0][both]) / self.control_dt
+                slip = float(np.sum(v * v))
+        self._prev_feet = (feet, contact)
         return {
             "alive": w["alive"],
             "velocity_tracking": w["velocity_tracking"] * math.exp(-err * err),
             "lateral_velocity": -w["lateral_velocity"] * v_lat * v_lat,
             "upright": -w["upright"] * snap.torso_tilt ** 2,
+            "foot_slip": -w["foot_slip"] * slip,
             "effort": -w["effort"] * float(action @ action) / action.shape[0],
         }

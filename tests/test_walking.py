@@ -1,0 +1,163 @@
+"""The PR-MPC walking policy on Walk-v0 (the walking issue): walking, stopping, phase-locked pushes, robustness."""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+from hpe_baselines.estimation.feet import IVX, IVY
+from hpe_baselines.mpc import PRMPC, PRMPCConfig, lipm_state
+from hpe_baselines.walking.config import WalkingConfig
+from hpe_baselines.walking.policy import WalkingPolicy, prmpc_walk
+from humanoid_push_envs.core.errors import ConfigError
+from humanoid_push_envs.evaluation.walking import gait_statistics, run_walk
+
+POLICY = "hpe_baselines.walking.policy:prmpc_walk"
+
+
+@pytest.mark.slow
+def test_walks_at_the_commanded_speed_with_alternating_uncrossed_steps():
+    r = run_walk(POLICY, "thesis72", 0.4, seed=5, duration=10.0, window=5.0)
+    assert not r.fell, r.reason
+    assert r.mean_speed == pytest.approx(0.4, abs=0.05)
+    assert abs(r.lateral_speed) < 0.05
+    assert r.alternating and not r.crossed
+    assert r.footholds >= 20  # ~0.35 s per step over 10 s
+    assert r.step_length == pytest.approx(0.4 * 0.35, abs=0.03)  # v · step period on a steady walk
+    assert 0.15 <= r.step_width <= 0.3
+
+
+@pytest.mark.slow
+def test_a_zero_command_stops_the_walk_and_the_robot_stands():
+    env = gym.make("HumanoidPush/Walk-v0", model="thesis72", push={"enabled": False}, episode_length_s=10)
+    pol = prmpc_walk(env)
+    obs, info = env.reset(seed=4, options={"command_speed": 0.4})
+    speeds = []
+    for k in range(int(7.0 / 0.0025)):
+        if k == int(4.0 / 0.0025):
+            assert pol.walking and np.hypot(*info["com_vel"][:2]) > 0.2
+            env.unwrapped.set_command_speed(0.0)
+        a, _ = pol.predict(obs)
+        obs, _, term, _, info = env.step(a)
+        assert not term, info.get("termination")
+        if k >= int(4.0 / 0.0025):
+            speeds.append(float(np.hypot(*info["com_vel"][:2])))
+    assert not pol.walking and pol.phase == "balance"
+    assert max(speeds[-int(0.5 / 0.0025):]) < 0.05  # at rest within 3 s of the zero command
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("phase", ["right:0.5", "double:0.5"])
+def test_a_phase_locked_push_lands_in_its_phase(phase):
+    support, fraction = phase.split(":")
+    env = gym.make("HumanoidPush/Walk-v0", model="thesis72", episode_length_s=6, push={
+        "impulse_range": (10, 10), "first_time": 2.0, "gait_phase": phase, "max_pushes": 1, "direction_deg": 90})
+    pol = prmpc_walk(env)
+    obs, info = env.reset(seed=1, options={"command_speed": 0.4})
+    seen = None
+    for _ in range(int(4.0 / 0.0025)):
+        a, _ = pol.predict(obs)
+        obs, _, term, _, info = env.step(a)
+        assert not term
+        if info["push"]["active"] and seen is None:
+            seen = dict(info["gait"])
+    assert seen is not None, "the push never came"
+    T = seen["expected_duration"]
+    assert seen["support"] == support and float(fraction) <= seen["phase"] <= float(fraction) + 2.01 * 0.0025 / T
+    assert env.unwrapped.push_history[0].start_time >= 2.0
+
+
+@pytest.mark.slow
+def test_ten_thousand_ticks_of_random_pushes_no_nan_and_deterministic():
+    def run(ticks: int) -> tuple[np.ndarray, int]:
+        env = gym.make("HumanoidPush/Walk-v0", model="thesis72", episode_length_s=15, command_speed_range=(0.0, 0.6),
+                       push={"impulse_range": (5, 80), "interval_range": (0.8, 1.5), "first_time": 1.5})
+        pol = prmpc_walk(env)
+        obs, _ = env.reset(seed=11)
+        trace, episodes = [], 1
+        for k in range(ticks):
+            a, _ = pol.predict(obs)
+            assert np.all(np.isfinite(a)) and np.all(np.abs(a) <= 1.0)
+            assert np.isfinite(pol.last["timing"]["total"])
+            obs, _, term, trunc, info = env.step(a)
+            trace.append(info["com_pos"].copy())
+            if term or trunc:
+                assert not info["physics_diverged"]
+                obs, _ = env.reset(seed=11 + episodes)
+                pol.reset()
+                episodes += 1
+        return np.array(trace), episodes
+
+    a, n = run(10_000)
+    assert n >= 2  # pushes up to 80 N·s: some episodes end in a fall, cleanly, and the loop goes on
+    b, _ = run(1_500)
+    np.testing.assert_array_equal(a[:1_500], b)
+
+
+def test_the_plan_takes_the_commanded_velocity_per_solve():
+    """desired_velocity per call = the same config value fixed (it is a parameter of the QP)."""
+    X = lipm_state([0.0, 0.0], [0.3, 0.0], [0.0, -0.1])
+    kw = dict(objective="com", n_steps=3, step_time=0.35, shift_time=0.0, first_swing="left")
+    a = PRMPC(PRMPCConfig(**kw, desired_velocity=(0.4, 0.05))).plan(X, (-0.1, 0.125), (0.0, -0.125))
+    b = PRMPC(PRMPCConfig(**kw)).plan(X, (-0.1, 0.125), (0.0, -0.125), desired_velocity=(0.4, 0.05))
+    np.testing.assert_allclose(a.footsteps, b.footsteps, atol=1e-9)
+    assert a.footsteps[-1, 0] > 0.2  # it walks forward
+    with pytest.raises(ConfigError, match="desired_velocity"):
+        PRMPC(PRMPCConfig(**kw)).plan(X, (-0.1, 0.125), (0.0, -0.125), desired_velocity=(np.nan, 0.0))
+
+
+def test_walking_config_errors():
+    with pytest.raises(ConfigError, match="multiple of 0.05"):
+        WalkingConfig(step_time=0.22, double_support_time=0.1)
+    with pytest.raises(ConfigError, match="lookahead"):
+        WalkingConfig(lookahead=4)
+    with pytest.raises(ConfigError, match="objective"):
+        WalkingConfig(objective="zmp")
+
+
+def test_gait_statistics_flags_crossing_and_repeats():
+    ok = [(0.3, "left", 0.1, 0.1), (0.6, "right", 0.2, -0.1), (0.9, "left", 0.3, 0.1)]
+    s = gait_statistics(ok, 0.0, 0.0)
+    assert s["alternating"] and not s["crossed"] and s["step_length"] == pytest.approx(0.1)
+    assert s["step_width"] == pytest.approx(0.2) and s["step_width_std"] == pytest.approx(0.0)
+    crossed = [*ok, (1.2, "right", 0.4, 0.15)]
+    assert gait_statistics(crossed, 0.0, 0.0)["crossed"]
+    assert not gait_statistics([*ok, (1.2, "left", 0.5, 0.1)], 0.0, 0.0)["alternating"]
+
+
+def test_the_gait_clock_of_the_policy():
+    env = gym.make("HumanoidPush/Walk-v0", model="thesis72", push={"enabled": False})
+    pol = WalkingPolicy(env, WalkingConfig(speed=0.3))
+    obs, _ = env.reset(seed=0, options={"command_speed": 0.0})  # the fixed speed wins over the observation
+    assert pol.gait["phase"] is None
+    phases = []
+    for _ in range(400):
+        a, _ = pol.predict(obs)
+        obs, *_ = env.step(a)
+        phases.append((pol.gait["support"], pol.gait["phase"]))
+    assert pol.walking and pol.last["desired_velocity"][0] == pytest.approx(0.3, abs=0.02)
+    assert {s for s, _ in phases} >= {"double", "left"} or {s for s, _ in phases} >= {"double", "right"}
+    assert all(0.0 <= p < 1.0 for _, p in phases if p is not None)
+
+
+@pytest.mark.slow
+def test_walking_on_the_feet_ekf_estimate():
+    """The walker on its own sensors (6.6 feet EKF): it walks, and the estimated COM velocity and COM-to-feet
+    offset track the truth (the absolute position drifts: leg odometry cannot observe it)."""
+    errs = []
+
+    def observer(env, info, pol):
+        d = pol.stand.dyn
+        rel_est = d.com[:2] - d.foot_pos[:, :2].mean(axis=0)
+        rel_true = info["com_pos"][:2] - info["foot_pos"][:, :2].mean(axis=0)
+        vel_est = pol.stand.source.estimator.ekf.x[[IVX, IVY]]
+        errs.append(np.r_[rel_est - rel_true, vel_est - info["com_vel"][:2]])
+
+    r = run_walk("hpe_baselines.walking.policy:prmpc_walk_estimated", "thesis72", 0.3, seed=2, duration=6.0,
+                 window=3.0, observer=observer)
+    assert not r.fell, r.reason
+    assert r.mean_speed == pytest.approx(0.3, abs=0.06)
+    e = np.array(errs[400:])
+    rms = np.sqrt((e ** 2).mean(axis=0))
+    assert np.all(rms[:2] < 0.005) and np.all(rms[2:] < 0.06), rms
