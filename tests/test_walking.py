@@ -161,3 +161,18 @@ def test_walking_on_the_feet_ekf_estimate():
     e = np.array(errs[400:])
     rms = np.sqrt((e ** 2).mean(axis=0))
     assert np.all(rms[:2] < 0.005) and np.all(rms[2:] < 0.06), rms
+
+
+def test_hpe_walk_cli(tmp_path, capsys):
+    from humanoid_push_envs.apps.walk import main
+
+    assert main(["table", "--commands", "0.3", "--seeds", "0", "--duration", "1.5", "--window", "0.5",
+                 "--workers", "1", "--out", str(tmp_path / "t")]) == 0
+    out = capsys.readouterr().out
+    assert "| thesis72 | 0.30 | 0 | no |" in out and (tmp_path / "t" / "walks.json").is_file()
+    assert main(["plot", "--command", "0.3", "--duration", "2.0", "--push", "5", "--push-time", "1.0",
+                 "--gait-phase", "right:0.5", "--out", str(tmp_path / "p")]) == 0
+    assert (tmp_path / "p" / "walk.png").stat().st_size > 10_000
+    out = capsys.readouterr().out
+    assert "pushes: [{'index': 0" in out and "'direction_deg': 90.0" in out  # the push came (phase-locked)
+    assert main(["plot", "--gait-phase", "hop:0.5", "--push", "5", "--out", str(tmp_path / "q")]) == 2

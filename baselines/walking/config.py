@@ -28,6 +28,10 @@ class WalkingConfig:
             the env's ``command`` observation (``Walk-v0``), or 0 where there is none.
         in_place: at a zero command keep stepping in place (4.6.2) instead of stopping to stand.
         stop_speed: commands with |v| below this are zero (m/s).
+        max_acceleration: the desired velocity follows the command at most this fast (m/s²; ``None``: at once).
+            4.6.3 ramped the command "slowly ... from zero to 0.4 m/s and back to zero"; a step change from
+            standing made the first step overshoot (0.8 m/s after 1 s for a 0.4 m/s command on primus) and the
+            walk fall sideways.
         w_com, w_vel, w_input, w_step: the walking PR-MPC's weights w1-w4 (Eq. 4.17: COM position toward the
             final feet, COM velocity toward v_des, COP rate, footstep against its reference; with the
             capture-point objective w_com weighs the capture point and w_vel is unused).
@@ -51,6 +55,7 @@ class WalkingConfig:
     speed: float | None = None
     in_place: bool = False
     stop_speed: float = 0.02
+    max_acceleration: float | None = 0.5
     w_com: float = 0.1
     w_vel: float = 1.0
     w_input: float = 1e-3
@@ -69,6 +74,8 @@ class WalkingConfig:
         if not isinstance(self.in_place, bool):
             raise ConfigError(f"in_place={self.in_place!r} must be True or False")
         check_range("stop_speed", self.stop_speed, 0.0, 0.5)
+        if self.max_acceleration is not None:
+            check_range("max_acceleration", self.max_acceleration, 0.0, 100.0, lo_open=True)
         check_range("w_com", self.w_com, 0.0, 1e9)
         check_range("w_vel", self.w_vel, 0.0, 1e9)
         check_range("w_input", self.w_input, 0.0, 1e9, lo_open=True)
