@@ -176,3 +176,13 @@ def test_hpe_walk_cli(tmp_path, capsys):
     out = capsys.readouterr().out
     assert "pushes: [{'index': 0" in out and "'direction_deg': 90.0" in out  # the push came (phase-locked)
     assert main(["plot", "--gait-phase", "hop:0.5", "--push", "5", "--out", str(tmp_path / "q")]) == 2
+
+
+def test_the_walking_objective_on_the_exact_lipm():
+    """The decision behind ``objective="com"``: on the LIPM, Eq. 4.17's velocity term walks at the command, Eq.
+    4.40's capture-point goal (constant within a support phase) far below it."""
+    from hpe_baselines.walking.lipm import lipm_walk_speed
+
+    vx, vy = lipm_walk_speed(0.4, "com", w_com=0.1, duration=5.0)
+    assert vx == pytest.approx(0.4, abs=0.01) and abs(vy) < 0.01
+    assert lipm_walk_speed(0.4, "capture_point", duration=5.0)[0] < 0.2

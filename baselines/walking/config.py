@@ -40,8 +40,8 @@ class WalkingConfig:
             ``"capture_point"`` (Eqs. 4.37-4.40, the thesis's forward walking). **Decision:** Eq. 4.40's goal is
             constant within each support phase (the stance foot + v_des/ω), so it asks the capture point to
             stand still through every single support; closed loop on the exact LIPM (0.35 s steps, 3
-            footsteps ahead) it walks at 0.10 m/s for a 0.4 m/s command, while 4.17's velocity term tracks
-            0.2/0.4/0.6 m/s to ±0.005 m/s (measured; see the walking notes). The position term (weight
+            footsteps ahead; ``python -m hpe_baselines.walking.lipm``) it walks at 0.004/0.097/0.318 m/s for
+            commands of 0.2/0.4/0.6 m/s, 4.17's velocity term at 0.203/0.401/0.600 m/s. The position term (weight
             ``w_com``, small) keeps the COM between the final feet laterally.
         start_shift_time: the double support before the first step of a walk (s; a multiple of PR-MPC's dt):
             gait initiation needs time to move the COM toward the stance foot (the COP goes to the swing foot
@@ -88,5 +88,8 @@ class WalkingConfig:
             raise ConfigError(f"step_time + double_support_time = {period!r} s must be a multiple of 0.05 s "
                               "(PR-MPC's dt)")
         check_range("start_shift_time", self.start_shift_time, 0.05, 2.0)
+        if abs(self.start_shift_time / 0.05 - round(self.start_shift_time / 0.05)) > 1e-9:
+            raise ConfigError(f"start_shift_time={self.start_shift_time!r} s must be a multiple of 0.05 s "
+                              "(PR-MPC's dt)")
         check_choice("objective", self.objective, ("com", "capture_point"))
         check_choice("stepping.replan", self.stepping.replan, ("touchdown", "every_tick"))

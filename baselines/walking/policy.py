@@ -1,27 +1,30 @@
 """The PR-MPC walking policy (thesis 4.3.7, 4.6.2-4.6.3, 5.6.5): continuous footstep planning at a commanded
 velocity on the stepping policy's force controller.
 
-    command (obs ``command`` or a fixed speed) -> v_des = v · heading
-    double support (``shift``): PR-MPC with the capture-point walking objective (Eq. 4.40), ``lookahead``
-        footsteps ahead, fixed timing (4.3.1), re-optimized every tick
-    single support (``swing``): the first planned footstep tracked by the swing foot, re-targeted every tick
-        (``stepping.replan="every_tick"``: 4.6.3's footsteps moved after a push)
+    command (obs ``command`` or a fixed speed), ramped (``max_acceleration``) -> v_des = v · walk heading
+    double support (``shift``, the first ``double_support_time`` of each step period): PR-MPC (Eq. 4.17 with its
+        velocity term toward v_des, ``lookahead`` footsteps ahead, fixed timing 4.3.1), re-optimized every tick
+    single support (``swing``): the first planned footstep tracked by the swing foot, re-optimized and
+        re-targeted every tick (``stepping.replan="every_tick"``: 4.6.3's footsteps moved after a push)
     F/T touchdown -> the next step starts at once, the other foot swinging (the manoeuvre clock restarts)
 
-A walk starts from standing when the command is non-zero (the stance foot is the one nearer the capture point)
-and stops when it is zero again: at the next touchdown the walker hands over to the stepping policy's
-``balance`` phase (capture point regulated to the centre of the feet; a push-recovery step when it is outside).
-``in_place=True`` walks in place at a zero command instead (4.6.2: "continuously asking the robot to perform a
-two-step push recovery").
+A walk starts from standing when the command is non-zero (the stance foot is the one nearer the capture point;
+a ``start_shift_time`` gait-initiation shift) and stops when it is zero again: at the next touchdown the walker
+hands over to the stepping policy's ``balance`` phase (capture point regulated to the centre of the feet; a
+push-recovery step when it is outside). ``in_place=True`` walks in place at a zero command instead (4.6.2:
+"continuously asking the robot to perform a two-step push recovery").
 
 **Gait clock.** ``gait`` (also ``last["gait"]``): ``support`` (``"double"``, or the stance foot ``"left"`` /
 ``"right"``), ``stance`` and ``swing`` feet, ``phase`` ∈ [0, 1) through the current step (double support, then
-single support, on the fixed timing) and ``step`` (steps since the walk began); ``phase`` is ``None`` while
-standing.
+single support, on the planned timing) and ``step`` (steps since the walk began); ``phase`` is ``None`` while
+standing. (The env's own clock, ``info["gait"]``, comes from the F/T sensors and times each support phase
+separately.)
 
-**Decisions.** The walking plan uses the stepping policy's step timing (one timing for push-recovery steps and
-walking steps); the thesis's walking replanned "just after each touchdown" (5.6.5) — here every tick by default
-(``replan="touchdown"`` is the option), which measured steadier on the humanoid's compliant contacts.
+**Decisions** (see :class:`WalkingConfig` for the objective, the ramp and the timing): the walking plan is
+re-optimized on every tick, not only "just after each touchdown" as in 5.6.5 (``stepping.replan="touchdown"`` is
+the option): both walk (0.392 m/s for a 0.4 m/s command, thesis72, seeds 0 and 1), but a 30 N·s push to the
+right at mid left single support falls when the footstep is fixed at lift-off and is recovered when it is
+re-targeted (measured). The walk's direction is its heading at the start, held by the torso and the swing feet.
 """
 
 from __future__ import annotations
