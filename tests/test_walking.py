@@ -186,3 +186,21 @@ def test_the_walking_objective_on_the_exact_lipm():
     vx, vy = lipm_walk_speed(0.4, "com", w_com=0.1, duration=5.0)
     assert vx == pytest.approx(0.4, abs=0.01) and abs(vy) < 0.01
     assert lipm_walk_speed(0.4, "capture_point", duration=5.0)[0] < 0.2
+
+
+@pytest.mark.slow
+def test_a_push_toward_the_staying_foot_makes_the_other_foot_step():
+    """In double support, pushed toward the side of the foot due to stay, the walker swings that foot instead
+    (Multi-Strategy PR-MPC inside the walk) and recovers."""
+    switching = "hpe_baselines.walking.policy:prmpc_walk_switch_feet"
+    pols: list = []
+    keep = lambda env, info, pol: pols.append(pol) if len(pols) == n else None  # noqa: E731
+    n = 0
+    r = run_walk(switching, "thesis72", 0.4, seed=0, duration=4.0, window=1.0, observer=keep)
+    assert not r.fell and pols[0].foot_switches == 0  # unpushed, the feet alternate
+    n = 1
+    push = {"impulse_range": (25, 25), "direction_deg": 270, "max_pushes": 1, "first_time": 3.0,
+            "gait_phase": "double:0.5"}
+    r = run_walk(switching, "thesis72", 0.4, seed=0, duration=6.5, window=1.0, push=push, observer=keep)
+    assert not r.fell and len(r.pushes) == 1
+    assert pols[1].foot_switches >= 1

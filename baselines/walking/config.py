@@ -63,6 +63,7 @@ class WalkingConfig:
     max_stance_width: float = 0.5
     objective: str = "com"
     start_shift_time: float = 0.3
+    switch_ratio: float = 0.0
 
     def __post_init__(self) -> None:
         if not isinstance(self.stepping, SteppingConfig):
@@ -91,5 +92,6 @@ class WalkingConfig:
         if abs(self.start_shift_time / 0.05 - round(self.start_shift_time / 0.05)) > 1e-9:
             raise ConfigError(f"start_shift_time={self.start_shift_time!r} s must be a multiple of 0.05 s "
                               "(PR-MPC's dt)")
+        check_range("switch_ratio", self.switch_ratio, 0.0, 1.0)
         check_choice("objective", self.objective, ("com", "capture_point"))
         check_choice("stepping.replan", self.stepping.replan, ("touchdown", "every_tick"))

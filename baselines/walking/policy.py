@@ -83,6 +83,7 @@ class WalkingPolicy(SteppingPolicy):
         self.walk_steps = 0
         self._vd = np.zeros(2)
         self._speed = 0.0
+        self.foot_switches = 0
 
     # -- the command --------------------------------------------------------------------------------
     def command(self, obs: np.ndarray) -> float:
@@ -130,6 +131,24 @@ class WalkingPolicy(SteppingPolicy):
             self._start_step(d, com, com_vel, 1 - stance, start=True)
             return
         super()._decide(obs, d, com, com_vel, xi, ev)
+        if self.phase == "shift" and self.wcfg.switch_ratio > 0 and self.plan_ is not None \
+                and self.plan_.strategy in WALK_STRATEGIES.values():
+            self._maybe_switch_foot(d, com, com_vel)
+
+    def _maybe_switch_foot(self, d, com, com_vel) -> None:
+        """Multi-Strategy PR-MPC (4.4) within the walk: before lift-off, plan the step with the other foot too
+        (the same manoeuvre time) and swing that one instead when its plan costs less than ``switch_ratio`` times
+        the current one's — after a push toward the side of the foot due to stay, it is the foot to move."""
+        plan, i = self.plan_, self.swing_foot
+        assert plan is not None and i is not None
+        other = SIDES[1 - i]
+        cop = self.last.get("cop_des", com[:2])
+        alt = self.walk[other, False].plan(self._plan_state(d, com, com_vel, cop), tuple(d.foot_pos[0, :2]),
+                                           tuple(d.foot_pos[1, :2]), self.t - self.t0, desired_velocity=self._vd)
+        if alt.ok and len(alt.footsteps) == len(plan.footsteps) and alt.cost < self.wcfg.switch_ratio * plan.cost:
+            alt.strategy = WALK_STRATEGIES[other]
+            self.plan_, self.swing_foot = alt, 1 - i
+            self.foot_switches += 1
 
     def _start_step(self, d, com, com_vel, swing: int, start: bool = False) -> None:
         """Plan a walking step with foot ``swing`` swinging first, from now (manoeuvre time 0): ``shift``
@@ -199,3 +218,9 @@ def prmpc_walk_estimated(env) -> WalkingPolicy:
     """The walker on the robot's own sensors: the feet-extension EKF of 6.6 fed by kinematics, IMU and F/T
     (:class:`~hpe_baselines.wbc.state.FeetEKFState`) instead of the privileged state."""
     return WalkingPolicy(env, WalkingConfig(stepping=walking_stepping(StandingConfig(state="feet_ekf"))))
+
+
+def prmpc_walk_switch_feet(env) -> WalkingPolicy:
+    """The walker with the within-walk foot choice (``switch_ratio=0.5``, Multi-Strategy PR-MPC in each double
+    support)."""
+    return WalkingPolicy(env, WalkingConfig(switch_ratio=0.5))
