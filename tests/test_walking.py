@@ -194,7 +194,7 @@ def test_a_push_toward_the_staying_foot_makes_the_other_foot_step():
     (Multi-Strategy PR-MPC inside the walk) and recovers."""
     switching = "hpe_baselines.walking.policy:prmpc_walk_switch_feet"
     pols: list = []
-    keep = lambda env, info, pol: pols.append(pol) if len(pols) == n else None  # noqa: E731
+    keep = lambda env, info, pol: pols.append(pol) if len(pols) == n else None
     n = 0
     r = run_walk(switching, "thesis72", 0.4, seed=0, duration=4.0, window=1.0, observer=keep)
     assert not r.fell and pols[0].foot_switches == 0  # unpushed, the feet alternate
