@@ -232,6 +232,6 @@ class PushScheduler:
             "target_impulse": self._impulse if self.index >= 0 else 0.0,
             "direction_deg": self._direction if self.index >= 0 else 0.0,
             "index": self.index,
-            "start_time": self._start if self.index >= 0 else math.nan,
+            "start_time": self._start if self.index >= 0 else None,  # s; None before the first push
             "next_start": self.next_start,
         }

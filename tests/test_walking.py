@@ -183,7 +183,7 @@ def test_the_walking_objective_on_the_exact_lipm():
     4.40's capture-point goal (constant within a support phase) far below it."""
     from hpe_baselines.walking.lipm import lipm_walk_speed
 
-    vx, vy = lipm_walk_speed(0.4, "com", w_com=0.1, duration=5.0)
+    vx, vy = lipm_walk_speed(0.4, "com", weights={"w_com": 0.1}, duration=5.0)
     assert vx == pytest.approx(0.4, abs=0.01) and abs(vy) < 0.01
     assert lipm_walk_speed(0.4, "capture_point", duration=5.0)[0] < 0.2
 

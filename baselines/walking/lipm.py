@@ -21,11 +21,12 @@ from humanoid_push_envs.models.simple import simple_params
 
 def lipm_walk_speed(speed: float, objective: str = "com", period: float = 0.35, lookahead: int = 3,
                     params: str = "thesis72", duration: float = 8.0, sim_dt: float = 0.01,
-                    **weights) -> tuple[float, float]:
-    """(mean forward, mean lateral) COM velocity (m/s) of PR-MPC walking at ``speed`` on the LIPM."""
+                    weights: dict[str, float] | None = None) -> tuple[float, float]:
+    """(mean forward, mean lateral) COM velocity (m/s) of PR-MPC walking at ``speed`` on the LIPM; ``weights``:
+    PR-MPC weight overrides (``w_com``, ...)."""
     check_range("duration", duration, 1.0, 100.0)
     p = simple_params(params)
-    cfg = PRMPCConfig(objective=objective, n_steps=lookahead, step_time=period, shift_time=0.0, **weights)
+    cfg = PRMPCConfig(objective=objective, n_steps=lookahead, step_time=period, shift_time=0.0, **(weights or {}))
     mpcs = {s: PRMPC(cfg.replace(first_swing=s), params=p) for s in ("left", "right")}
     sysd = lipm(p).discretize(sim_dt)
     half = np.array([mpcs["left"].cfg.foot_half_length, mpcs["left"].cfg.foot_half_width])
@@ -50,7 +51,7 @@ def main() -> None:
     print("| objective | 0.2 m/s | 0.4 m/s | 0.6 m/s |")
     print("|---|---|---|---|")
     for objective, weights in (("com", {"w_com": 0.1}), ("capture_point", {})):
-        cells = [f"{lipm_walk_speed(v, objective, **weights)[0]:.3f}" for v in (0.2, 0.4, 0.6)]
+        cells = [f"{lipm_walk_speed(v, objective, weights=weights)[0]:.3f}" for v in (0.2, 0.4, 0.6)]
         print(f"| {objective} | " + " | ".join(cells) + " |")
 
 
