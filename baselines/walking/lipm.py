@@ -11,6 +11,8 @@ second half of the run.
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from hpe_baselines.mpc import PRMPC, PRMPCConfig, lipm_state
@@ -21,7 +23,7 @@ from humanoid_push_envs.models.simple import simple_params
 
 def lipm_walk_speed(speed: float, objective: str = "com", period: float = 0.35, lookahead: int = 3,
                     params: str = "thesis72", duration: float = 8.0, sim_dt: float = 0.01,
-                    weights: dict[str, float] | None = None) -> tuple[float, float]:
+                    weights: dict[str, Any] | None = None) -> tuple[float, float]:
     """(mean forward, mean lateral) COM velocity (m/s) of PR-MPC walking at ``speed`` on the LIPM; ``weights``:
     PR-MPC weight overrides (``w_com``, ...)."""
     check_range("duration", duration, 1.0, 100.0)
