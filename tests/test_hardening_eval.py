@@ -99,8 +99,11 @@ def test_signals_stop_the_sweep_and_its_workers(tmp_path, sig):
     cmd = [sys.executable, "-m", "humanoid_push_envs.apps.evaluate", "--policy", "tests.helpers.policies:sleepy",
            "--env", "HumanoidPush/LIPM-v0", "--directions", "4", "--seeds", "0", "1", "--impulses", "5",
            "--no-bisect", "--workers", "2", "--quiet", "--out", str(tmp_path)]
+    # The child starts with the default SIGINT disposition whatever this test process inherited (an ignored SIGINT
+    # would stay ignored across exec, and Ctrl-C would then mean nothing to the sweep).
     proc = subprocess.Popen(cmd, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                            env={**os.environ, "PYTHONPATH": str(ROOT)})
+                            env={**os.environ, "PYTHONPATH": str(ROOT)},
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     deadline = time.time() + 60
     children: list[int] = []
     while time.time() < deadline and not children:  # wait for the workers
@@ -108,11 +111,16 @@ def test_signals_stop_the_sweep_and_its_workers(tmp_path, sig):
         children = [int(p) for p in subprocess.run(["pgrep", "-P", str(proc.pid)], capture_output=True,
                                                    text=True).stdout.split()]
     assert children
-    time.sleep(3.0)
-    children = [int(p) for p in subprocess.run(["pgrep", "-P", str(proc.pid)], capture_output=True,
-                                               text=True).stdout.split()]
-    workers = [c for c in children if "spawn_main" in _cmdline(c)]
+    workers: list[int] = []
+    while time.time() < deadline:  # until both workers run trials (imports done, CPU spent), however loaded the host
+        time.sleep(0.5)
+        children = [int(p) for p in subprocess.run(["pgrep", "-P", str(proc.pid)], capture_output=True,
+                                                   text=True).stdout.split()]
+        workers = [c for c in children if "spawn_main" in _cmdline(c)]
+        if len(workers) == 2 and all(_cpu_seconds(c) > 0.3 for c in workers):
+            break
     assert workers, [_cmdline(c) for c in children]
+    time.sleep(1.0)
     proc.send_signal(sig)
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == 130, err
@@ -123,6 +131,15 @@ def test_signals_stop_the_sweep_and_its_workers(tmp_path, sig):
             break
         time.sleep(0.1)
     assert not alive, f"orphaned processes {[(c, _cmdline(c)) for c in alive]}"
+
+
+def _cpu_seconds(pid: int) -> float:
+    """User + system CPU time of a process (s), 0 when it is gone."""
+    try:
+        fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    except OSError:
+        return 0.0
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
 
 
 def _cmdline(pid: int) -> str:
