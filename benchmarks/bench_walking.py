@@ -12,15 +12,15 @@ the env step. One process, one core; median and p99 in µs.
 from __future__ import annotations
 
 import argparse
-import time
 
 import gymnasium as gym
 import numpy as np
+from bench_wbc import run
 
 import humanoid_push_envs  # noqa: F401
 from hpe_baselines.walking import policy as walking
 
-PARTS = ("state", "plan", "force")
+PARTS = {"state": "state", "plan": "plan", "force": "force"}
 
 
 def main() -> None:
@@ -29,33 +29,17 @@ def main() -> None:
     ap.add_argument("--warmup", type=float, default=2.0)
     ap.add_argument("--policy", default="prmpc_walk", choices=("prmpc_walk", "prmpc_walk_estimated"))
     args = ap.parse_args()
+    warm = round(args.warmup / 0.0025)
     env = gym.make("HumanoidPush/Walk-v0", model="thesis72", push={"enabled": False},
-                   episode_length_s=args.warmup + args.ticks * 0.0025 + 1.0)
-    pol = getattr(walking, args.policy)(env)
-    obs, _ = env.reset(seed=0, options={"command_speed": 0.4})
-    warm = []
-    for _ in range(round(args.warmup / 0.0025)):
-        t0 = time.perf_counter()
-        a, _ = pol.predict(obs)
-        warm.append(time.perf_counter() - t0)
-        obs, *_ = env.step(a)
-    rows, step, total = [], [], []
-    for _ in range(args.ticks):
-        t0 = time.perf_counter()
-        a, _ = pol.predict(obs)
-        t1 = time.perf_counter()
-        obs, _, term, trunc, _ = env.step(a)
-        step.append(time.perf_counter() - t1)
-        total.append(t1 - t0)
-        rows.append([pol.last["timing"][k] for k in PARTS])
-        if term or trunc:
-            raise SystemExit("the walker fell during the benchmark")
-    r = np.array(rows)
+                   command_speed_range=(0.4, 0.4), episode_length_s=(warm + args.ticks) * 0.0025 + 1.0)
+    times = run(getattr(walking, args.policy), args.ticks, PARTS, env=env, warmup=warm)
+    labels = {"predict": "predict (whole tick)", "env step": "env step (same run)",
+              "warm-up": "warm-up ticks (phase QPs built)"}
     print(f"| {args.policy} | part | median (µs) | p99 (µs) |")
     print("|---|---|---|---|")
-    for name, ts in (*((p, r[:, i]) for i, p in enumerate(PARTS)), ("predict (whole tick)", np.array(total)),
-                     ("env step (same run)", np.array(step)), ("warm-up ticks (phase QPs built)", np.array(warm))):
-        print(f"| | {name} | {np.median(ts) * 1e6:.0f} | {np.percentile(ts, 99) * 1e6:.0f} |")
+    for key in (*PARTS.values(), "predict", "env step", "warm-up"):
+        ts = times[key]
+        print(f"| | {labels.get(key, key)} | {np.median(ts) * 1e6:.0f} | {np.percentile(ts, 99) * 1e6:.0f} |")
 
 
 if __name__ == "__main__":

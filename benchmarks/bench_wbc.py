@@ -32,15 +32,19 @@ def _env(impulse: float = 15.0, seconds: float = 60.0):
 
 
 def run(make_policy, ticks: int, parts: dict[str, str] | None = None, impulse: float = 15.0,
-        seconds: float = 60.0) -> dict[str, np.ndarray]:
-    """Drive ``ticks`` control ticks (resetting with the same seed after a fall or the episode end); times of
-    predict, env step and each ``last["timing"]`` part (s)."""
+        seconds: float = 60.0, env=None, warmup: int = 0) -> dict[str, np.ndarray]:
+    """Drive ``warmup`` + ``ticks`` control ticks (resetting with the same seed after a fall or the episode end);
+    times of predict, env step and each ``last["timing"]`` part (s) over the last ``ticks``, and of the warm-up
+    ticks' predict under ``"warm-up"``. ``env``: a made env (default: thesis72 Stand-v0 with one forward push of
+    ``impulse`` N·s at 0.5 s, ``seconds`` long)."""
     parts = STANDING_PARTS if parts is None else parts
-    env = _env(impulse, seconds)
+    env = _env(impulse, seconds) if env is None else env
     pol = make_policy(env)
     obs, _ = env.reset(seed=0)
-    rows, total, step = [], [], []
-    for _ in range(ticks):
+    rows, total, step, warm = [], [], [], []
+    for k in range(warmup + ticks):
+        if k == warmup:
+            warm, rows, total, step = total, [], [], []
         t0 = time.perf_counter()
         a, _ = pol.predict(obs)
         t1 = time.perf_counter()
@@ -53,6 +57,8 @@ def run(make_policy, ticks: int, parts: dict[str, str] | None = None, impulse: f
             obs, _ = env.reset(seed=0)
     env.close()
     out = {"predict": np.array(total), "env step": np.array(step)}
+    if warmup:
+        out["warm-up"] = np.array(warm)
     if rows:
         r = np.array(rows)
         out.update({label: r[:, i] for i, label in enumerate(parts.values())})

@@ -289,7 +289,8 @@ class HumanoidPushEnv(PicklableSim, gym.Env, metaclass=abc.ABCMeta):
         now = self._warning_counts()
         if d.time < t_end or (now != warned and any(now[i] > warned[i] for i in _DIVERGENCE_WARNINGS)):
             return self._diverged_step(warned)
-        self._gait.update(d.sensordata, d.time)
+        if self._full_info or lock is not None:  # its readers: info["gait"] and phase-locked pushes
+            self._gait.update(d.sensordata, d.time)
         obs = self._observe()
         if self._latency.steps:
             obs = self._latency.push(obs).copy()

@@ -7,6 +7,7 @@ simulation (``_build_sim``) and restores MuJoCo's integration state bitwise.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import Any
 
 import mujoco
@@ -22,9 +23,7 @@ class PicklableSim:
     _push: Any
     _gait: Any
     push_history: list
-
-    def _build_sim(self) -> None:  # pragma: no cover - provided by the env
-        raise NotImplementedError
+    _build_sim: Callable[[], None]  # the env's: builds model, data, physics, sensors and actuator
 
     def __getstate__(self):
         state = {k: v for k, v in self.__dict__.items()
