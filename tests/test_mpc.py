@@ -148,6 +148,18 @@ def test_quintic_com_spline_is_c2_and_interpolates():
             np.testing.assert_allclose(qb, qa, atol=1e-4)
     # the COM acceleration at knots obeys the LIPM, ẍ = ω²(x − x_c)
     np.testing.assert_allclose(plan.com_acc, THESIS72.omega ** 2 * (plan.com - plan.cop), atol=1e-9)
+    # between knots: one quintic per interval, velocity and acceleration its derivatives (central differences,
+    # error O(h²) times the 3rd/4th derivative), and a quintic's 6th difference vanishes
+    h = 1e-4
+    for t in np.linspace(plan.t[2] + 0.003, plan.t[3] - 0.003, 5):
+        p, v, a = plan.com_at(t)
+        pm, vm, _ = plan.com_at(t - h)
+        pp, vp, _ = plan.com_at(t + h)
+        np.testing.assert_allclose((pp - pm) / (2 * h), v, atol=1e-6)
+        np.testing.assert_allclose((vp - vm) / (2 * h), a, atol=1e-4)
+    ts = plan.t[4] + np.linspace(0.0, 1.0, 7) * (plan.t[5] - plan.t[4])
+    xs = np.array([plan.com_at(t)[0] for t in ts])
+    np.testing.assert_allclose(np.diff(xs, 6, axis=0), 0.0, atol=1e-12)
 
 
 def test_failure_path_softens_then_falls_back_never_nan(monkeypatch):

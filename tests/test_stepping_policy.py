@@ -129,6 +129,40 @@ def test_swing_retarget_is_smooth_and_lands_on_the_new_footstep():
     np.testing.assert_allclose(twice.at(1.4)[0], [0.3, -0.25, 0.0], atol=1e-12)
 
 
+def _smooth(u: float) -> np.ndarray:
+    return np.array([10 * u ** 3 - 15 * u ** 4 + 6 * u ** 5, 30 * u ** 2 - 60 * u ** 3 + 30 * u ** 4,
+                     60 * u - 180 * u ** 2 + 120 * u ** 3])
+
+
+@pytest.mark.parametrize("kind", ["quintic", "minimum_jerk"])
+def test_swing_retargeted_every_tick_matches_the_sum_of_its_blends(kind):
+    """A walker re-targets on every tick: the summed polynomial must equal the blends taken one by one
+    (pos, vel, acc of the horizontal path), at the last retarget, between ticks, at touchdown and after; a
+    retarget after touchdown changes nothing."""
+    rng = np.random.default_rng(3)
+    start, t0, T = np.array([0.0, -0.12, 0.0]), 1.0, 0.25
+    s = SwingTrajectory(start, [0.25, -0.15, 0.0], t0, T, kind=kind)
+    ends, times = [s.end], []
+    for t in np.arange(t0, t0 + T + 0.05, 0.0025):
+        s = s.retarget(t, s.end + np.r_[rng.normal(0.0, 0.01, 2), 0.0])
+        ends.append(s.end)
+        times.append(t)
+        for tq in (t, t + 0.001, t0 + T, t0 + T + 0.1):
+            ref = _smooth(min(max((tq - t0) / T, 0.0), 1.0)) / [1.0, T, T ** 2]
+            exp = np.outer(ref, ends[0][:2] - start[:2])  # the first end's path, then each blend that has begun
+            exp[0] += start[:2]
+            for tb, e0, e1 in zip(times, ends[:-1], ends[1:]):
+                if t0 + T - tb > 1e-6 * T and tq >= tb:
+                    span = t0 + T - tb
+                    exp += np.outer(_smooth(min((tq - tb) / span, 1.0)) / [1.0, span, span ** 2], e1[:2] - e0[:2])
+            got = np.array([x[:2] for x in s.at(tq)])
+            np.testing.assert_allclose(got, exp, rtol=0, atol=1e-9 * (1 + np.abs(exp).max()))
+    last_in_time = max(i for i, tb in enumerate(times) if t0 + T - tb > 1e-6 * T)
+    landed = s.at(t0 + T + 1.0)[0][:2]
+    np.testing.assert_allclose(landed, ends[last_in_time + 1][:2], atol=1e-12)  # the last retarget in time
+    assert not np.allclose(s.end[:2], landed)  # the later ones moved ``end`` only
+
+
 @pytest.mark.slow
 def test_every_tick_replanning_retargets_the_swing_foot():
     env = _env(30.0, seconds=2.0)

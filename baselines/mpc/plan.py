@@ -23,19 +23,6 @@ class PlanStatus(enum.Enum):
     HOLD = "hold"
 
 
-def quintic_coeffs(p0, v0, a0, p1, v1, a1, T):
-    """Coefficients c0..c5 of the quintic with the given position, velocity, acceleration at 0 and T."""
-    T2, T3 = T * T, T ** 3
-    c0, c1, c2 = p0, v0, 0.5 * a0
-    d0 = p1 - (c0 + c1 * T + c2 * T2)
-    d1 = v1 - (c1 + 2 * c2 * T)
-    d2 = a1 - 2 * c2
-    c3 = (10 * d0 - 4 * d1 * T + 0.5 * d2 * T2) / T3
-    c4 = (-15 * d0 + 7 * d1 * T - d2 * T2) / (T3 * T)
-    c5 = (6 * d0 - 3 * d1 * T + 0.5 * d2 * T2) / (T3 * T2)
-    return np.stack([c0, c1, c2, c3, c4, c5])
-
-
 @dataclass
 class MPCPlan:
     """One PR-MPC plan. Times are absolute (``t0`` = manoeuvre time of the solve); world frame, SI units.
@@ -70,21 +57,41 @@ class MPCPlan:
     def ok(self) -> bool:
         return self.status is PlanStatus.OPTIMAL
 
-    def _segment(self, t: float):
-        k = int(np.clip(np.searchsorted(self.t, t, side="right") - 1, 0, len(self.t) - 2))
-        return k, float(np.clip(t - self.t[k], 0.0, self.t[k + 1] - self.t[k]))
+    def _segment(self, t: float) -> tuple[int, float]:
+        """Index k of the knot interval holding t (clamped to the plan) and the time into it (s)."""
+        last = len(self.t) - 2
+        k = min(max(int(np.searchsorted(self.t, t, side="right")) - 1, 0), last)
+        t0, t1 = float(self.t[k]), float(self.t[k + 1])
+        return k, min(max(float(t) - t0, 0.0), t1 - t0)
 
     def com_at(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """COM position, velocity, acceleration at time t from the quintic spline through the knots
-        (continuous position, velocity and acceleration). Clamped to the plan's time span."""
+        (continuous position, velocity and acceleration). Clamped to the plan's time span.
+
+        On each knot interval (length T, time s into it) the quintic matching position, velocity and acceleration
+        at both knots, in its Hermite form: with u = s/T, the basis of
+        (p0, v0, a0, p1, v1, a1) is (1 − h, T(u − 6u³ + 8u⁴ − 3u⁵), T²(u² − 3u³ + 3u⁴ − u⁵)/2, h,
+        T(−4u³ + 7u⁴ − 3u⁵), T²(u³ − 2u⁴ + u⁵)/2), h = 10u³ − 15u⁴ + 6u⁵; scalars, then one (3 × 6)(6 × 2)
+        product."""
         k, s = self._segment(t)
-        T = self.t[k + 1] - self.t[k]
-        c = quintic_coeffs(self.com[k], self.com_vel[k], self.com_acc[k], self.com[k + 1], self.com_vel[k + 1],
-                           self.com_acc[k + 1], T)
-        pw = np.array([1, s, s ** 2, s ** 3, s ** 4, s ** 5])
-        dpw = np.array([0, 1, 2 * s, 3 * s ** 2, 4 * s ** 3, 5 * s ** 4])
-        ddpw = np.array([0, 0, 2, 6 * s, 12 * s ** 2, 20 * s ** 3])
-        return pw @ c, dpw @ c, ddpw @ c
+        T = float(self.t[k + 1] - self.t[k])
+        u = s / T
+        u2, u3 = u * u, u * u * u
+        u4, u5 = u3 * u, u3 * u2
+        T2 = T * T
+        basis = np.array([
+            [1 - 10 * u3 + 15 * u4 - 6 * u5, T * (u - 6 * u3 + 8 * u4 - 3 * u5),
+             0.5 * T2 * (u2 - 3 * u3 + 3 * u4 - u5), 10 * u3 - 15 * u4 + 6 * u5, T * (-4 * u3 + 7 * u4 - 3 * u5),
+             0.5 * T2 * (u3 - 2 * u4 + u5)],
+            [(-30 * u2 + 60 * u3 - 30 * u4) / T, 1 - 18 * u2 + 32 * u3 - 15 * u4,
+             T * (u - 4.5 * u2 + 6 * u3 - 2.5 * u4), (30 * u2 - 60 * u3 + 30 * u4) / T, -12 * u2 + 28 * u3 - 15 * u4,
+             T * (1.5 * u2 - 4 * u3 + 2.5 * u4)],
+            [(-60 * u + 180 * u2 - 120 * u3) / T2, (-36 * u + 96 * u2 - 60 * u3) / T, 1 - 9 * u + 18 * u2 - 10 * u3,
+             (60 * u - 180 * u2 + 120 * u3) / T2, (-24 * u + 84 * u2 - 60 * u3) / T, 3 * u - 12 * u2 + 10 * u3]])
+        ends = np.array([self.com[k], self.com_vel[k], self.com_acc[k], self.com[k + 1], self.com_vel[k + 1],
+                         self.com_acc[k + 1]])
+        pva = basis @ ends
+        return pva[0], pva[1], pva[2]
 
     def cop_at(self, t: float) -> np.ndarray:
         """Planned COP at time t (piecewise linear: the COP rate is constant over a step)."""

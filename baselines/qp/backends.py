@@ -86,8 +86,9 @@ class DaqpSolver:
     _HARD, _EQUALITY, _SOFT = 0, 5, 8  # DAQP constraint sense codes
 
     def __init__(self, soft_inequalities: bool = False, soft_penalty: float = 1e-8, **settings):
-        import daqp  # noqa: F401  (import error surfaces at construction)
+        import daqp  # import error surfaces at construction
 
+        self._daqp = daqp
         self.settings = {"iter_limit": 10_000, **settings}
         self._inequality_sense = self._SOFT if soft_inequalities else self._HARD
         if soft_inequalities:
@@ -95,8 +96,6 @@ class DaqpSolver:
         self._lam: np.ndarray | None = None
 
     def solve(self, p: QPProblem) -> QPResult:
-        import daqp
-
         m = p.m
         A = p.A if m else np.zeros((1, p.n))
         u = np.where(np.isfinite(p.u), p.u, 1e30) if m else np.array([1e30])
@@ -107,7 +106,7 @@ class DaqpSolver:
         if self._lam is not None and self._lam.shape[0] == A.shape[0]:
             kwargs["dual_start"] = self._lam
         t0 = time.perf_counter()
-        x, fval, flag, info = daqp.solve(np.ascontiguousarray(p.H), p.f, np.ascontiguousarray(A), u, lo, sense,
+        x, fval, flag, info = self._daqp.solve(np.ascontiguousarray(p.H), p.f, np.ascontiguousarray(A), u, lo, sense,
                                          **kwargs)
         elapsed = time.perf_counter() - t0
         status = _DAQP_STATUS.get(int(flag), QPStatus.NUMERICAL_ERROR)
@@ -119,7 +118,8 @@ class DaqpSolver:
             self._lam = None
         else:
             self._lam = lam if m else None
-        return QPResult(x=x, y=np.nan_to_num(lam), status=status, objective=p.objective(x),
+        y = lam if np.isfinite(lam).all() else np.nan_to_num(lam)
+        return QPResult(x=x, y=y, status=status, objective=p.objective(x),
                         iterations=int(info.get("iterations", 0)), solve_time=elapsed, backend=self.name, problem=p)
 
 

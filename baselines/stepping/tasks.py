@@ -22,7 +22,6 @@ import dataclasses
 import numpy as np
 import pinocchio as pin
 
-from hpe_baselines.wbc.contact_forces import ContactForceSolver
 from hpe_baselines.wbc.swing import SwingTrajectory
 from hpe_baselines.wbc.weighted_id import WeightedIDConfig, WeightedInverseDynamics
 
@@ -128,8 +127,6 @@ class StepTasks:
         if not np.all(np.isfinite(tau)):
             tau = np.zeros_like(tau)
             diag["nan_fallback"] = True
-        F = res.F[list(contacts)]
-        feet = d.foot_pos[list(contacts)]
         diag.update(com_acc_des=acc, cop_des=cop, contacts=tuple(contacts), contact_forces=res.F, wid_ok=res.ok,
-                    wid_status=res.status, wrench_solved=ContactForceSolver.matrix(feet, d.com) @ F.ravel())
+                    wid_status=res.status, wrench_solved=res.wrench)
         return np.clip(tau, -self.limits, self.limits)

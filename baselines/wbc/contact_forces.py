@@ -30,6 +30,9 @@ class ContactSolve(enum.Enum):
     FAILED = "failed"  # no solver succeeded: the gravity-only distribution is returned
 
 
+#: K of Eq. (5.2) without the moment arms, for 1 and 2 feet: the identity blocks (ΣF rows, moment columns)
+_K_IDENTITY = {n: np.vstack([np.tile(np.eye(3, 6), n), np.tile(np.eye(3, 6, 3), n)]) for n in (1, 2)}
+
 @dataclass(frozen=True)
 class ContactForceConfig:
     """Attributes:
@@ -91,11 +94,9 @@ class ContactForceSolver:
     def matrix(foot_pos: np.ndarray, com: np.ndarray) -> np.ndarray:
         """K of Eq. (5.2) for feet at ``foot_pos`` (n × 3): rows ΣF and Σ(P − C) × F + M."""
         n = len(foot_pos)
-        K = np.zeros((6, 6 * n))
+        K = _K_IDENTITY[n].copy()
         for i, p in enumerate(foot_pos):
-            K[:3, 6 * i:6 * i + 3] = np.eye(3)
             K[3:, 6 * i:6 * i + 3] = skew(np.asarray(p) - com)
-            K[3:, 6 * i + 3:6 * i + 6] = np.eye(3)
         return K
 
     def inequalities(self, foot_rot: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

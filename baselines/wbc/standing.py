@@ -176,7 +176,7 @@ class StandingBalancePolicy:
             tau = res.tau
             u = np.concatenate([d.mass * acc + [0, 0, d.mass * GRAVITY], hdot])
             diag.update(com_acc_des=acc, cop_des=cop_des, hdot_des=hdot, contact_forces=res.F, wrench_des=u,
-                        wrench_solved=ContactForceSolver.matrix(d.foot_pos, d.com) @ res.F.ravel(),
+                        wrench_solved=res.wrench,
                         contact_solve=res.status, wid_ok=res.ok, flywheel_status=hip.statuses)
         tau = self.with_joint_bias(tau, st.q[7:], st.v[6:], diag)
         if self.cfg.cop_ki:

@@ -14,7 +14,7 @@ SI units, world frame; ``at(t)`` clamps t to [t0, t0 + T].
 from __future__ import annotations
 
 import dataclasses
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -27,6 +27,14 @@ def _smoothstep(s: float) -> tuple[float, float, float]:
             60 * s - 180 * s ** 2 + 120 * s ** 3)
 
 
+#: 10x³ − 15x⁴ + 6x⁵ by power (x³, x⁴, x⁵): a retarget's blend in the time to touchdown (see ``retarget``)
+_SMOOTH = np.array([10.0, -15.0, 6.0])
+_POWERS = np.array([3, 4, 5])
+#: a retarget this close to touchdown (fraction of the swing) or later changes nothing: its blend would need an
+#: unbounded acceleration, and the summed polynomial's derivatives lose all precision as r_i -> 0
+_LATE = 1e-6
+
+
 @dataclass(frozen=True)
 class SwingTrajectory:
     start: np.ndarray
@@ -35,7 +43,12 @@ class SwingTrajectory:
     duration: float
     clearance: float = 0.05
     kind: str = "quintic"
-    _blend: tuple = ()  # (t_i, Δend_i) of each retarget
+    _blend: tuple = ()  # (t_i, Δend_i) of each retarget before touchdown
+    # the blends summed: Σ Δend_i of all retargets (3,), of those before touchdown (3,) and, per power
+    # k = 3, 4, 5 of the normalized time to touchdown r = (t_end − t)/T, Σ_i Δend_i · a_k / r_i^k (3 × 3; rows k)
+    _blend_sum: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    _blend_active: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    _blend_coef: np.ndarray = field(default_factory=lambda: np.zeros((3, 3)))
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "start", np.asarray(self.start, dtype=float).reshape(3))
@@ -47,25 +60,50 @@ class SwingTrajectory:
     def retarget(self, t: float, end: np.ndarray) -> SwingTrajectory:
         """The same swing (start, timing, lift profile) landing on a new ``end``, continuous at t: the
         horizontal offset to the new end is blended in with 10u³ − 15u⁴ + 6u⁵ over the rest of the swing
-        (u from 0 at t to 1 at touchdown), so position, velocity and acceleration change smoothly."""
-        return dataclasses.replace(self, end=np.asarray(end, float), _blend=(
-            *self._blend, (float(t), np.asarray(end, float) - self.end)))
+        (u from 0 at t to 1 at touchdown), so position, velocity and acceleration change smoothly.
+
+        A walker re-targets on every tick, so the blends are also kept summed: with r = (t_end − t)/T and
+        r_i the same at retarget i, u_i = 1 − r/r_i and, by the symmetry g(1 − x) = 1 − g(x) of the
+        smoothstep g, Σ_i g(u_i) Δ_i = Σ_i Δ_i − Σ_k r^k Σ_i Δ_i a_k / r_i^k (k = 3, 4, 5; a = 10, −15, 6):
+        one polynomial in r, evaluated in O(1) from the last retarget on. A retarget within ``_LATE`` of the
+        swing's duration before touchdown, or after it, changes nothing but ``end``."""
+        end = np.asarray(end, float)
+        delta = end - self.end
+        rb = (self.t0 + self.duration - float(t)) / self.duration
+        late = rb <= _LATE
+        return dataclasses.replace(
+            self, end=end, _blend=(*self._blend, (float(t), delta)), _blend_sum=self._blend_sum + delta,
+            _blend_active=self._blend_active + (0.0 if late else delta),
+            _blend_coef=self._blend_coef if late else self._blend_coef + (_SMOOTH / rb ** _POWERS)[:, None] * delta)
+
+    def _blends(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Σ of the retargets' blends at t: position, velocity, acceleration offsets (m, m/s, m/s²)."""
+        T, t_end = self.duration, self.t0 + self.duration
+        if not self._blend or t >= self._blend[-1][0]:  # every blend active: the summed polynomial in r
+            r = max((t_end - t) / T, 0.0)
+            c = self._blend_coef
+            pos = self._blend_active - (r ** 3 * c[0] + r ** 4 * c[1] + r ** 5 * c[2])
+            vel = (3 * r ** 2 * c[0] + 4 * r ** 3 * c[1] + 5 * r ** 4 * c[2]) / T
+            acc = -(6 * r * c[0] + 12 * r ** 2 * c[1] + 20 * r ** 3 * c[2]) / T ** 2
+            return pos, vel, acc
+        pos, vel, acc = np.zeros(3), np.zeros(3), np.zeros(3)
+        for tb, delta in self._blend:  # before the last retarget (a look back): each blend on its own
+            if t >= tb and t_end - tb > _LATE * T:
+                u = min((t - tb) / (t_end - tb), 1.0)
+                g, dg, ddg = _smoothstep(u)
+                pos += g * delta
+                vel += dg * delta / (t_end - tb)
+                acc += ddg * delta / (t_end - tb) ** 2
+        return pos, vel, acc
 
     def at(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Position (m), velocity (m/s), acceleration (m/s²) of the sole centre at time t."""
         T = self.duration
         s = float(np.clip((t - self.t0) / T, 0.0, 1.0))
         f, df, ddf = _smoothstep(s)
-        d = self.end - self.start - sum((e for _, e in self._blend), np.zeros(3))
-        pos, vel, acc = self.start + f * d, df * d / T, ddf * d / T ** 2
-        t_end = self.t0 + T
-        for tb, delta in self._blend:
-            if t >= tb and t_end > tb:
-                u = min((t - tb) / (t_end - tb), 1.0)
-                g, dg, ddg = _smoothstep(u)
-                pos += g * delta
-                vel += dg * delta / (t_end - tb)
-                acc += ddg * delta / (t_end - tb) ** 2
+        d = self.end - self.start - self._blend_sum
+        bp, bv, ba = self._blends(t)
+        pos, vel, acc = self.start + f * d + bp, df * d / T + bv, ddf * d / T ** 2 + ba
         h = self.clearance
         if self.kind == "quintic":
             z = 64 * s ** 3 * (1 - s) ** 3

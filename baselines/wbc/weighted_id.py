@@ -67,6 +67,8 @@ class WeightedIDResult:
     status: str
     ok: bool
     relaxed: bool = False  # solved only without the torque limits (fallback 1; τ may exceed them)
+    #: the solved contact wrenches' total (force, moment about the COM) = K F of Eq. (5.2), world frame (6,)
+    wrench: np.ndarray = field(default_factory=lambda: np.zeros(6))
 
 
 class WeightedInverseDynamics:
@@ -79,6 +81,7 @@ class WeightedInverseDynamics:
         self._contacts = ContactForceSolver(self.cfg.contact)
         self._solver = make_solver(backend)
         self._last: WeightedIDResult | None = None
+        self._eye_j = np.eye(dyn.nj)
         #: On an infeasible QP, solve again without the torque limits before falling back to the last solution.
         self.relax_torque_limits = True
 
@@ -126,7 +129,7 @@ class WeightedInverseDynamics:
         row(iF, K[3:], np.asarray(hdot_des, float), w["ANG"])
         row(iq, d.frame_jacobian(d.torso)[3:], np.asarray(torso_acc_des, float) - d.frame_drift(d.torso)[3:],
             w["HIP"])
-        row(it, np.eye(nj), np.zeros(nj), w["TOR"])
+        row(it, self._eye_j, np.zeros(nj), w["TOR"])
         if cop_des is not None and w["COP"]:
             Dc = np.zeros((2, nF))
             for k, p in enumerate(feet):  # Eq. (7.11)
@@ -138,14 +141,14 @@ class WeightedInverseDynamics:
             row(iq, d.J_feet[i], np.asarray(acc, float) - d.Jdv_feet[i], w["SWING"])
         if posture is not None:
             pw = np.ones(nj) if posture_weights is None else np.asarray(posture_weights, float)
-            row(slice(6, nv), np.eye(nj), np.asarray(posture, float), w["POSTURE"] * pw)
+            row(slice(6, nv), self._eye_j, np.asarray(posture, float), w["POSTURE"] * pw)
         A = np.vstack([r[0] for r in rows])
         b = np.concatenate([r[1] for r in rows])
         W2 = np.concatenate([r[2] for r in rows]) ** 2
         B, c = self._contacts.inequalities(d.foot_rot[contacts])
         ineq = np.zeros((len(c) + nj, n))
         ineq[:len(c), iF] = B
-        ineq[len(c):, it] = np.eye(nj)
+        ineq[len(c):, it] = self._eye_j
         lo = np.concatenate([np.full(len(c), -np.inf), -self.limits])
         hi = np.concatenate([c, self.limits])
         n_relax = nj  # rows the relaxed fallback drops: the torque limits, then the joint-range rows
@@ -153,7 +156,7 @@ class WeightedInverseDynamics:
             q_min, q_max, T = joint_limits
             q, qd = d.q[7:], d.v[6:]
             rng = np.zeros((nj, n))
-            rng[:, 6:nv] = np.eye(nj)
+            rng[:, 6:nv] = self._eye_j
             ineq = np.vstack([ineq, rng])
             lo = np.concatenate([lo, np.minimum(2.0 * (q_min - q - qd * T) / T ** 2, 0.0)])
             hi = np.concatenate([hi, np.maximum(2.0 * (q_max - q - qd * T) / T ** 2, 0.0)])
@@ -178,7 +181,7 @@ class WeightedInverseDynamics:
         Ay, by = A @ P, b - A @ p0
         Cy, off = ineq @ P, ineq @ p0
         H = 2 * Ay.T @ (W2[:, None] * Ay)
-        H[np.diag_indices_from(H)] += 1e-9
+        H.flat[::H.shape[0] + 1] += 1e-9
         f = -2 * Ay.T @ (W2 * by)
         res = self._solver.solve(QPProblem.trusted(H, f, Cy, lo - off, hi - off))
         relaxed = False
@@ -194,9 +197,10 @@ class WeightedInverseDynamics:
             x = P @ res.x + p0
             F = np.zeros((2, 6))
             F[contacts] = x[iF].reshape(len(contacts), 6)
-            out = WeightedIDResult(x[it], x[iq], F, res.status.value, True, relaxed)
+            out = WeightedIDResult(x[it], x[iq], F, res.status.value, True, relaxed, K @ x[iF])
             self._last = out
             return out
         if self._last is not None:  # documented fallback: the last good torques
-            return WeightedIDResult(self._last.tau, self._last.qdd, self._last.F, res.status.value, False)
+            return WeightedIDResult(self._last.tau, self._last.qdd, self._last.F, res.status.value, False,
+                                    wrench=self._last.wrench)
         return WeightedIDResult(np.zeros(nj), np.zeros(nv), np.zeros((2, 6)), res.status.value, False)
