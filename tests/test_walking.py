@@ -204,3 +204,71 @@ def test_a_push_toward_the_staying_foot_makes_the_other_foot_step():
     r = run_walk(switching, "thesis72", 0.4, seed=0, duration=6.5, window=1.0, push=push, observer=keep)
     assert not r.fell and len(r.pushes) == 1
     assert pols[1].foot_switches >= 1
+
+
+@pytest.mark.slow
+def test_the_pelvis_keeps_facing_the_feet_at_speed():
+    """primus at 0.6 m/s, the seed that fell at 3.9 s while the hip-yaw references followed each touchdown: the
+    steps' yaw reaction turned the free pelvis until both hip-yaw joints and the waist reached their ±0.6 rad
+    limits. With the hip-yaw joints held at home (the walker's ``hip_yaw_weight=10``) it walks and they stay
+    far from those limits."""
+    yaw = []
+
+    def observer(env, info, pol):
+        names = list(pol.stand.desc.joint_names)
+        q = env.unwrapped.data.qpos[7:]
+        yaw.append([q[names.index(n)] for n in ("l_hip_yaw", "r_hip_yaw", "torso_yaw")])
+
+    r = run_walk(POLICY, "primus", 0.6, seed=1, duration=6.0, window=2.0, observer=observer)
+    assert not r.fell, r.reason
+    assert np.abs(np.array(yaw)).max() < 0.4
+    assert WalkingConfig().stepping.hip_yaw_weight == 10.0
+
+
+def test_hip_yaw_references_stay_home_at_touchdown():
+    import dataclasses
+
+    from hpe_baselines.walking.config import walking_stepping
+
+    env = gym.make("HumanoidPush/Walk-v0", model="thesis72", push={"enabled": False})
+    obs, _ = env.reset(seed=0)
+    follow = dataclasses.replace(walking_stepping(), hip_yaw_weight=None)  # the stepping default
+    for cfg, held in ((walking_stepping(), True), (follow, False)):
+        pol = WalkingPolicy(env, WalkingConfig(stepping=cfg))
+        pol.predict(obs)
+        t, d = pol.tasks, pol.stand.dyn
+        q = d.q.copy()
+        q[7:][t.hip_yaw] = 0.3  # a turned pelvis
+        d.update(q, d.v)
+        t.touchdown(d)
+        np.testing.assert_allclose(t.q_ref[t.hip_yaw], t.home[t.hip_yaw] if held else 0.3)
+        knees = np.array(["knee" in n for n in pol.stand.desc.joint_names])
+        np.testing.assert_allclose(t.q_ref[knees], q[7:][knees])  # the other leg joints: the touchdown angles
+        assert np.all(t.posture_weights[t.hip_yaw] == (10.0 if held else cfg.leg_posture_weight))
+    with pytest.raises(ConfigError, match="hip_yaw_weight"):
+        dataclasses.replace(walking_stepping(), hip_yaw_weight=-1.0)
+
+
+def test_foothold_log_counts_steps_not_bounces_or_scuffs():
+    from humanoid_push_envs.evaluation.walking import FootholdLog
+
+    log = FootholdLog()
+    left, right = [0.0, 0.1], [0.0, -0.1]
+    t = 0.0
+
+    def feed(support, lpos=None, rpos=None):
+        nonlocal t, left, right
+        left, right = lpos or left, rpos or right
+        t += 0.05
+        log.update({"gait": {"support": support}, "time": t, "foot_pos": np.array([[*left, 0.0], [*right, 0.0]])})
+
+    feed("double")
+    feed("left"), feed("double", rpos=[0.15, -0.1])   # right steps 0.15 m
+    feed("right"), feed("double", lpos=[0.005, 0.1])  # left lifts and sets down 5 mm away: a scuff, no step
+    feed("right"), feed("double", lpos=[0.3, 0.1])    # left steps
+    feed("left"), feed("double", rpos=[0.31, -0.1])   # right steps
+    feed("left"), feed("double", rpos=[0.315, -0.1])  # right bounces where it landed: the same foothold, later
+    assert [f[1] for f in log.footholds] == ["right", "left", "right"]
+    assert [round(f[2], 3) for f in log.footholds] == [0.15, 0.3, 0.315]
+    s = gait_statistics(log.footholds, 0.0, 0.0)
+    assert s["alternating"] and s["step_length"] == pytest.approx((0.15 + 0.015) / 2)

@@ -56,6 +56,10 @@ class SteppingConfig:
         landing_speed: past the planned touchdown the swing target keeps descending at this speed (m/s).
         torso_kp, torso_kd: torso orientation task (1/s², 1/s).
         posture_kp, posture_kd: joint posture task (1/s², 1/s); leg_posture_weight scales its leg rows.
+        hip_yaw_weight: ``None`` (default): the hip-yaw joints are leg joints like the others (reference: their
+            angle at the last touchdown). A number: their reference stays at the home angle (the pelvis faces the
+            feet) and this weight replaces ``leg_posture_weight`` on their rows (the walker uses 10, see
+            :func:`hpe_baselines.walking.config.walking_stepping`).
         weights: the force controller's objective weights (keys of Table 7.1 + SWING, POSTURE).
         touchdown_after: fraction of the planned swing before an F/T touchdown counts.
         min_knee_bend: the COM height is lowered below the standing height where a leg in contact (or the swing
@@ -87,6 +91,7 @@ class SteppingConfig:
     posture_kp: float = 100.0
     posture_kd: float = 20.0
     leg_posture_weight: float = 0.1
+    hip_yaw_weight: float | None = None
     weights: dict = field(default_factory=lambda: dict(STEP_WEIGHTS))
     touchdown_after: float = 0.5
     support_scale: float = 0.8
@@ -119,6 +124,8 @@ class SteppingConfig:
         check_range("limit_horizon", self.limit_horizon, 1e-3, 1.0)
         check_range("landing_speed", self.landing_speed, 0.0, 5.0)
         check_range("leg_posture_weight", self.leg_posture_weight, 0.0, 1e3)
+        if self.hip_yaw_weight is not None:
+            check_range("hip_yaw_weight", self.hip_yaw_weight, 0.0, 1e3)
         check_range("touchdown_after", self.touchdown_after, 0.0, 1.0)
         check_range("min_knee_bend", self.min_knee_bend, 0.0, 1.5)
         check_range("support_scale", self.support_scale, 0.1, 1.0)

@@ -9,7 +9,8 @@ Per tick, given the desired COM acceleration and the feet in contact:
   lift-off heading (or ``heading``); past the planned touchdown the target keeps descending (late touchdown);
 * posture (5.24's role, as an acceleration task): q̈_des = K_p (q_ref − q) − K_d q̇, the upper body toward the
   home pose, the legs (weighted ``leg_posture_weight``) toward the joint angles of the last touchdown, so
-  the legs are free to do what the COM and the swing foot ask.
+  the legs are free to do what the COM and the swing foot ask; with ``hip_yaw_weight`` the hip-yaw joints
+  instead toward home at that weight (the free pelvis is otherwise the force controller's yaw reaction wheel).
 
 Output: τ (N·m) within the torque limits; never NaN (a failed QP returns its last good solution, flagged in
 ``diag["wid_ok"]``, and the joint posture PD alone before any success).
@@ -44,7 +45,13 @@ class StepTasks:
                                         foot_half_width=cfg.support_scale * c.foot_half_width)))
         names = stand.desc.joint_names
         self.legs = np.array([any(k in n for k in ("hip", "knee", "ankle")) for n in names])
+        #: the hip-yaw joints: with ``hip_yaw_weight`` set, held at their home angle (the pelvis faces the feet)
+        self.hip_yaw = np.array(["hip_yaw" in n for n in names])
         self.posture_weights = np.where(self.legs, cfg.leg_posture_weight, 1.0)
+        self._touchdown_ref = self.legs.copy()
+        if cfg.hip_yaw_weight is not None:
+            self.posture_weights[self.hip_yaw] = cfg.hip_yaw_weight
+            self._touchdown_ref &= ~self.hip_yaw
         self.q_min, self.q_max = np.asarray(stand.desc.joint_ranges, float).T
         m = stand.dyn.model
         self._hips = [m.frames[m.getFrameId(f"{s}_thigh")].parentJoint for s in ("l", "r")]
@@ -87,7 +94,7 @@ class StepTasks:
         self.touchdown(d)
 
     def touchdown(self, d) -> None:
-        self.q_ref[self.legs] = d.q[7:][self.legs]
+        self.q_ref[self._touchdown_ref] = d.q[7:][self._touchdown_ref]
         self._swing_rot = None
 
     def swing_row(self, d, i: int, traj: SwingTrajectory, t: float, late: float) -> tuple[int, np.ndarray]:

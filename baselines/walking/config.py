@@ -10,8 +10,16 @@ from humanoid_push_envs.core.errors import ConfigError, check_choice, check_rang
 
 
 def walking_stepping(standing: StandingConfig | None = None) -> SteppingConfig:
-    """The walker's default stepping settings (on ``standing``, default the privileged-state standing policy)."""
-    return SteppingConfig(standing=standing or StandingConfig(), replan="every_tick", cop_lead=0.005)
+    """The walker's default stepping settings (on ``standing``, default the privileged-state standing policy):
+    re-optimized every tick, the COP read 5 ms ahead, and the hip-yaw joints held at their home angle
+    (``hip_yaw_weight=10``: posture weight 10 · w_POSTURE = 0.1, the COM task's). At 0.6 m/s the stance foot's
+    torsional friction saturates and the force controller turns the free pelvis as a reaction wheel: with the
+    hip-yaw references following each touchdown (the stepping default) both hip-yaw joints and the waist
+    reached their ±0.6 rad limits within 3 s and primus fell; with weight 1 they still swung to ±0.65 rad while
+    the speed ramped up, with 10 they stay under 0.3 rad (primus seeds 0 1, thesis72 seed 1; 100 is no
+    better)."""
+    return SteppingConfig(standing=standing or StandingConfig(), replan="every_tick", cop_lead=0.005,
+                          hip_yaw_weight=10.0)
 
 
 @dataclass

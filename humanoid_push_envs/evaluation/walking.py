@@ -9,10 +9,10 @@ policy-agnostic (from the env's ``info``, so an RL walker is measured the same w
   displacement / time; ``lateral_speed`` across it;
 * footholds: each touchdown from the env's F/T gait clock (``info["gait"]``: a single support ending in double
   support) with the landed sole's position (a foot that lifts and lands again within ``STEP_MIN_DISTANCE`` of
-  where it landed bounced: one foothold); ``step_length`` (along the heading, between consecutive footholds)
-  and ``step_width`` (across it), mean and standard deviation over the footholds of the last ``window``;
-  ``alternating``: every foothold is the other foot's than the one before; ``crossed``: a left foothold ever
-  landed right of the right foot's last one (or vice versa), in the heading frame;
+  where it stood made no step: a bounce or a scuff, one foothold); ``step_length`` (along the heading, between
+  consecutive footholds) and ``step_width`` (across it), mean and standard deviation over the footholds of the
+  last ``window``; ``alternating``: every foothold is the other foot's than the one before; ``crossed``: a left
+  foothold ever landed right of the right foot's last one (or vice versa), in the heading frame;
 * ``ret``: the episode return on the env's reward (Walk-v0's terms), to put RL walkers next to the reference.
 """
 
@@ -70,19 +70,25 @@ class FootholdLog:
     def __init__(self) -> None:
         self.footholds: list[tuple[float, str, float, float]] = []
         self._support: str | None = None
+        self._stood: dict[str, tuple[float, float]] = {}  # where each foot last stood (its start, then footholds)
 
     def update(self, info: dict[str, Any]) -> None:
         support = info["gait"]["support"]
+        if not self._stood:
+            self._stood = {side: (float(p[0]), float(p[1])) for side, p in zip(SIDES, info["foot_pos"])}
         if self._support in SIDES and support == "double":
             side = SIDES[1 - SIDES.index(self._support)]  # the stance foot stayed; the other one landed
             p = info["foot_pos"][SIDES.index(side)]
             new = (float(info["time"]), side, float(p[0]), float(p[1]))
-            last = self.footholds[-1] if self.footholds else None
-            if last is not None and last[1] == side and math.hypot(new[2] - last[2], new[3] - last[3]) < \
-                    STEP_MIN_DISTANCE:
-                self.footholds[-1] = new  # the same foot bounced where it landed: one foothold
+            x, y = self._stood[side]
+            if math.hypot(new[2] - x, new[3] - y) < STEP_MIN_DISTANCE:
+                # the foot set down again where it stood (a bounce at landing, or a scuff after lift-off while
+                # the other foot carried the weight): not a step, as for the step counter
+                if self.footholds and self.footholds[-1][1] == side:
+                    self.footholds[-1] = new
             else:
                 self.footholds.append(new)
+            self._stood[side] = new[2:]
         self._support = support
 
 
