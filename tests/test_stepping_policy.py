@@ -220,3 +220,23 @@ def test_config_errors_name_the_field():
         SteppingConfig(support_scale=1.5)
     with pytest.raises(ConfigError, match="SWNG"):
         SteppingConfig(weights={"SWNG": 1.0})
+
+
+@pytest.mark.slow
+def test_stepping_on_the_feet_ekf_with_sensor_noise():
+    """The stepping policy on its own noisy sensors (the feet EKF of 6.6): a 30 N·s backward push, beyond the
+    privileged ankle policy's 23.75 N·s, is recovered with a step; the estimated COM velocity tracks the truth."""
+    from hpe_baselines.stepping.policy import prmpc_dbfc_feet_ekf
+
+    env = _env(30.0, 180.0, sensor_noise={"joint_pos": 0.001, "imu_gyro": 0.01, "ft_force": 2.0})
+    pol = prmpc_dbfc_feet_ekf(env)
+    errs = []
+
+    def hook(p, info):
+        errs.append(p.stand.dyn.com_vel[:2] - info["com_vel"][:2])
+
+    _, fell, info = _run(env, pol, seed=1, hook=hook)
+    assert not fell, info.get("termination")
+    assert pol.steps >= 1
+    rms = np.sqrt(np.mean(np.square(errs[400:])))
+    assert rms < 0.1, rms  # m/s, against the push's Δv of 0.42 m/s (measured 0.076)

@@ -253,22 +253,24 @@ def test_foothold_log_counts_steps_not_bounces_or_scuffs():
     from humanoid_push_envs.evaluation.walking import FootholdLog
 
     log = FootholdLog()
-    left, right = [0.0, 0.1], [0.0, -0.1]
+    feet = {"left": [0.0, 0.1], "right": [0.0, -0.1]}
     t = 0.0
 
-    def feed(support, lpos=None, rpos=None):
-        nonlocal t, left, right
-        left, right = lpos or left, rpos or right
-        t += 0.05
-        log.update({"gait": {"support": support}, "time": t, "foot_pos": np.array([[*left, 0.0], [*right, 0.0]])})
+    def feed(support, dt=0.1, **moved):
+        nonlocal t
+        feet.update(moved)
+        t += dt
+        log.update({"gait": {"support": support}, "time": t,
+                    "foot_pos": np.array([[*feet["left"], 0.0], [*feet["right"], 0.0]])})
 
     feed("double")
-    feed("left"), feed("double", rpos=[0.15, -0.1])   # right steps 0.15 m
-    feed("right"), feed("double", lpos=[0.005, 0.1])  # left lifts and sets down 5 mm away: a scuff, no step
-    feed("right"), feed("double", lpos=[0.3, 0.1])    # left steps
-    feed("left"), feed("double", rpos=[0.31, -0.1])   # right steps
-    feed("left"), feed("double", rpos=[0.315, -0.1])  # right bounces where it landed: the same foothold, later
-    assert [f[1] for f in log.footholds] == ["right", "left", "right"]
-    assert [round(f[2], 3) for f in log.footholds] == [0.15, 0.3, 0.315]
+    feed("left"), feed("double", right=[0.0, -0.1])   # in place: the right foot lifts and lands where it stood
+    feed("right"), feed("double", left=[0.15, 0.1])   # the left steps 0.15 m
+    feed("left", dt=0.01), feed("double", dt=0.01, right=[0.005, -0.1])  # a 10-ms scuff after lift-off
+    feed("left"), feed("double", right=[0.3, -0.1])   # the right steps
+    feed("left", dt=0.02), feed("double", right=[0.31, -0.1])  # it bounces at landing: the same foothold, later
+    feed("right"), feed("double", left=[0.45, 0.1])
+    assert [f[1] for f in log.footholds] == ["right", "left", "right", "left"]
+    assert [round(f[2], 3) for f in log.footholds] == [0.0, 0.15, 0.31, 0.45]
     s = gait_statistics(log.footholds, 0.0, 0.0)
-    assert s["alternating"] and s["step_length"] == pytest.approx((0.15 + 0.015) / 2)
+    assert s["alternating"] and s["step_length"] == pytest.approx(0.45 / 3)

@@ -333,3 +333,9 @@ def prmpc_dbfc_momentum_plan(env) -> SteppingPolicy:
 def prmpc_dbfc_estimated(env) -> SteppingPolicy:
     """The same on the ch. 6 state estimator instead of the privileged state."""
     return SteppingPolicy(env, SteppingConfig(standing=StandingConfig(state="estimated")))
+
+
+def prmpc_dbfc_feet_ekf(env) -> SteppingPolicy:
+    """The same on the walking issue's feet-extension EKF (6.6; :class:`~hpe_baselines.wbc.state.FeetEKFState`),
+    whose base velocity comes from the loaded feet, instead of the standing estimator's (both feet planted)."""
+    return SteppingPolicy(env, SteppingConfig(standing=StandingConfig(state="feet_ekf")))

@@ -8,11 +8,11 @@ policy-agnostic (from the env's ``info``, so an RL walker is measured the same w
 * ``mean_speed``: the COM's mean velocity along the initial heading over the last ``window`` seconds (m/s),
   displacement / time; ``lateral_speed`` across it;
 * footholds: each touchdown from the env's F/T gait clock (``info["gait"]``: a single support ending in double
-  support) with the landed sole's position (a foot that lifts and lands again within ``STEP_MIN_DISTANCE`` of
-  where it stood made no step: a bounce or a scuff, one foothold); ``step_length`` (along the heading, between
-  consecutive footholds) and ``step_width`` (across it), mean and standard deviation over the footholds of the
-  last ``window``; ``alternating``: every foothold is the other foot's than the one before; ``crossed``: a left
-  foothold ever landed right of the right foot's last one (or vice versa), in the heading frame;
+  support) with the landed sole's position (bounces and scuffs are no steps, see :class:`FootholdLog`);
+  ``step_length`` (along the heading, between consecutive footholds) and ``step_width`` (across it), mean and
+  standard deviation over the footholds of the last ``window``; ``alternating``: every foothold is the other
+  foot's than the one before; ``crossed``: a left foothold ever landed right of the right foot's last one (or
+  vice versa), in the heading frame;
 * ``ret``: the episode return on the env's reward (Walk-v0's terms), to put RL walkers next to the reference.
 """
 
@@ -33,6 +33,7 @@ from humanoid_push_envs.core.policy import as_policy, reset_policy
 from humanoid_push_envs.evaluation.policies import policy_factory
 from humanoid_push_envs.evaluation.protocol import _act
 from humanoid_push_envs.evaluation.steps import STEP_MIN_DISTANCE
+from humanoid_push_envs.gait import MIN_PHASE_DURATION
 
 SIDES = ("left", "right")
 
@@ -65,30 +66,36 @@ class WalkRecord:
 
 
 class FootholdLog:
-    """Touchdowns from the env's gait clock: feed every step's ``info``; ``footholds`` lists (t, side, x, y)."""
+    """Touchdowns from the env's gait clock: feed every step's ``info``; ``footholds`` lists (t, side, x, y).
+
+    A landing that ends a single support shorter than the gait clock's ``MIN_PHASE_DURATION`` is no step (the
+    foot was barely off the ground: a bounce at landing, or a scuff just after lift-off while the other foot
+    carried the weight); it moves the foot's last foothold when that is the latest one. A foot that lands again
+    within ``STEP_MIN_DISTANCE`` of its own foothold just before (no other foot landed between) bounced: one
+    foothold. Stepping in place (each foot back where it stood, the feet alternating) counts every step."""
 
     def __init__(self) -> None:
         self.footholds: list[tuple[float, str, float, float]] = []
         self._support: str | None = None
-        self._stood: dict[str, tuple[float, float]] = {}  # where each foot last stood (its start, then footholds)
+        self._since = 0.0  # s, start of the current support phase
 
     def update(self, info: dict[str, Any]) -> None:
-        support = info["gait"]["support"]
-        if not self._stood:
-            self._stood = {side: (float(p[0]), float(p[1])) for side, p in zip(SIDES, info["foot_pos"])}
+        support, t = info["gait"]["support"], float(info["time"])
         if self._support in SIDES and support == "double":
             side = SIDES[1 - SIDES.index(self._support)]  # the stance foot stayed; the other one landed
             p = info["foot_pos"][SIDES.index(side)]
-            new = (float(info["time"]), side, float(p[0]), float(p[1]))
-            x, y = self._stood[side]
-            if math.hypot(new[2] - x, new[3] - y) < STEP_MIN_DISTANCE:
-                # the foot set down again where it stood (a bounce at landing, or a scuff after lift-off while
-                # the other foot carried the weight): not a step, as for the step counter
-                if self.footholds and self.footholds[-1][1] == side:
+            new = (t, side, float(p[0]), float(p[1]))
+            last = self.footholds[-1] if self.footholds else None
+            if t - self._since < MIN_PHASE_DURATION:
+                if last is not None and last[1] == side:
                     self.footholds[-1] = new
+            elif last is not None and last[1] == side and math.hypot(new[2] - last[2], new[3] - last[3]) < \
+                    STEP_MIN_DISTANCE:
+                self.footholds[-1] = new
             else:
                 self.footholds.append(new)
-            self._stood[side] = new[2:]
+        if support != self._support:
+            self._since = t
         self._support = support
 
 
