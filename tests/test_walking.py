@@ -229,12 +229,11 @@ def test_hip_yaw_references_stay_home_at_touchdown():
     import dataclasses
 
     from hpe_baselines.walking.config import walking_stepping
+    from hpe_baselines.walking.policy import prmpc_walk_free_pelvis
 
     env = gym.make("HumanoidPush/Walk-v0", model="thesis72", push={"enabled": False})
     obs, _ = env.reset(seed=0)
-    follow = dataclasses.replace(walking_stepping(), hip_yaw_weight=None)  # the stepping default
-    for cfg, held in ((walking_stepping(), True), (follow, False)):
-        pol = WalkingPolicy(env, WalkingConfig(stepping=cfg))
+    for pol, held in ((prmpc_walk(env), True), (prmpc_walk_free_pelvis(env), False)):
         pol.predict(obs)
         t, d = pol.tasks, pol.stand.dyn
         q = d.q.copy()
@@ -244,7 +243,7 @@ def test_hip_yaw_references_stay_home_at_touchdown():
         np.testing.assert_allclose(t.q_ref[t.hip_yaw], t.home[t.hip_yaw] if held else 0.3)
         knees = np.array(["knee" in n for n in pol.stand.desc.joint_names])
         np.testing.assert_allclose(t.q_ref[knees], q[7:][knees])  # the other leg joints: the touchdown angles
-        assert np.all(t.posture_weights[t.hip_yaw] == (10.0 if held else cfg.leg_posture_weight))
+        assert np.all(t.posture_weights[t.hip_yaw] == (10.0 if held else t.cfg.leg_posture_weight))
     with pytest.raises(ConfigError, match="hip_yaw_weight"):
         dataclasses.replace(walking_stepping(), hip_yaw_weight=-1.0)
 

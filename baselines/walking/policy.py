@@ -29,6 +29,7 @@ re-targeted (measured). The walk's direction is its heading at the start, held b
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -224,3 +225,11 @@ def prmpc_walk_switch_feet(env) -> WalkingPolicy:
     """The walker with the within-walk foot choice (``switch_ratio=0.5``, Multi-Strategy PR-MPC in each double
     support)."""
     return WalkingPolicy(env, WalkingConfig(switch_ratio=0.5))
+
+
+def prmpc_walk_free_pelvis(env) -> WalkingPolicy:
+    """The walker without the pelvis-yaw hold (``hip_yaw_weight=None``: the hip-yaw references follow each
+    touchdown, as in the stepping policy): the pelvis is the force controller's free yaw reaction wheel. It
+    recovers larger forward and backward pushes while walking, and fell walking primus at 0.6 m/s (see the
+    README's walking decisions)."""
+    return WalkingPolicy(env, WalkingConfig(stepping=dataclasses.replace(walking_stepping(), hip_yaw_weight=None)))
