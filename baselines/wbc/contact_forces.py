@@ -33,6 +33,7 @@ class ContactSolve(enum.Enum):
 #: K of Eq. (5.2) without the moment arms, for 1 and 2 feet: the identity blocks (ΣF rows, moment columns)
 _K_IDENTITY = {n: np.vstack([np.tile(np.eye(3, 6), n), np.tile(np.eye(3, 6, 3), n)]) for n in (1, 2)}
 
+
 @dataclass(frozen=True)
 class ContactForceConfig:
     """Attributes:

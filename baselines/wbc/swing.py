@@ -43,7 +43,7 @@ class SwingTrajectory:
     duration: float
     clearance: float = 0.05
     kind: str = "quintic"
-    _blend: tuple = ()  # (t_i, Δend_i) of each retarget before touchdown
+    _blend: tuple = ()  # (t_i, Δend_i) of each retarget (those within _LATE of touchdown or after are inert)
     # the blends summed: Σ Δend_i of all retargets (3,), of those before touchdown (3,) and, per power
     # k = 3, 4, 5 of the normalized time to touchdown r = (t_end − t)/T, Σ_i Δend_i · a_k / r_i^k (3 × 3; rows k)
     _blend_sum: np.ndarray = field(default_factory=lambda: np.zeros(3))
