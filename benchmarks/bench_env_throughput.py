@@ -1,12 +1,12 @@
 """env.step throughput against raw MuJoCo stepping on the same model, substeps and states (run by hand).
 
-For each case the env is stepped N times (the timed pass), then the same seed and actions are replayed
-to record the MuJoCo integration state before every step, and raw ``mj_step`` x substeps is timed from
-each recorded state (restoring the state is not timed; in pd and hydraulic mode the raw step keeps the
-control stored in that state, the torques of the step before, so the ratio includes the whole servo or valve
-loop). Gymnasium's Humanoid-v5 is measured the same way. Resets are never timed. One process, one core, cases
-interleaved over ``--repeats`` rounds; the median round is reported, with the ratio env / raw computed within
-each round.
+For each case the env is stepped N times; before every step its MuJoCo integration state is recorded, and right
+after the timed env step raw ``mj_step`` x substeps is timed from that state on a second ``MjData`` (restoring the
+state is not timed; in pd and hydraulic mode the raw step keeps the control stored in that state, the torques of
+the step before, so the ratio includes the whole servo or valve loop). The two are interleaved step by step, so a
+change in the machine's load hits both alike (these machines are shared). Gymnasium's Humanoid-v5 is measured the
+same way. Resets are never timed. One process, one core, cases interleaved over ``--repeats`` rounds; the median
+round is reported, with the ratio env / raw computed within each round.
 
     python benchmarks/bench_env_throughput.py --steps 4000 --repeats 3 --json runs/bench_env.json
 """
@@ -37,45 +37,28 @@ def _actions(space, kind: str, n: int, seed: int) -> list[np.ndarray]:
     return [rng.uniform(space.low, space.high).astype(np.float32) for _ in range(n)]
 
 
-def _time_env(env, actions, seed: int) -> float:
+def _time_interleaved(env, actions, seed: int, substeps: int, ctrls: list[np.ndarray] | None) -> tuple[float, float]:
+    """(env time, raw time) over ``actions``: each env step, then raw ``mj_step`` x substeps from its start state."""
+    m, d = env.unwrapped.model, env.unwrapped.data
+    raw = mujoco.MjData(m)
+    s = np.empty(mujoco.mj_stateSize(m, STATE))
     env.reset(seed=seed)
-    total = 0.0
-    for a in actions:
+    t_env = t_raw = 0.0
+    for i, a in enumerate(actions):
+        mujoco.mj_getState(m, d, s, STATE)
         t0 = time.perf_counter()
         _, _, term, trunc, _ = env.step(a)
-        total += time.perf_counter() - t0
-        if term or trunc:
-            env.reset()
-    return total
-
-
-def _record_states(env, actions, seed: int) -> list[np.ndarray]:
-    m, d = env.unwrapped.model, env.unwrapped.data
-    size = mujoco.mj_stateSize(m, STATE)
-    env.reset(seed=seed)
-    states = []
-    for a in actions:
-        s = np.empty(size)
-        mujoco.mj_getState(m, d, s, STATE)
-        states.append(s)
-        _, _, term, trunc, _ = env.step(a)
-        if term or trunc:
-            env.reset()
-    return states
-
-
-def _time_raw(model, states, substeps: int, ctrls: list[np.ndarray] | None) -> float:
-    data = mujoco.MjData(model)
-    total = 0.0
-    for i, s in enumerate(states):
-        mujoco.mj_setState(model, data, s, STATE)
+        t_env += time.perf_counter() - t0
+        mujoco.mj_setState(m, raw, s, STATE)
         if ctrls is not None:
-            data.ctrl[:] = ctrls[i]
+            raw.ctrl[:] = ctrls[i]
         t0 = time.perf_counter()
         for _ in range(substeps):
-            mujoco.mj_step(model, data)
-        total += time.perf_counter() - t0
-    return total
+            mujoco.mj_step(m, raw)
+        t_raw += time.perf_counter() - t0
+        if term or trunc:
+            env.reset()
+    return t_env, t_raw
 
 
 def measure(case: dict, steps: int, seed: int) -> dict:
@@ -89,10 +72,8 @@ def measure(case: dict, steps: int, seed: int) -> dict:
     else:  # Gymnasium MujocoEnv: ctrl = action, frame_skip physics steps
         substeps, control_dt = u.frame_skip, u.dt
         ctrls = [np.asarray(a, float) for a in actions]
-    _time_env(env, actions[: min(200, steps)], seed)  # warm-up
-    t_env = _time_env(env, actions, seed)
-    states = _record_states(env, actions, seed)
-    t_raw = _time_raw(u.model, states, substeps, ctrls)
+    _time_interleaved(env, actions[: min(200, steps)], seed, substeps, ctrls)  # warm-up
+    t_env, t_raw = _time_interleaved(env, actions, seed, substeps, ctrls)
     env.close()
     return {"env_steps_per_s": steps / t_env, "raw_steps_per_s": steps / t_raw,
             "real_time_factor": steps * control_dt / t_env, "overhead_ratio": t_env / t_raw,

@@ -47,46 +47,40 @@ class PhysicsSnapshot:
 SNAPSHOT_FIELDS = tuple(f.name for f in fields(PhysicsSnapshot))
 
 
-class LazySnapshot:
-    """:class:`PhysicsSnapshot`'s fields for the env's ``info_level="lean"`` step: the COM, capture point, sole
-    positions and torso tilt (what rewards and the fall rule read) at once, the contact wrench quantities on
-    access. Valid until the next physics step."""
+class StepState:
+    """The current state in plain Python floats, what the tasks' rewards and the fall rule read (both info levels).
 
-    __slots__ = ("_cop", "_p", "capture_point", "com_pos", "com_vel", "foot_pos", "torso_tilt")
+    World frame, SI units: ``com`` (x, y, z) m and ``com_vel`` m/s (the robot COM), ``capture_point`` (x, y) m
+    (ξ = x + ẋ/ω, ω = √(g/z), Eq. 3.13), ``soles`` ((x, y, z) left, right) m, ``torso_tilt`` rad,
+    ``pelvis_height`` m; :meth:`heading` and ``foot_contact`` (left, right: normal force above the contact
+    threshold) are computed on first use. Valid until the next physics step. On a few numbers plain floats are
+    several times cheaper than numpy, and the env builds one of these every control step.
+    """
+
+    __slots__ = ("_contact", "_p", "capture_point", "com", "com_vel", "pelvis_height", "soles", "torso_tilt")
 
     def __init__(self, physics: RobotPhysics):
         self._p = p = physics
-        self.com_pos, self.com_vel = p._sd[p._com].copy(), p._sd[p._comvel].copy()
-        self.capture_point = p._capture_point_xy(self.com_pos, self.com_vel)
-        self.foot_pos = p._site[p.soles]
+        sd = p._sd
+        self.com = x, y, z = sd[p._com].tolist()
+        self.com_vel = vx, vy, _ = sd[p._comvel].tolist()
+        omega = lipm_omega(z, p.gravity)
+        self.capture_point = (capture_point(x, vx, omega), capture_point(y, vy, omega))
+        self.soles = (p._site[p._ls].tolist(), p._site[p._rs].tolist())
         self.torso_tilt = p.torso_tilt()
-        self._cop: tuple[list, list, list] | None = None
+        self.pelvis_height = float(p._xpos[p.pelvis, 2])
+        self._contact: list[bool] | None = None
 
-    def _cop_scalars(self) -> tuple[list, list, list]:
-        """(total COP, per-foot COPs, contact flags), computed once on first access."""
-        if self._cop is None:
-            self._cop = self._p._cop_scalars(*self._p._wrench_scalars())
-        return self._cop
-
-    @property
-    def cop(self) -> np.ndarray:
-        return np.array(self._cop_scalars()[0])
+    def heading(self) -> float:
+        """Pelvis yaw (rad), as :meth:`RobotPhysics.heading`."""
+        return self._p.heading()
 
     @property
-    def foot_cop(self) -> np.ndarray:
-        return np.array(self._cop_scalars()[1])
-
-    @property
-    def foot_contact(self) -> np.ndarray:
-        return np.array(self._cop_scalars()[2])
-
-    @property
-    def foot_quat(self) -> np.ndarray:
-        return self._p._xquat[self._p.feet]
-
-    @property
-    def foot_force(self) -> np.ndarray:
-        return self._p._cfrc[self._p.feet, 3:]
+    def foot_contact(self) -> list[bool]:
+        """(left, right): each foot's normal force above the contact threshold (as the snapshot's)."""
+        if self._contact is None:
+            self._contact = self._p._cop_scalars(*self._p._wrench_scalars())[2]
+        return self._contact
 
 
 class RobotPhysics:
@@ -108,9 +102,8 @@ class RobotPhysics:
         floor = model.geom("floor").id
         foot_geoms = {model.geom(f"{s}_foot").id for s in SIDES}
         self._floor = floor
-        # Geoms whose touching the floor counts as a fall (everything but the feet and the floor).
-        self._fall_geom = np.ones(model.ngeom, dtype=bool)
-        self._fall_geom[list(foot_geoms | {floor})] = False
+        # The geoms whose touching the floor is no fall (the feet, the floor itself); every other one is a fall.
+        self._no_fall_geoms = frozenset(foot_geoms | {floor})
         # Views into MjData, taken once: an MjData attribute access builds a new array object each time,
         # which costs more than the arithmetic done with it here. The buffers never move.
         self._sd, self._cfrc, self._scom = data.sensordata, data.cfrc_ext, data.subtree_com
@@ -142,7 +135,8 @@ class RobotPhysics:
 
     def torso_tilt(self) -> float:
         """Angle between the torso's z axis and the world vertical (rad)."""
-        return math.acos(max(-1.0, min(1.0, float(self._xmat[self.torso, 8]))))
+        c = float(self._xmat[self.torso, 8])  # the torso z axis's vertical component, clipped to acos's domain
+        return math.acos((c if c < 1.0 else 1.0) if c > -1.0 else -1.0)  # (conditionals: cheaper than min/max)
 
     def pelvis_height(self) -> float:
         """Pelvis origin height above the ground (m)."""
@@ -227,14 +221,15 @@ class RobotPhysics:
                                self._site[self.soles], self._xquat[self.feet], np.array(contact),
                                self._cfrc[self.feet, 3:], np.array(foot_cop), self.torso_tilt())
 
-    def lazy_snapshot(self) -> LazySnapshot:
-        """The fields of :meth:`snapshot`, the contact wrench quantities computed only when read: for use
-        within one env step only (:class:`LazySnapshot`)."""
-        return LazySnapshot(self)
+    def step_state(self) -> StepState:
+        """The current state in plain floats for rewards and falls (:class:`StepState`), valid for one step."""
+        return StepState(self)
 
     def fall_contact(self) -> bool:
         """True when a non-foot geom touches the floor."""
-        if self.data.ncon == 0:
+        d = self.data
+        if d.ncon == 0:
             return False
-        # The robot's geoms collide with the floor only, so every contact has the floor on one side.
-        return bool(self._fall_geom[self.data.contact.geom].any())
+        # The robot's geoms collide with the floor only, so every contact has the floor on one side; a set test
+        # on the contacts' geom ids as Python ints is cheaper than numpy on the few (~8) contacts of a stance.
+        return not self._no_fall_geoms.issuperset(d.contact.geom.ravel().tolist())

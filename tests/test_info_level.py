@@ -66,6 +66,20 @@ def test_simple_model_envs_lean_info_changes_nothing_but_the_info(env_id):
     assert full == lean and any(row[2] for row in full)
 
 
+def _trace(env, steps: int, action_seed: int, reset_seed: int, amplitude: float, extra) -> list[tuple]:
+    """Random actions ±amplitude; per step (obs, reward, terminated, sensordata, qpos, *extra(data, info))."""
+    rng = np.random.default_rng(action_seed)
+    env.reset(seed=reset_seed)
+    out = []
+    for _ in range(steps):
+        obs, r, term, trunc, info = env.step(rng.uniform(-amplitude, amplitude, env.action_space.shape))
+        d = env.unwrapped.data
+        out.append((obs.copy(), r, term, d.sensordata.copy(), d.qpos.copy(), *extra(d, info)))
+        if term or trunc:
+            env.reset(seed=int(rng.integers(100)))
+    return out
+
+
 @pytest.mark.parametrize("mode", ["torque", "pd", "hydraulic"])
 def test_skipping_substep_sensors_changes_nothing(monkeypatch, mode):
     """Sensors are evaluated in the last physics step of a control step only: the same trajectory, sensor data,
@@ -75,22 +89,30 @@ def test_skipping_substep_sensors_changes_nothing(monkeypatch, mode):
     def rollout():
         env = gym.make("HumanoidPush/Stand-v0", model="thesis72", push=PUSH, action_mode=mode,
                        sensor_noise={"joint_pos": 1e-3, "ft_force": 1.0})
-        rng = np.random.default_rng(2)
-        env.reset(seed=4)
-        out = []
-        for _ in range(600):
-            obs, r, term, trunc, info = env.step(rng.uniform(-0.5, 0.5, env.action_space.shape))
-            d = env.unwrapped.data
-            out.append((obs.copy(), r, term, d.sensordata.copy(), d.qpos.copy(), d.cfrc_ext.copy(),
-                        info["cop"].copy(), info["foot_contact"].copy()))
-            if term or trunc:
-                env.reset(seed=int(rng.integers(100)))
-        return out
+        return _trace(env, 600, 2, 4, 0.5, lambda d, info: (d.cfrc_ext.copy(), info["cop"].copy(),
+                                                            info["foot_contact"].copy()))
 
     assert HumanoidPushEnv.SKIP_SUBSTEP_SENSORS
     skipped = rollout()
     monkeypatch.setattr(HumanoidPushEnv, "SKIP_SUBSTEP_SENSORS", False)
     every = rollout()
     for a, b in zip(skipped, every):
+        for x, y in zip(a, b):
+            np.testing.assert_array_equal(x, y)
+
+
+def test_a_quiet_control_step_equals_the_substep_loop():
+    """With no push starting or acting and torques set once per control step, the env runs the physics steps
+    without the per-substep push and actuator checks; forcing that loop (as pushes and per-substep actuators do)
+    gives the same trajectory, sensor data, observations and rewards, bitwise, through pushes and falls."""
+    def rollout(loop: bool):
+        env = gym.make("HumanoidPush/Stand-v0", model="thesis72", push=PUSH, info_level="lean")
+        if loop:
+            env.unwrapped._actuator.per_substep = True  # the torque actuator re-applies the same ctrl: no change
+        return _trace(env, 800, 5, 3, 0.6, lambda d, info: (info.get("termination"),))
+
+    quiet, loop = rollout(False), rollout(True)
+    assert any(row[2] for row in quiet) and not gym.make("HumanoidPush/Stand-v0").unwrapped._actuator.per_substep
+    for a, b in zip(quiet, loop):
         for x, y in zip(a, b):
             np.testing.assert_array_equal(x, y)

@@ -194,3 +194,56 @@ def test_flywheel_env_matches_the_exact_discretization():
     np.testing.assert_allclose(obs[lay["com_vel"]], X[:, 1], atol=1e-6)
     np.testing.assert_allclose(obs[lay["theta"]], X[:, 3], atol=1e-6)
     np.testing.assert_allclose(obs[lay["theta_rate"]], X[:, 4], atol=1e-5)
+
+
+def _boundary_distance(px: float, py: float, poly: np.ndarray, n: int = 4000) -> float:
+    """Distance from (px, py) to a polygon's boundary, by dense sampling of its edges (the brute-force reference)."""
+    t = np.linspace(0.0, 1.0, n)[:, None]
+    pts = np.concatenate([v + t * (w - v) for v, w in zip(poly, np.roll(poly, -1, axis=0))])
+    return float(np.min(np.hypot(pts[:, 0] - px, pts[:, 1] - py)))
+
+
+def test_step_env_projection_and_fall_rule_match_brute_force():
+    """The plain-float projection onto the support polygon and the fall rule (capture point farther than a step
+    from the support) against dense boundary sampling, on a staggered double support (a hexagon) and a single
+    foot (a box): the projected point lies at the distance returned, the distance matches to 1e-4 m, and the fall
+    decision agrees away from the 1 mm band around the step reach."""
+    from humanoid_push_envs.envs.lipm_envs import _project
+
+    env = LIPMStepEnv(model="thesis72", push={"enabled": False})
+    env.reset(seed=0)
+    env.feet[1] = [0.25, -0.2]  # right foot ahead and out: a hexagon
+    env._update_support()
+    rng = np.random.default_rng(0)
+    for swing in (-1, 0):  # double support, then the left foot swinging (the right foot alone)
+        env._swing = swing
+        env._update_support()
+        assert env._box == (swing == 0) and len(env._vertices) == (4 if swing == 0 else 6)
+        for px, py in rng.uniform(-1.2, 1.2, (300, 2)):
+            cx, cy, d = _project(px, py, env._edges)
+            inside = env._inside(px, py)
+            ref = 0.0 if inside else _boundary_distance(px, py, env._poly)
+            assert d == pytest.approx(ref, abs=1e-4)
+            assert np.hypot(cx - px, cy - py) == pytest.approx(d, abs=1e-12)
+            if abs(ref - env.max_step_length) > 1e-3:
+                fell = env._fall_reason((px, py)) is not None
+                assert fell == (ref > env.max_step_length)
+
+
+def test_step_env_cop_moves_onto_the_stance_foot_at_lift_off():
+    """A COP under the left foot when the left foot lifts is projected onto the right foot before that step is
+    integrated: the COM's lateral acceleration over the step is ω²(y − y_cop) with the COP already on the stance
+    foot's edge (a COP still ramping in from the left foot would give 0.01 m/s more lateral speed)."""
+    env = LIPMStepEnv(model="thesis72", action_mode="target", push={"enabled": False})
+    obs, _ = env.reset(seed=0)
+    lay = env.obs_layout
+    for _ in range(10):  # the COP to the left edge of the double support
+        obs, *_ = env.step(np.array([0.0, 1.0, 0.0, 0.0, 0.0, 0.0], np.float32))
+    assert obs[lay["cop"]][1] > 0.15
+    y0, vy0 = float(obs[lay["com_pos"]][1]), float(obs[lay["com_vel"]][1])
+    obs, *_ = env.step(np.array([0.0, 1.0, 0.0, 0.0, 0.0, 1.0], np.float32))  # lift the left foot, COP target left
+    y1, vy1 = float(obs[lay["com_pos"]][1]), float(obs[lay["com_vel"]][1])
+    edge = env.feet[1][1] + p.foot_width / 2  # the stance (right) foot's inner edge
+    assert obs[lay["cop"]][1] == pytest.approx(edge, abs=1e-7)  # (float32 observation)
+    expected = p.omega ** 2 * (0.5 * (y0 + y1) - edge) * env.control_dt
+    assert vy1 - vy0 == pytest.approx(expected, abs=1e-3)

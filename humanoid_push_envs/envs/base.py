@@ -40,7 +40,7 @@ from humanoid_push_envs.envs.pickling import PicklableSim
 from humanoid_push_envs.gait import GaitTracker
 from humanoid_push_envs.model_error import Latency, ModelErrorConfig, apply_com_offset
 from humanoid_push_envs.models import describe, resolve_params
-from humanoid_push_envs.physics import PhysicsSnapshot, RobotPhysics
+from humanoid_push_envs.physics import PhysicsSnapshot, RobotPhysics, StepState
 from humanoid_push_envs.pushes import PushConfig, PushScheduler
 from humanoid_push_envs.sensors import ObservationLayout, SensorNoise, SensorReader
 
@@ -211,8 +211,9 @@ class HumanoidPushEnv(PicklableSim, gym.Env, metaclass=abc.ABCMeta):
         pass
 
     @abc.abstractmethod
-    def _reward_terms(self, snap: PhysicsSnapshot, action: np.ndarray) -> dict[str, float]:
-        """Named reward terms (they sum to the reward); keys are those of ``DEFAULT_REWARD_WEIGHTS``."""
+    def _reward_terms(self, st: StepState, action: np.ndarray) -> dict[str, float]:
+        """Named reward terms (they sum to the reward; keys are those of ``DEFAULT_REWARD_WEIGHTS``) from the state
+        after the step, in plain floats, and the validated action (float64, in [-1, 1])."""
 
     # --- gymnasium API ------------------------------------------------------------------------------
     def reset(self, *, seed: int | None = None, options: dict | None = None):
@@ -247,23 +248,52 @@ class HumanoidPushEnv(PicklableSim, gym.Env, metaclass=abc.ABCMeta):
         a, clipped = validate_action(action, self.action_space.shape, self.joint_names)
         m, d, push, act = self.model, self.data, self._push, self._actuator
         act.set_action(a)
-        dt = self._physics_dt
-        body = self._push_body
-        finished = None
-        force = None
         lock = push.config.gait_phase
         if lock is not None:
             push.gate = self._gait.matches(*lock)
-        per_substep = act.per_substep
-        if not per_substep:
-            act.apply(m, d)
-        t_end = d.time + (self.n_substeps - 0.5) * dt
+        dt, n = self._physics_dt, self.n_substeps
+        t_end = d.time + (n - 0.5) * dt
         warned = self._warning_counts()
-        opt, last = self._opt, self.n_substeps - 1
-        flags = opt.disableflags
+        if act.per_substep or push.active or self._xfrc_set or t_end + dt > push.next_start:
+            force, finished = self._pushed_substeps(push, act)
+        else:  # no push can start or act in this control step and the torques are set once: the substeps alone
+            force = finished = None
+            act.apply(m, d)
+            if n > 1:
+                self._physics_steps(n - 1, not self.SKIP_SUBSTEP_SENSORS)
+            self._physics_steps(1, True)
+        # MuJoCo resets the data (time included) when it meets a non-finite or huge position, velocity or
+        # acceleration, and zeroes bad controls: a time that went backwards, or a divergence warning counter
+        # that grew during this step (also a reset in the first substep of an episode), signals it.
+        now = self._warning_counts()
+        if d.time < t_end or (now != warned and any(now[i] > warned[i] for i in _DIVERGENCE_WARNINGS)):
+            return self._diverged_step(warned)
+        if self._full_info or lock is not None:  # its readers: info["gait"] and phase-locked pushes
+            self._gait.update(d.sensordata, d.time)
+        obs = self._observe()
+        if self._latency.steps:
+            obs = self._latency.push(obs).copy()
+        st = self.physics.step_state()
+        terms = self._reward_terms(st, a)
+        reason = self._fall_reason(st)
+        info = self._info(self.physics.snapshot(), force, terms) if self._full_info else self._lean_info()
+        info["action_clipped"] = clipped
+        if finished is not None:
+            info["push_finished"] = finished.as_dict()
+        if reason is not None:
+            info["termination"] = reason
+        if self.render_mode == "human":
+            self.render()
+        return obs, float(sum(terms.values())), reason is not None, False, info
+
+    def _pushed_substeps(self, push: PushScheduler, act) -> tuple[np.ndarray | None, Any]:
+        """The control step's physics steps one by one: the push force (lever arm from the current pose) and, for a
+        per-substep actuator, the torques before each; returns the last substep's push force and the finished
+        push's record (or None)."""
+        m, d, dt, body = self.model, self.data, self._physics_dt, self._push_body
+        finished = force = None
+        last, skip = self.n_substeps - 1, self.SKIP_SUBSTEP_SENSORS
         for i in range(self.n_substeps):
-            if i < last and self.SKIP_SUBSTEP_SENSORS:  # nobody reads these substeps' sensors: skip them
-                opt.disableflags = flags | _SENSOR_FLAG  # (restored after the substep, below)
             if push.active or d.time + dt > push.next_start:
                 force, done = push.force(d.time, dt, self.physics.heading, self.np_random)
                 finished = done or finished
@@ -276,42 +306,25 @@ class HumanoidPushEnv(PicklableSim, gym.Env, metaclass=abc.ABCMeta):
             elif self._xfrc_set:
                 d.xfrc_applied[body] = self._rest_wrench
                 self._xfrc_set = False
-            if per_substep:
+            if i == 0 or act.per_substep:
                 act.apply(m, d)
-            try:
+            self._physics_steps(1, i == last or not skip)  # nobody reads the earlier substeps' sensors
+        return force, finished
+
+    def _physics_steps(self, count: int, sensors: bool) -> None:
+        """``count`` MuJoCo steps (``mj_step2`` then ``mj_step1`` each, see the module doc), with the sensors
+        evaluated only when ``sensors``; the option flags are restored even if MuJoCo raises."""
+        m, d, opt = self.model, self.data, self._opt
+        flags = opt.disableflags
+        if not sensors:
+            opt.disableflags = flags | _SENSOR_FLAG
+        try:
+            for _ in range(count):
                 mujoco.mj_step2(m, d)
                 mujoco.mj_step1(m, d)
-            finally:
+        finally:
+            if not sensors:
                 opt.disableflags = flags
-        # MuJoCo resets the data (time included) when it meets a non-finite or huge position, velocity or
-        # acceleration, and zeroes bad controls: a time that went backwards, or a divergence warning counter
-        # that grew during this step (also a reset in the first substep of an episode), signals it.
-        now = self._warning_counts()
-        if d.time < t_end or (now != warned and any(now[i] > warned[i] for i in _DIVERGENCE_WARNINGS)):
-            return self._diverged_step(warned)
-        if self._full_info or lock is not None:  # its readers: info["gait"] and phase-locked pushes
-            self._gait.update(d.sensordata, d.time)
-        obs = self._observe()
-        if self._latency.steps:
-            obs = self._latency.push(obs).copy()
-        if self._full_info:
-            snap: Any = self.physics.snapshot()
-            terms = self._reward_terms(snap, a)
-            reason = self._fall_reason(snap)
-            info = self._info(snap, force, terms)
-        else:  # the same reward and fall rule, from only the quantities they read
-            snap = self.physics.lazy_snapshot()
-            terms = self._reward_terms(snap, a)
-            reason = self._fall_reason(snap)
-            info = self._lean_info()
-        info["action_clipped"] = clipped
-        if finished is not None:
-            info["push_finished"] = finished.as_dict()
-        if reason is not None:
-            info["termination"] = reason
-        if self.render_mode == "human":
-            self.render()
-        return obs, float(sum(terms.values())), reason is not None, False, info
 
     def _warning_counts(self) -> list[int]:
         """MuJoCo's warning counters (all of them; a view into MjData read as plain ints: cheap per step)."""
@@ -360,14 +373,13 @@ class HumanoidPushEnv(PicklableSim, gym.Env, metaclass=abc.ABCMeta):
         self._last_info = info
         return info
 
-    def _fall_reason(self, snap: PhysicsSnapshot) -> str | None:
+    def _fall_reason(self, st: StepState) -> str | None:
         """Fall rule: pelvis low, torso tilted, or a non-foot geom on the floor (checked in this order)."""
-        ph = self.physics
-        if ph.pelvis_height() < self.fall_height_fraction * self._home_pelvis_z:
+        if st.pelvis_height < self.fall_height_fraction * self._home_pelvis_z:
             return "pelvis_low"
-        if snap.torso_tilt > self.max_tilt:
+        if st.torso_tilt > self.max_tilt:
             return "torso_tilt"
-        if ph.fall_contact():
+        if self.physics.fall_contact():
             return "ground_contact"
         return None
 

@@ -93,6 +93,7 @@ class SimpleModelPushEnv(gym.Env, metaclass=abc.ABCMeta):
         self.obs_layout = ObservationLayout(groups)
         self.observation_space = gym.spaces.Box(-np.inf, np.inf, (self.obs_layout.size,), np.float32)
         self.action_space = gym.spaces.Box(-1.0, 1.0, (self._action_size(),), np.float32)
+        self._action_shape = self.action_space.shape  # read every step (the space's property costs more)
         self._time = 0.0
         self._episode = False
 
@@ -144,15 +145,23 @@ class SimpleModelPushEnv(gym.Env, metaclass=abc.ABCMeta):
     def _support_centre(self) -> tuple[float, float]: ...
 
     # --- COP helpers ------------------------------------------------------------------------------------
-    def _cop_rate(self, a_cop: list, cop: float, lo: float, hi: float, i: int) -> float:
-        """COP rate (m/s) for one axis from the action, limited so that the COP stays in [lo, hi]."""
+    def _cop_rates(self, a_cop: list, cx: float, cy: float) -> tuple[float, float]:
+        """COP rates (m/s) of both axes from the action, each limited so that the COP stays in the support's box
+        ``_lim``. Plain floats, and conditional expressions for min/max (the builtins cost several times more on
+        two floats): this runs every step."""
         r, dt = self.max_cop_rate, self.control_dt
+        (xlo, xhi), (ylo, yhi) = self._lim
         if self._rate_mode:
-            u = a_cop[i] * r
-        else:
-            target = lo + (a_cop[i] + 1.0) * 0.5 * (hi - lo)
-            u = min(r, max(-r, (target - cop) / dt))
-        return min((hi - cop) / dt, max((lo - cop) / dt, u))
+            ux, uy = a_cop[0] * r, a_cop[1] * r
+        else:  # toward the target a ∈ [-1, 1] over the box, at most at the rate limit
+            ux = (xlo + (a_cop[0] + 1.0) * 0.5 * (xhi - xlo) - cx) / dt
+            uy = (ylo + (a_cop[1] + 1.0) * 0.5 * (yhi - ylo) - cy) / dt
+            ux = -r if not ux > -r else (ux if ux < r else r)  # = min(r, max(-r, ux))
+            uy = -r if not uy > -r else (uy if uy < r else r)
+        lo, hi = (xlo - cx) / dt, (xhi - cx) / dt
+        ux = lo if not ux > lo else (ux if ux < hi else hi)
+        lo, hi = (ylo - cy) / dt, (yhi - cy) / dt
+        return ux, (lo if not uy > lo else (uy if uy < hi else hi))
 
     # --- gymnasium API ------------------------------------------------------------------------------------
     def reset(self, *, seed: int | None = None, options: dict | None = None):
@@ -173,11 +182,14 @@ class SimpleModelPushEnv(gym.Env, metaclass=abc.ABCMeta):
 
         Plain floats, not an array: on 2-6 numbers Python arithmetic is several times faster than numpy.
         """
-        if type(action) is np.ndarray and action.shape == self.action_space.shape and action.dtype.kind == "f":
+        if type(action) is np.ndarray and action.shape == self._action_shape and action.dtype.kind == "f":
             vals = action.tolist()
         else:  # anything else goes through the project's one action rule (complex, tensors, shapes)
             a, clipped = validate_action(action, self.action_space.shape or ())
             return a.tolist(), clipped
+        # A finite sum means every entry is finite (as validate_action's fast path): the common case in three calls.
+        if math.isfinite(sum(vals)) and -1.0 <= min(vals) and max(vals) <= 1.0:
+            return vals, False
         clipped = False
         for i, v in enumerate(vals):
             if not math.isfinite(v):
@@ -192,33 +204,37 @@ class SimpleModelPushEnv(gym.Env, metaclass=abc.ABCMeta):
         if not self._episode:
             raise ResetNeededError("no episode: call reset() first (after a fall, the episode has ended)")
         a, clipped = self._validate(action)
-        dt = self.control_dt
-        push = self._push
-        force, finished = (None, None)
-        if push.active or self._time + dt > push.next_start:
-            force, finished = push.force(self._time, dt, lambda: 0.0, self.np_random)
-        m = self.params.mass
-        accel = (0.0, 0.0) if force is None else (float(force[0]) / m, float(force[1]) / m)
-        self._advance(a, accel)
-        self._time += dt
+        dt, push, t = self.control_dt, self._push, self._time
+        if push.active or t + dt > push.next_start:
+            force, finished = push.force(t, dt, lambda: 0.0, self.np_random)
+        else:
+            force = finished = None
+        if force is None:
+            self._advance(a, (0.0, 0.0))
+        else:
+            m = self.params.mass
+            self._advance(a, (float(force[0]) / m, float(force[1]) / m))
+        self._time = t + dt
         x, y, vx, vy = self._com()
         om = self.omega
         xi = (x + vx / om, y + vy / om)  # capture_point's scalar path, Eq. (3.13), inlined: the hot line
         cx, cy = self._support_centre()
         w = self.reward_weights
         ex, ey = xi[0] - cx, xi[1] - cy
-        terms = {"alive": w["alive"], "capture_point": -w["capture_point"] * (ex * ex + ey * ey),
-                 "effort": -w["effort"] * sum(map(operator.mul, a, a)) / len(a)}
+        alive, cp = w["alive"], -w["capture_point"] * (ex * ex + ey * ey)
+        effort = -w["effort"] * sum(map(operator.mul, a, a)) / len(a)
         reason = self._fall_reason(xi)
-        info = self._info(force, terms, (x, y, vx, vy), xi) if self._full_info else self._lean_info()
+        if self._full_info:
+            info = self._info(force, {"alive": alive, "capture_point": cp, "effort": effort}, (x, y, vx, vy), xi)
+        else:
+            info = {"time": self._time, "physics_diverged": False}  # = _lean_info(), inlined: the hot path
         info["action_clipped"] = clipped
         if finished is not None:
             info["push_finished"] = finished.as_dict()
         if reason is not None:
             info["termination"] = reason
             self._episode = False  # a fall ends the episode: further steps are refused until reset()
-        return self._obs(), terms["alive"] + terms["capture_point"] + terms["effort"], reason is not None, \
-            False, info
+        return np.array(self._observation(), dtype=np.float32), alive + cp + effort, reason is not None, False, info
 
     def _lean_info(self) -> dict:
         return {"time": self._time, "physics_diverged": False}

@@ -31,6 +31,8 @@ class LIPMEnv(SimpleModelPushEnv):
         # the COP row is exactly x_c⁺ = x_c + u dt.
         (self._a00, self._a01, self._a02), (self._a10, self._a11, self._a12) = d.A[0].tolist(), d.A[1].tolist()
         (self._b00, self._b01), (self._b10, self._b11) = d.B[0].tolist(), d.B[1].tolist()
+        self._ab = (self._a00, self._a01, self._a02, self._a10, self._a11, self._a12, self._b00, self._b01,
+                    self._b10, self._b11)  # one tuple: unpacked once per step
         self._s = [0.0] * 6  # x, ẋ, x_c, y, ẏ, y_c
 
     def _obs_groups(self):
@@ -49,18 +51,18 @@ class LIPMEnv(SimpleModelPushEnv):
             self._s = [x, vx, 0.0, y, vy, 0.0]
 
     def _advance(self, a, accel) -> None:
-        s, out, dt = self._s, [], self.control_dt
-        a00, a01, a02, a10, a11, a12 = self._a00, self._a01, self._a02, self._a10, self._a11, self._a12
-        b00, b01, b10, b11 = self._b00, self._b01, self._b10, self._b11
-        for i, k in ((0, 0), (1, 3)):
-            lo, hi = self._lim[i]
-            x, v, c = s[k], s[k + 1], s[k + 2]
-            u = self._cop_rate(a, c, lo, hi, i)
-            e = accel[i]
-            out.append(a00 * x + a01 * v + a02 * c + b00 * u + b01 * e)
-            out.append(a10 * x + a11 * v + a12 * c + b10 * u + b11 * e)
-            out.append(min(hi, max(lo, c + u * dt)))  # u already keeps the COP inside; min/max: rounding only
-        self._s = out
+        x, v, c, y, w, e = self._s
+        ux, uy = self._cop_rates(a, c, e)
+        ax, ay = accel
+        a00, a01, a02, a10, a11, a12, b00, b01, b10, b11 = self._ab
+        dt = self.control_dt
+        (xlo, xhi), (ylo, yhi) = self._lim
+        # u already keeps the COP inside the box; the clip (min(hi, max(lo, ·)) as conditionals) absorbs rounding
+        c1, e1 = c + ux * dt, e + uy * dt
+        self._s = [a00 * x + a01 * v + a02 * c + b00 * ux + b01 * ax, a10 * x + a11 * v + a12 * c + b10 * ux + b11 * ax,
+                   xlo if not c1 > xlo else (c1 if c1 < xhi else xhi),
+                   a00 * y + a01 * w + a02 * e + b00 * uy + b01 * ay, a10 * y + a11 * w + a12 * e + b10 * uy + b11 * ay,
+                   ylo if not e1 > ylo else (e1 if e1 < yhi else yhi)]
 
     def _observation(self):
         s = self._s
@@ -100,6 +102,8 @@ class LIPMFlywheelEnv(LIPMEnv):
         super().__init__(**kwargs)
         self._fw = [0.0] * 4  # θ_x, θ_y, θ̇_x, θ̇_y
         self._margin = cmp_margin(self.params)
+        p = self.params  # τ_max (N·m), I (kg·m²) and 1/(m z0) (1/(kg·m)), read every step
+        self._fw_consts = (p.tau_max, p.flywheel_inertia, 1.0 / (p.mass * p.com_height))
 
     def _obs_groups(self):
         return [("com_pos", 2), ("com_vel", 2), ("cop", 2), ("theta", 2), ("theta_rate", 2)]
@@ -113,13 +117,17 @@ class LIPMFlywheelEnv(LIPMEnv):
 
     def _advance(self, a, accel) -> None:
         p, dt, fw = self.params, self.control_dt, self._fw
-        tau_max, inertia = p.tau_max, p.flywheel_inertia
+        tau_max, inertia, k = self._fw_consts
         tx, ty = a[2] * tau_max, a[3] * tau_max
-        k = 1.0 / (p.mass * p.com_height)
         super()._advance(a, (accel[0] - k * tx, accel[1] - k * ty))
         ax, ay = tx / inertia, ty / inertia
-        thx, thdx = flywheel_limit_clip(p, fw[0] + fw[2] * dt + 0.5 * ax * dt * dt, fw[2] + ax * dt)
-        thy, thdy = flywheel_limit_clip(p, fw[1] + fw[3] * dt + 0.5 * ay * dt * dt, fw[3] + ay * dt)
+        thx, thdx = fw[0] + fw[2] * dt + 0.5 * ax * dt * dt, fw[2] + ax * dt
+        thy, thdy = fw[1] + fw[3] * dt + 0.5 * ay * dt * dt, fw[3] + ay * dt
+        limit = p.theta_max
+        if not -limit < thx < limit:  # the stop acts only at the limit (the clip leaves anything inside alone)
+            thx, thdx = flywheel_limit_clip(p, thx, thdx)
+        if not -limit < thy < limit:
+            thy, thdy = flywheel_limit_clip(p, thy, thdy)
         self._fw = [thx, thy, thdx, thdy]
 
     def _observation(self):
@@ -155,25 +163,32 @@ def _hull(points: np.ndarray) -> np.ndarray:
     return np.array(lower[:-1] + upper[:-1])
 
 
-def _project(px: float, py: float, poly: list) -> tuple[float, float, float]:
-    """Closest point of a convex CCW polygon (a list of (x, y) vertices) to (px, py), and the distance (0
-    inside). Plain floats: on a few vertices several times faster than numpy."""
-    n = len(poly)
-    edges = []
-    inside = True
-    for i in range(n):
-        vx, vy = poly[i]
-        wx, wy = poly[(i + 1) % n]
-        ex, ey, rx, ry = wx - vx, wy - vy, px - vx, py - vy
-        inside = inside and ex * ry - ey * rx >= 0
-        edges.append((vx, vy, ex, ey, rx, ry))
-    if inside:
+def _edges(poly: list) -> list[tuple[float, float, float, float, float]]:
+    """A convex CCW polygon's edges as (v_x, v_y, e_x, e_y, |e|²): vertex v, edge vector e to the next vertex."""
+    out = []
+    for (vx, vy), (wx, wy) in zip(poly, poly[1:] + poly[:1]):
+        ex, ey = wx - vx, wy - vy
+        out.append((vx, vy, ex, ey, ex * ex + ey * ey))
+    return out
+
+
+def _project(px: float, py: float, edges: list) -> tuple[float, float, float]:
+    """Closest point of a convex CCW polygon (its :func:`_edges`) to (px, py), and the distance (0 inside).
+
+    Plain floats, and conditional expressions for min/max: on a few vertices several times faster than numpy, and
+    it runs every step while the capture point is outside the support."""
+    for vx, vy, ex, ey, _ in edges:
+        if ex * (py - vy) - ey * (px - vx) < 0:
+            break
+    else:
         return px, py, 0.0
     best = (0.0, 0.0, math.inf)
-    for vx, vy, ex, ey, rx, ry in edges:
-        t = min(1.0, max(0.0, (rx * ex + ry * ey) / (ex * ex + ey * ey)))
+    for vx, vy, ex, ey, ee in edges:
+        t = ((px - vx) * ex + (py - vy) * ey) / ee
+        t = (t if t < 1.0 else 1.0) if t > 0.0 else 0.0  # = min(1, max(0, t))
         cx, cy = vx + t * ex, vy + t * ey
-        d = math.sqrt((cx - px) ** 2 + (cy - py) ** 2)
+        dx, dy = cx - px, cy - py
+        d = math.sqrt(dx * dx + dy * dy)
         if d < best[2]:  # the first of equal distances, as argmin
             best = (cx, cy, d)
     return best
@@ -226,9 +241,13 @@ class LIPMStepEnv(LIPMEnv):
         down = [0, 1] if self._swing < 0 else [1 - self._swing]
         self._poly = _hull(np.vstack([self.feet[i] + self._corners for i in down]))
         self._vertices = [tuple(v) for v in self._poly.tolist()]
+        self._edges = _edges(self._vertices)
         lo, hi = self._poly.min(axis=0), self._poly.max(axis=0)
         self._lim = ((float(lo[0]), float(hi[0])), (float(lo[1]), float(hi[1])))
         self._centre = tuple(self.feet[down].mean(axis=0).tolist())
+        self._feet_xy = self.feet.ravel().tolist()  # (left x, y, right x, y) as floats, for the observation
+        # The polygon is its bounding box (one foot, or both side by side): the box-limited COP is inside it.
+        self._box = len(self._vertices) == 4 and all(x in self._lim[0] and y in self._lim[1] for x, y in self._vertices)
         # Half-planes n·p <= b of the CCW polygon, for a fast inside test in plain floats.
         v, w = self._poly, np.roll(self._poly, -1, axis=0)
         e = w - v
@@ -251,32 +270,39 @@ class LIPMStepEnv(LIPMEnv):
             self._touchdown = self._time + self.min_step_time + (a[4] + 1) * 0.5 * (self.max_step_time -
                                                                                     self.min_step_time)
             self._update_support()
-            self._clamp_cop()
+            self._clamp_cop(False)  # the support shrank to the stance foot
         super()._advance(a, accel)
         if self._swing >= 0 and self._time + self.control_dt >= self._touchdown - 1e-12:
             self.feet[self._swing] = self._target
             self._swing = -1
             self._update_support()
-        self._clamp_cop()
+        self._clamp_cop(True)
 
-    def _clamp_cop(self) -> None:
+    def _clamp_cop(self, box_limited: bool) -> None:
+        """Project the COP onto the support polygon; ``box_limited``: the COP is known to lie in the polygon's
+        bounding box (after a step of the COP dynamics), which is all there is to check when the polygon is a box."""
         s = self._s
-        if not self._inside(s[2], s[5]):
-            s[2], s[5], _ = _project(s[2], s[5], self._vertices)
+        if not (box_limited and self._box) and not self._inside(s[2], s[5]):
+            s[2], s[5], _ = _project(s[2], s[5], self._edges)
 
     def _observation(self):
-        s, f = self._s, self.feet
-        phase = 0.0 if self._swing < 0 else (1.0 if self._swing == 0 else -1.0)
-        ttd = max(0.0, self._touchdown - self._time) if self._swing >= 0 else 0.0
-        return [s[0], s[3], s[1], s[4], s[2], s[5], f[0, 0], f[0, 1], f[1, 0], f[1, 1], phase, ttd]
+        s, swing = self._s, self._swing
+        if swing < 0:
+            phase = ttd = 0.0
+        else:
+            phase, ttd = (1.0 if swing == 0 else -1.0), max(0.0, self._touchdown - self._time)
+        return [s[0], s[3], s[1], s[4], s[2], s[5], *self._feet_xy, phase, ttd]
 
     def _support_centre(self):
         return self._centre
 
     def _fall_reason(self, xi):
-        if self._inside(*xi):
+        (x, y), (cx, cy), reach = xi, self._centre, self.max_step_length
+        if (x - cx) ** 2 + (y - cy) ** 2 <= reach * reach:  # within reach of a point of the support: no fall
+            return None  # (the support centre lies strictly inside the polygon, so the rule below agrees)
+        if self._inside(x, y):
             return None
-        _, _, d = _project(xi[0], xi[1], self._vertices)
+        _, _, d = _project(x, y, self._edges)
         if d > self.max_step_length:
             return "capture_point_beyond_step_reach"
         return None

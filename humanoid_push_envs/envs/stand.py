@@ -7,7 +7,7 @@ import math
 import numpy as np
 
 from humanoid_push_envs.envs.base import HumanoidPushEnv
-from humanoid_push_envs.physics import PhysicsSnapshot
+from humanoid_push_envs.physics import StepState
 
 
 class StandEnv(HumanoidPushEnv):
@@ -31,15 +31,15 @@ class StandEnv(HumanoidPushEnv):
                               "effort": 0.01}
     CAPTURE_POINT_SCALE = 0.05  # m
 
-    def _reward_terms(self, snap: PhysicsSnapshot, action: np.ndarray) -> dict[str, float]:
+    def _reward_terms(self, st: StepState, action: np.ndarray) -> dict[str, float]:
         w = self.reward_weights
-        (lx, ly, _), (rx, ry, _) = snap.foot_pos.tolist()
-        cx, cy = snap.capture_point.tolist()
+        (lx, ly, _), (rx, ry, _) = st.soles
+        cx, cy = st.capture_point
         ex, ey = cx - 0.5 * (lx + rx), cy - 0.5 * (ly + ry)
-        vx, vy, _ = snap.com_vel.tolist()
+        vx, vy, _ = st.com_vel
         return {
             "alive": w["alive"],
-            "upright": -w["upright"] * snap.torso_tilt ** 2,
+            "upright": -w["upright"] * st.torso_tilt ** 2,
             "capture_point": w["capture_point"] * math.exp(-(ex * ex + ey * ey) / self.CAPTURE_POINT_SCALE ** 2),
             "com_velocity": -w["com_velocity"] * min(vx * vx + vy * vy, 1.0),
             "effort": -w["effort"] * float(action @ action) / action.shape[0],

@@ -8,7 +8,7 @@ import numpy as np
 
 from humanoid_push_envs.core.errors import ConfigError, check_range
 from humanoid_push_envs.envs.base import HumanoidPushEnv
-from humanoid_push_envs.physics import PhysicsSnapshot
+from humanoid_push_envs.physics import PhysicsSnapshot, StepState
 
 
 class WalkEnv(HumanoidPushEnv):
@@ -66,7 +66,7 @@ class WalkEnv(HumanoidPushEnv):
             self.command_speed = check_range("options['command_speed']", options["command_speed"], lo, hi)
         else:
             self.command_speed = float(rng.uniform(*self.command_speed_range))
-        self._prev_feet: tuple[np.ndarray, np.ndarray] | None = None
+        self._prev_feet: tuple | None = None  # (l_x, l_y, r_x, r_y, l_contact, r_contact) of the last step
 
     def _task_obs(self, out: np.ndarray) -> None:
         out[self.obs_layout["command"]] = self.command_speed
@@ -76,26 +76,32 @@ class WalkEnv(HumanoidPushEnv):
         info["command_speed"] = self.command_speed
         return info
 
-    def _reward_terms(self, snap: PhysicsSnapshot, action: np.ndarray) -> dict[str, float]:
+    def _reward_terms(self, st: StepState, action: np.ndarray) -> dict[str, float]:
         w = self.reward_weights
-        h = self.physics.heading()
-        v = snap.com_vel
-        v_fwd = math.cos(h) * v[0] + math.sin(h) * v[1]
-        v_lat = -math.sin(h) * v[0] + math.cos(h) * v[1]
+        h = st.heading()
+        c, s = math.cos(h), math.sin(h)
+        vx, vy, _ = st.com_vel
+        v_fwd = c * vx + s * vy
+        v_lat = -s * vx + c * vy
         err = (v_fwd - self.command_speed) / self.tracking_sigma
-        feet, contact = np.array(snap.foot_pos[:, :2]), np.array(snap.foot_contact, dtype=bool)
+        (lx, ly, _), (rx, ry, _) = st.soles
+        cl, cr = st.foot_contact
         slip = 0.0
-        if self._prev_feet is not None:
-            both = contact & self._prev_feet[1]
-            if both.any():
-                v = (feet[both] - self._prev_feet[0][both]) / self.control_dt
-                slip = float(np.sum(v * v))
-        self._prev_feet = (feet, contact)
+        prev = self._prev_feet
+        if prev is not None:  # a sole loaded now and at the step before: its horizontal speed, squared
+            dt = self.control_dt
+            if cl and prev[4]:
+                ux, uy = (lx - prev[0]) / dt, (ly - prev[1]) / dt
+                slip = slip + ux * ux + uy * uy
+            if cr and prev[5]:
+                ux, uy = (rx - prev[2]) / dt, (ry - prev[3]) / dt
+                slip = slip + ux * ux + uy * uy
+        self._prev_feet = (lx, ly, rx, ry, cl, cr)
         return {
             "alive": w["alive"],
             "velocity_tracking": w["velocity_tracking"] * math.exp(-err * err),
             "lateral_velocity": -w["lateral_velocity"] * v_lat * v_lat,
-            "upright": -w["upright"] * snap.torso_tilt ** 2,
+            "upright": -w["upright"] * st.torso_tilt ** 2,
             "foot_slip": -w["foot_slip"] * slip,
             "effort": -w["effort"] * float(action @ action) / action.shape[0],
         }
