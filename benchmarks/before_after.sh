@@ -4,8 +4,9 @@
 #
 #   benchmarks/before_after.sh 907c874 bench_env_throughput.py --steps 3000 --repeats 3
 #
-# The earlier revision runs from a temporary git worktree with its own benchmark script; its humanoid_push_envs
-# is put first on PYTHONPATH (the controllers and agents, installed from the working tree, are the current ones).
+# Both runs use the working tree's benchmark script (one measurement method); the earlier revision's
+# humanoid_push_envs, from a temporary git worktree, is put first on PYTHONPATH for the "before" run (the
+# controllers and agents, installed from the working tree, are the current ones).
 set -euo pipefail
 rev=$1; script=$2; shift 2
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -14,6 +15,6 @@ wt=$(mktemp -d)/before
 git -C "$root" worktree add -q --detach "$wt" "$rev"
 trap 'git -C "$root" worktree remove --force "$wt"' EXIT
 echo "## before: $rev"
-(cd "$wt/benchmarks" && PYTHONPATH="$wt" "$py" "$script" "$@")
+(cd "$root/benchmarks" && PYTHONPATH="$wt" "$py" "$script" "$@")
 echo "## after: $(git -C "$root" rev-parse --short HEAD)$(git -C "$root" diff --quiet || echo ' + uncommitted changes')"
 (cd "$root/benchmarks" && "$py" "$script" "$@")

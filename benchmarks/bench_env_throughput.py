@@ -99,6 +99,8 @@ CASES = [
     {"name": "Walk-v0 torque, random actions", "id": "HumanoidPush/Walk-v0", "actions": "random"},
     {"name": "Walk-v0 torque, random actions, info_level=lean", "id": "HumanoidPush/Walk-v0", "actions": "random",
      "kwargs": {"info_level": "lean"}},
+    {"name": "Stand-v0 torque, random actions, info_level=lean, control_dt=0.015 (Humanoid-v5's control rate)",
+     "id": "HumanoidPush/Stand-v0", "actions": "random", "kwargs": {"info_level": "lean", "control_dt": 0.015}},
     {"name": "Gymnasium Humanoid-v5, zero actions", "id": "Humanoid-v5", "actions": "zero"},
     {"name": "Gymnasium Humanoid-v5, random actions", "id": "Humanoid-v5", "actions": "random"},
 ]

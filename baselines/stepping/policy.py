@@ -219,7 +219,7 @@ class SteppingPolicy:
             diag.update(com_acc_des=acc, cop_des=cop)
         else:
             contacts, swing, acc, cop = self._step_tick(d, com, com_vel, ev, diag)
-            tau = self.tasks.torques(d, st, acc, contacts, swing, cop, diag)
+            tau = self.tasks.torques(d, st, acc, contacts, swing, cop, diag, self._com_ref(com, diag))
         t_force = time.perf_counter()
         self.t += self.dt
         diag.update(phase=self.phase, tau=tau, steps=self.steps, strategy=getattr(self.plan_, "strategy", "NS"),
@@ -248,6 +248,15 @@ class SteppingPolicy:
         lo, hi = self._support_box(d, feet, self.cfg.support_scale)
         cop = np.clip(ref + (1.0 + self.cfg.xi_gain) * (xi - xi_plan), lo, hi)
         return omega ** 2 * (com[:2] - cop), cop
+
+    def _com_ref(self, com: np.ndarray, diag: dict) -> tuple[np.ndarray, np.ndarray]:
+        """The planned COM now, (3,) m and m/s: the plan's horizontal COM (the measured one without a plan) at the
+        force controller's desired height."""
+        z = diag["com_height_des"]
+        if self.plan_ is None:
+            return np.array([com[0], com[1], z]), np.zeros(3)
+        p, v, _ = self.plan_.com_at(self.t - self.t0)
+        return np.array([p[0], p[1], z]), np.array([v[0], v[1], 0.0])
 
     def _step_tick(self, d, com, com_vel, ev, diag):
         """The phase machine of a step; returns (contacts, swing row, C̈_des, COP_des)."""
@@ -328,6 +337,11 @@ def prmpc_dbfc_no_momentum(env) -> SteppingPolicy:
 def prmpc_dbfc_momentum_plan(env) -> SteppingPolicy:
     """Both angular-momentum additions: Ḣ damping and the momentum-adjusted COM velocity as PR-MPC's start."""
     return SteppingPolicy(env, SteppingConfig(momentum_in_plan=True))
+
+
+def prmpc_dbfc_ik(env) -> SteppingPolicy:
+    """The legs' posture reference from the IK of 7.2.1 on the planned features (``leg_posture="ik"``)."""
+    return SteppingPolicy(env, SteppingConfig(leg_posture="ik"))
 
 
 def prmpc_dbfc_estimated(env) -> SteppingPolicy:

@@ -9,8 +9,10 @@ Per tick, given the desired COM acceleration and the feet in contact:
   lift-off heading (or ``heading``); past the planned touchdown the target keeps descending (late touchdown);
 * posture (5.24's role, as an acceleration task): q̈_des = K_p (q_ref − q) − K_d q̇, the upper body toward the
   home pose, the legs (weighted ``leg_posture_weight``) toward the joint angles of the last touchdown, so
-  the legs are free to do what the COM and the swing foot ask; with ``hip_yaw_weight`` the hip-yaw joints
-  instead toward home at that weight (the free pelvis is otherwise the force controller's yaw reaction wheel).
+  the legs are free to do what the COM and the swing foot ask, or (``leg_posture="ik"``) toward the IK's
+  reference of 7.2.1 on the planned features, with its velocity (:mod:`hpe_baselines.stepping.posture`); with
+  ``hip_yaw_weight`` the hip-yaw joints instead toward home at that weight (the free pelvis is otherwise the
+  force controller's yaw reaction wheel).
 
 Output: τ (N·m) within the torque limits; never NaN (a failed QP returns its last good solution, flagged in
 ``diag["wid_ok"]``, and the joint posture PD alone before any success).
@@ -23,6 +25,7 @@ import dataclasses
 import numpy as np
 import pinocchio as pin
 
+from hpe_baselines.stepping.posture import IKPosture
 from hpe_baselines.wbc.swing import SwingTrajectory
 from hpe_baselines.wbc.weighted_id import WeightedIDConfig, WeightedInverseDynamics
 
@@ -53,6 +56,7 @@ class StepTasks:
             self.posture_weights[self.hip_yaw] = cfg.hip_yaw_weight
             self._touchdown_ref &= ~self.hip_yaw
         self.q_min, self.q_max = np.asarray(stand.desc.joint_ranges, float).T
+        self.ik = IKPosture(stand.desc, self.home, stand.dt) if cfg.leg_posture == "ik" else None
         m = stand.dyn.model
         self._hips = [m.frames[m.getFrameId(f"{s}_thigh")].parentJoint for s in ("l", "r")]
         self._ankles = [m.frames[m.getFrameId(f"{s}_foot")].parentJoint for s in ("l", "r")]
@@ -85,7 +89,9 @@ class StepTasks:
         self.heading: float | None = None
         self.started = False
         self.q_ref = self.home.copy()
+        self.v_ref = np.zeros_like(self.home)  # the posture task's reference joint velocity (the IK's; else 0)
         self.last_swing_target: np.ndarray | None = None
+        self._swing_ik: tuple | None = None  # (foot, position, velocity, rotation) of this tick's swing target
         self._swing_rot: np.ndarray | None = None
 
     def start(self, d) -> None:
@@ -95,7 +101,10 @@ class StepTasks:
 
     def touchdown(self, d) -> None:
         self.q_ref[self._touchdown_ref] = d.q[7:][self._touchdown_ref]
+        self.v_ref[:] = 0.0
         self._swing_rot = None
+        if self.ik is not None:
+            self.ik.resync(d)
 
     def swing_row(self, d, i: int, traj: SwingTrajectory, t: float, late: float) -> tuple[int, np.ndarray]:
         """(foot, P̈_des (6,)) of Eq. (5.34) for the swinging foot ``i`` (world frame, m/s² and rad/s²)."""
@@ -116,16 +125,27 @@ class StepTasks:
         lin = ad + c.swing_kp * err + c.swing_kd * (vd - v6[:3])
         ang = c.swing_kp * (R @ pin.log3(R.T @ self._swing_rot)) - c.swing_kd * v6[3:]
         self.last_swing_target = pd
+        self._swing_ik = (i, pd, vd, self._swing_rot)
         return i, np.concatenate([lin, ang])
 
-    def torques(self, d, st, acc: np.ndarray, contacts, swing, cop: np.ndarray, diag: dict) -> np.ndarray:
+    def torques(self, d, st, acc: np.ndarray, contacts, swing, cop: np.ndarray, diag: dict,
+                com_ref: tuple[np.ndarray, np.ndarray] | None = None) -> np.ndarray:
+        """τ for this tick; ``com_ref``: the planned COM position and velocity (3,) (m, m/s), which the IK posture
+        (``leg_posture="ik"``) tracks."""
         c = self.cfg
         yaw = float(np.mean([_heading(R) for R in d.foot_rot])) if self.heading is None else self.heading
         R = d.frame_pose(d.torso).rotation
-        err = R @ pin.log3(R.T @ pin.rpy.rpyToMatrix(0.0, 0.0, yaw))
+        R_des = pin.rpy.rpyToMatrix(0.0, 0.0, yaw)
+        err = R @ pin.log3(R.T @ R_des)
         torso_acc = c.torso_kp * err - c.torso_kd * d.frame_velocity(d.torso)[3:]
         q, qd = st.q[7:], st.v[6:]
-        posture = c.posture_kp * (self.q_ref - q) - c.posture_kd * qd
+        if self.ik is not None and com_ref is not None:
+            q_ik, v_ik = self.ik.update(self._swing_ik if swing is not None else None, *com_ref, R_des)
+            rows = self._touchdown_ref
+            self.q_ref[rows], self.v_ref[rows] = q_ik[rows], v_ik[rows]
+            diag["ik_posture"] = q_ik
+        self._swing_ik = None
+        posture = c.posture_kp * (self.q_ref - q) + c.posture_kd * (self.v_ref - qd)
         res = self.wid.solve(acc, -c.momentum_damping * d.h[3:], None, torso_acc, contacts, swing, posture,
                              self.posture_weights, (self.q_min, self.q_max, c.limit_horizon))
         tau = res.tau
