@@ -5,7 +5,8 @@
 Both policies drive thesis72 Stand-v0 through the same 28 N·s forward push at 0.5 s (the stepping policy steps;
 the ankle policy falls and is reset), 4-s episodes repeated. Stages of the stepping tick (its ``last["timing"]``):
 state (Pinocchio update + F/T contact), plan (Multi-Strategy PR-MPC at the trigger: five QPs; the chosen
-strategy's re-optimization on each weight-shift tick), force (COM tracking, swing row, weighted-objective ID).
+strategy's re-optimization on each weight-shift tick), force (COM tracking, swing row, weighted-objective ID, and the
+IK step of the legs' posture, 7.2.1, but for ``prmpc_dbfc_touchdown_posture``).
 One process, one core; median and p99 in µs.
 """
 
@@ -16,7 +17,7 @@ import argparse
 import numpy as np
 from bench_wbc import run
 
-from hpe_baselines.stepping.policy import prmpc_dbfc
+from hpe_baselines.stepping.policy import prmpc_dbfc, prmpc_dbfc_touchdown_posture
 from hpe_baselines.wbc.standing import ankle
 
 PARTS = {"state": "state + contact", "plan": "PR-MPC", "force": "tracking + swing + weighted ID"}
@@ -28,7 +29,9 @@ def main() -> None:
     args = ap.parse_args()
     print("| policy | part | median (µs) | p99 (µs) |")
     print("|---|---|---|---|")
-    for name, make, parts in (("DBFC-VMC ankle", ankle, None), ("PR-MPC + DBFC stepping", prmpc_dbfc, PARTS)):
+    policies = (("DBFC-VMC ankle", ankle, None), ("PR-MPC + DBFC stepping (IK posture)", prmpc_dbfc, PARTS),
+                ("stepping, touchdown posture", prmpc_dbfc_touchdown_posture, PARTS))
+    for name, make, parts in policies:
         for part, ts in run(make, args.ticks, parts, impulse=28.0, seconds=4.0).items():
             print(f"| {name} | {part} | {np.median(ts) * 1e6:.0f} | {np.percentile(ts, 99) * 1e6:.0f} |")
 

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from hpe_baselines.stepping.config import SteppingConfig
-from hpe_baselines.stepping.policy import prmpc_dbfc_ik
+from hpe_baselines.stepping.policy import SteppingPolicy
 from humanoid_push_envs.core.errors import ConfigError
 from tests.test_stepping_policy import _env, _run
 
@@ -19,7 +19,7 @@ def test_ik_posture_steps_onto_the_plan_and_the_ik_follows_the_features():
     target and its stance sole within 5 mm of where it touched down; the legs' posture reference is the IK's
     joints, inside the joint ranges."""
     env = _env(30.0)
-    pol = prmpc_dbfc_ik(env)
+    pol = SteppingPolicy(env)  # leg_posture='ik' is the default
     tasks = pol.tasks
     swing_err, stance_err, ticks = [], [], []
 
@@ -46,6 +46,9 @@ def test_ik_posture_steps_onto_the_plan_and_the_ik_follows_the_features():
     assert max(stance_err) < 0.005, max(stance_err)
 
 
-def test_leg_posture_choice_is_checked():
+def test_leg_posture_choice_is_checked_and_the_walker_holds_touchdown_angles():
+    from hpe_baselines.walking.config import WalkingConfig
+
     with pytest.raises(ConfigError, match="leg_posture"):
         SteppingConfig(leg_posture="mocap")
+    assert SteppingConfig().leg_posture == "ik" and WalkingConfig().stepping.leg_posture == "touchdown"

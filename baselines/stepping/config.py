@@ -56,9 +56,11 @@ class SteppingConfig:
         landing_speed: past the planned touchdown the swing target keeps descending at this speed (m/s).
         torso_kp, torso_kd: torso orientation task (1/s², 1/s).
         posture_kp, posture_kd: joint posture task (1/s², 1/s); leg_posture_weight scales its leg rows.
-        leg_posture: the legs' posture reference: ``"touchdown"`` (default; their angles at the last touchdown,
-            held) or ``"ik"`` (the inverse kinematics of 7.2.1 on the planned feet, COM and torso, one IK step per
-            tick, re-synced to the robot at each touchdown: :mod:`hpe_baselines.stepping.posture`).
+        leg_posture: the legs' posture reference: ``"ik"`` (default; 5.6.5/7.2.1: the inverse kinematics on the
+            planned feet, COM and torso, one IK step per tick, re-synced to the robot at each touchdown:
+            :mod:`hpe_baselines.stepping.posture`) or ``"touchdown"`` (their angles at the last touchdown, held;
+            the walker's, for its tick budget). Measured (thesis72, 8 directions, seeds 0-2): the IK is within the
+            bisection's resolution of the held angles in 7 directions and recovers 4.4 N·s more backward.
         hip_yaw_weight: ``None`` (default): the hip-yaw joints are leg joints like the others (reference: their
             angle at the last touchdown). A number: their reference stays at the home angle (the pelvis faces the
             feet) and this weight replaces ``leg_posture_weight`` on their rows (the walker uses 10, see
@@ -94,7 +96,7 @@ class SteppingConfig:
     posture_kp: float = 100.0
     posture_kd: float = 20.0
     leg_posture_weight: float = 0.1
-    leg_posture: str = "touchdown"
+    leg_posture: str = "ik"
     hip_yaw_weight: float | None = None
     weights: dict = field(default_factory=lambda: dict(STEP_WEIGHTS))
     touchdown_after: float = 0.5

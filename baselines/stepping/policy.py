@@ -339,9 +339,10 @@ def prmpc_dbfc_momentum_plan(env) -> SteppingPolicy:
     return SteppingPolicy(env, SteppingConfig(momentum_in_plan=True))
 
 
-def prmpc_dbfc_ik(env) -> SteppingPolicy:
-    """The legs' posture reference from the IK of 7.2.1 on the planned features (``leg_posture="ik"``)."""
-    return SteppingPolicy(env, SteppingConfig(leg_posture="ik"))
+def prmpc_dbfc_touchdown_posture(env) -> SteppingPolicy:
+    """The legs' posture reference held at their touchdown angles instead of the IK's (``leg_posture="touchdown"``,
+    the policy before the IK posture)."""
+    return SteppingPolicy(env, SteppingConfig(leg_posture="touchdown"))
 
 
 def prmpc_dbfc_estimated(env) -> SteppingPolicy:
