@@ -85,6 +85,8 @@ class InverseKinematics:
         self.torso = self.model.getFrameId("torso")
         self.v = np.zeros(self.model.nv)
         self._solver = make_solver("daqp")
+        nj = self.model.nv - 6
+        self._sel = np.hstack([np.zeros((nj, 6)), np.eye(nj)])  # the joint rows of ẋ (the limit constraints)
 
     def features(self, q: np.ndarray | None = None) -> dict:
         """Current sole poses, COM and torso rotation of configuration q (default: the IK state)."""
@@ -149,16 +151,20 @@ class InverseKinematics:
             x, Jm = self.point(mk)
             A.append(Jm), b.append(c.marker_gain * (np.asarray(mk.position, float) - x))
             W.append(np.full(3, w["marker"]))
-        nj = m.nv - 6
-        sel = np.hstack([np.zeros((nj, 6)), np.eye(nj)])
-        A.append(sel), b.append(c.reference_gain * (self.q_ref - self.q[7:])), W.append(np.full(nj, w["reference"]))
-        A.append(np.eye(m.nv)), b.append(np.zeros(m.nv)), W.append(np.full(m.nv, w["regularization"]))
         A, b, W = np.vstack(A), np.concatenate(b), np.concatenate(W)
-        H = 2 * A.T @ (W[:, None] ** 2 * A)
-        f = -2 * A.T @ (W ** 2 * b)
+        W2 = W * W
+        H = 2 * A.T @ (W2[:, None] * A)
+        f = -2 * A.T @ (W2 * b)
+        # The joint-reference rows (q̇ = K_ref (q_ref − q)) and the q̇ = 0 regularizer are identity rows: their
+        # AᵀW²A and AᵀW²b terms are diagonal, added in place (cheaper than stacking 2 nv rows).
+        wr2, wg2 = w["reference"] ** 2, w["regularization"] ** 2
+        diag = np.einsum("ii->i", H)  # a writable view of H's diagonal
+        diag += 2 * wg2
+        diag[6:] += 2 * wr2
+        f[6:] -= 2 * wr2 * c.reference_gain * (self.q_ref - self.q[7:])
         lo = (self.q_min - self.q[7:]) / dt  # Eq. (7.8) on the joint rows
         hi = (self.q_max - self.q[7:]) / dt
-        res = self._solver.solve(QPProblem.trusted(H, f, sel, np.minimum(lo, 0.0), np.maximum(hi, 0.0)))
+        res = self._solver.solve(QPProblem.trusted(H, f, self._sel, np.minimum(lo, 0.0), np.maximum(hi, 0.0)))
         if not res.ok:
             raise QPSolveError(res)
         self.v = res.x
