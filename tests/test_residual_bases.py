@@ -75,17 +75,24 @@ def test_shipped_residual_configs_name_model_based_bases(name):
     policy_factory(cfg.residual.base_policy)  # the base resolves
 
 
+_TINY_HYPERPARAMETERS = {"PPO": {"n_steps": 128, "batch_size": 64, "n_epochs": 1},
+                         "SAC": {"learning_starts": 64, "batch_size": 32, "buffer_size": 1000}}
+
+
 @pytest.mark.slow
-def test_tiny_residual_ankle_run_saves_loads_and_evaluates_deterministically(tmp_path):
+@pytest.mark.parametrize("name,algo", [("ppo_residual_ankle", "PPO"), ("sac_residual_ankle", "SAC"),
+                                       ("ppo_residual_stepping", "PPO")])
+def test_tiny_residual_run_saves_loads_and_evaluates_deterministically(tmp_path, name, algo):
     from hpe_agents.train import train
     from humanoid_push_envs.core.config_files import find_config
     from humanoid_push_envs.evaluation import PushScenario, evaluate
 
-    cfg = load_config(find_config("ppo_residual_ankle", "agents"),
+    cfg = load_config(find_config(name, "agents"),
                       {"total_timesteps": 256, "n_envs": 1, "vec_env": "dummy",
-                       "hyperparameters": {"n_steps": 128, "batch_size": 64, "n_epochs": 1},
+                       "hyperparameters": _TINY_HYPERPARAMETERS[algo],
                        "eval": {"freq": 128, "n_episodes": 1}, "checkpoint_freq": 128,
                        "curriculum": {"impulse_start": [10.0, 20.0], "impulse_end": [15.0, 30.0], "every": 64}})
+    assert cfg.algo == algo
     train(cfg, tmp_path / "run", progress_bar=False)
     sc = PushScenario(env_kwargs={"model": "thesis72"}, settle_time=0.3)
     kw = dict(impulses=[10.0], directions=[0.0], seeds=[0], bisect=False, workers=1)
