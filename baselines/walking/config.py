@@ -18,7 +18,7 @@ def walking_stepping(standing: StandingConfig | None = None) -> SteppingConfig:
     reached their ±0.6 rad limits within 3 s and primus fell; with weight 1 they still swung to ±0.65 rad while
     the speed ramped up, with 10 they stay under 0.3 rad (primus seeds 0 1, thesis72 seed 1; 100 is no
     better). The legs' posture reference stays at their touchdown angles (``leg_posture="touchdown"``): the IK
-    posture of the stepping policy costs ~170 µs a tick, and the walker's tick, re-planned every tick, has no
+    posture of the stepping policy costs ~200 µs a tick, and the walker's tick, re-planned every tick, has no
     room for it under 1 ms."""
     return SteppingConfig(standing=standing or StandingConfig(), replan="every_tick", cop_lead=0.005,
                           hip_yaw_weight=10.0, leg_posture="touchdown")
