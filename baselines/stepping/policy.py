@@ -219,7 +219,8 @@ class SteppingPolicy:
             diag.update(com_acc_des=acc, cop_des=cop)
         else:
             contacts, swing, acc, cop = self._step_tick(d, com, com_vel, ev, diag)
-            tau = self.tasks.torques(d, st, acc, contacts, swing, cop, diag, self._com_ref(com, diag))
+            com_ref = self._com_ref(com, diag) if self.tasks.ik is not None else None  # only the IK reads it
+            tau = self.tasks.torques(d, st, acc, contacts, swing, cop, diag, com_ref)
         t_force = time.perf_counter()
         self.t += self.dt
         diag.update(phase=self.phase, tau=tau, steps=self.steps, strategy=getattr(self.plan_, "strategy", "NS"),
