@@ -227,7 +227,7 @@ class SimpleModelPushEnv(gym.Env, metaclass=abc.ABCMeta):
         if self._full_info:
             info = self._info(force, {"alive": alive, "capture_point": cp, "effort": effort}, (x, y, vx, vy), xi)
         else:
-            info = {"time": self._time, "physics_diverged": False}  # = _lean_info(), inlined: the hot path
+            info = self._lean_info()
         info["action_clipped"] = clipped
         if finished is not None:
             info["push_finished"] = finished.as_dict()

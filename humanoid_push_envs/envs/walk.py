@@ -66,7 +66,7 @@ class WalkEnv(HumanoidPushEnv):
             self.command_speed = check_range("options['command_speed']", options["command_speed"], lo, hi)
         else:
             self.command_speed = float(rng.uniform(*self.command_speed_range))
-        self._prev_feet: tuple | None = None  # (l_x, l_y, r_x, r_y, l_contact, r_contact) of the last step
+        self._prev_feet: tuple | None = None  # ((x, y, loaded) left, right) of the last step
 
     def _task_obs(self, out: np.ndarray) -> None:
         out[self.obs_layout["command"]] = self.command_speed
@@ -84,19 +84,15 @@ class WalkEnv(HumanoidPushEnv):
         v_fwd = c * vx + s * vy
         v_lat = -s * vx + c * vy
         err = (v_fwd - self.command_speed) / self.tracking_sigma
-        (lx, ly, _), (rx, ry, _) = st.soles
-        cl, cr = st.foot_contact
+        feet = tuple((x, y, on) for (x, y, _), on in zip(st.soles, st.foot_contact))  # (x, y, loaded), left first
         slip = 0.0
-        prev = self._prev_feet
-        if prev is not None:  # a sole loaded now and at the step before: its horizontal speed, squared
+        if self._prev_feet is not None:  # a sole loaded now and at the step before: its horizontal speed, squared
             dt = self.control_dt
-            if cl and prev[4]:
-                ux, uy = (lx - prev[0]) / dt, (ly - prev[1]) / dt
-                slip = slip + ux * ux + uy * uy
-            if cr and prev[5]:
-                ux, uy = (rx - prev[2]) / dt, (ry - prev[3]) / dt
-                slip = slip + ux * ux + uy * uy
-        self._prev_feet = (lx, ly, rx, ry, cl, cr)
+            for (x, y, on), (px, py, was) in zip(feet, self._prev_feet):
+                if on and was:
+                    ux, uy = (x - px) / dt, (y - py) / dt
+                    slip = slip + ux * ux + uy * uy
+        self._prev_feet = feet
         return {
             "alive": w["alive"],
             "velocity_tracking": w["velocity_tracking"] * math.exp(-err * err),
