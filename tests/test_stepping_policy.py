@@ -15,6 +15,7 @@ from hpe_baselines.wbc.standing import ankle
 from hpe_baselines.wbc.swing import SwingTrajectory
 from humanoid_push_envs.contact import ContactEvents
 from humanoid_push_envs.core.errors import ConfigError
+from tests.helpers.rollouts import assert_same_actions
 
 
 def _env(J: float, direction: float = 0.0, seconds: float = 4.0, **kw):
@@ -40,15 +41,8 @@ def _run(env, pol, seed=0, hook=None):
 def test_below_the_trigger_it_is_the_standing_policy():
     """A push the ankle strategy holds (10 N·s): no plan, no step, the standing policy's actions exactly."""
     e1, e2 = _env(10.0), _env(10.0)
-    o1, _ = e1.reset(seed=3)
-    o2, _ = e2.reset(seed=3)
     step, stand = SteppingPolicy(e1), ankle(e2)
-    for _ in range(800):
-        a1, _ = step.predict(o1)
-        a2, _ = stand.predict(o2)
-        np.testing.assert_array_equal(a1, a2)
-        o1, *_ = e1.step(a1)
-        o2, *_ = e2.step(a2)
+    assert_same_actions((e1, e2), (step, stand), seed=3, ticks=800)
     assert step.steps == 0 and step.last["phase"] == "stand"
 
 

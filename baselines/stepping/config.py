@@ -46,9 +46,13 @@ class SteppingConfig:
             plan's COP rate. 0 (the stepping default, with which its tables were measured): the COP moves
             only at the step; the walker uses a lead (its double support must move the COP).
         momentum_damping: K_H (1/s) of Ḣ_des = −K_H L once stepping; 0 disables.
-        momentum_in_plan: start PR-MPC from the momentum-adjusted COM velocity ẋ + L_y/(m z), ẏ − L_x/(m z).
-            Off by default (measured with 0.25 s steps: it lowers every direction's maximum by 3-12 N·s; the
-            damping alone changes the maxima by at most ±0.3 N·s, the bisection's resolution).
+        momentum_in_plan: use the momentum-adjusted COM velocity ċ + κ (L_y, −L_x)/(m z) (L: the centroidal
+            angular momentum) everywhere the policy reads the COM velocity: the trigger's capture point,
+            PR-MPC's start and the plan's tracking (one velocity: a plan started from it but tracked with the
+            plain one pushes the COM toward the virtual velocity; that first version lost 3-12 N·s). Off by
+            default (see the stepping issue's notes for the measured rows).
+        momentum_gain: κ in [0, 1]: the fraction of L the controller is expected to hand to the COM (1: all of
+            it, the torso task stops the body's rotation within ~0.1 s of a push; 0: the plain velocity).
         swing_clearance: apex of the swing (m; 5.6.5: "a predefined height of 5cm").
         swing_kp, swing_kd: swing-foot task gains (1/s², 1/s).
         swing_max_error: the swing task's position error is clipped to this length (m).
@@ -85,6 +89,7 @@ class SteppingConfig:
     cop_lead: float = 0.0
     momentum_damping: float = 2.0
     momentum_in_plan: bool = False
+    momentum_gain: float = 1.0
     swing_clearance: float = 0.05
     swing_kp: float = 400.0
     swing_kd: float = 40.0
@@ -126,6 +131,7 @@ class SteppingConfig:
         for name in ("xi_gain", "momentum_damping", "swing_kp", "swing_kd", "torso_kp", "torso_kd", "posture_kp",
                      "posture_kd"):
             check_range(name, getattr(self, name), 0.0, 1e5)
+        check_range("momentum_gain", self.momentum_gain, 0.0, 1.0)
         check_range("swing_clearance", self.swing_clearance, 0.0, 0.3)
         check_range("swing_max_error", self.swing_max_error, 1e-3, 1.0)
         check_range("limit_horizon", self.limit_horizon, 1e-3, 1.0)

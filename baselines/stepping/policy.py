@@ -34,10 +34,12 @@ torso (5.25), the swing foot (5.34), a joint posture (5.24's role, toward the IK
 
 **Angular momentum (8.1's missing piece, an option).** A push high on the torso gives the body centroidal
 angular momentum L that PR-MPC's point mass does not see. Two uses, each switchable: the force controller
-damps it, Ḣ_des = −K_H L (``momentum_damping``, on by default); and the plan can start from the
-momentum-adjusted COM velocity ẋ + L_y / (m z), ẏ − L_x / (m z) (stopping the body's rotation with ground
-moments hands that momentum to the COM; ``momentum_in_plan``, off by default: measured, it makes PR-MPC ask
-for longer steps than the robot needs and lowers every direction's maximum; ``prmpc_dbfc_momentum_plan``).
+damps it, Ḣ_des = −K_H L (``momentum_damping``, on by default); and the policy can read the momentum-adjusted
+COM velocity ẋ + κ L_y / (m z), ẏ − κ L_x / (m z) in place of the plain one, for the trigger, PR-MPC's start
+and the plan's tracking alike (stopping the body's rotation with ground moments hands that momentum to the
+COM: with ground force m g at the COP p and moment τ about the COM, m z ẍ = m g (x − p) − τ_y and L̇_y = τ_y, so
+d/dt (ẋ + L_y/(m z)) = ω² (x − p) whatever τ is; ``momentum_in_plan``, off by default;
+``prmpc_dbfc_momentum_plan``). See the README for the measured rows.
 """
 
 from __future__ import annotations
@@ -117,12 +119,14 @@ class SteppingPolicy:
         return pos.min(axis=0) - half, pos.max(axis=0) + half
 
     def _plan_state(self, d, com, com_vel, cop) -> np.ndarray:
-        vel = com_vel[:2].copy()
-        if self.cfg.momentum_in_plan:
-            z = max(com[2] - d.foot_pos[:, 2].mean(), 0.05)
-            L = d.h[3:]
-            vel += np.array([L[1], -L[0]]) / (d.mass * z)
-        return lipm_state(com[:2], vel, cop)
+        return lipm_state(com[:2], com_vel[:2], cop)
+
+    def _momentum_velocity(self, d, com) -> np.ndarray:
+        """κ (L_y, −L_x) / (m z), m/s, world frame: what removing the centroidal angular momentum L (N·m·s, about
+        the COM) with ground moments adds to the COM velocity (module doc; κ = ``momentum_gain``)."""
+        z = max(com[2] - d.foot_pos[:, 2].mean(), 0.05)
+        L = d.h[3:]
+        return (self.cfg.momentum_gain / (d.mass * z)) * np.array([L[1], -L[0]])
 
     def _replan(self, d, com, com_vel, cop) -> None:
         """Multi-Strategy PR-MPC from the current state and feet. A step: ``shift``; no step: stay."""
@@ -203,6 +207,8 @@ class SteppingPolicy:
         com, com_vel = d.com.copy(), d.com_vel.copy()
         if st.com is not None:
             com[:2], com_vel[:2] = st.com, st.com_vel
+        if self.cfg.momentum_in_plan:  # one effective velocity for the trigger, the plan and its tracking
+            com_vel[:2] += self._momentum_velocity(d, com)
         ev = self.contact.update(obs)
         t_state = time.perf_counter()
         height = com[2] - d.foot_pos[:, 2].mean()
