@@ -1,12 +1,15 @@
-"""Training throughput with 2 envs (run by hand): env steps/s of the vectorized envs alone (random actions)
-and of PPO learning (sampling + updates), side by side in one run, for the shipped configs.
+"""Training throughput with 2 envs (run by hand): env steps/s of the bare vectorized env (the config's env id and
+kwargs, no residual base policy; random actions), of the config's own training env (with its base policy, for
+the residual configs), and of learning (sampling + updates, the config's algorithm), side by side in one run.
 
     python benchmarks/bench_training_throughput.py --steps 20000
+    python benchmarks/bench_training_throughput.py --steps 10000 --configs sac_residual_ankle ppo_stand_scratch
 """
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import tempfile
 import time
 from pathlib import Path
@@ -15,8 +18,10 @@ import numpy as np
 
 from hpe_agents.config import load_config
 from hpe_agents.train import make_vec_env, train
+from humanoid_push_envs.core.config_files import find_config
 
-CONFIGS = ["configs/agents/ppo_lipm.yaml", "configs/agents/ppo_stand_pd.yaml"]
+CONFIGS = ["ppo_lipm", "ppo_stand_pd", "ppo_stand_scratch", "ppo_residual_ankle", "sac_residual_ankle",
+           "ppo_residual_stepping"]
 
 
 def vec_rate(cfg, steps: int) -> float:
@@ -34,16 +39,20 @@ def vec_rate(cfg, steps: int) -> float:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--steps", type=int, default=20_000)
+    ap.add_argument("--configs", nargs="+", default=CONFIGS, help="shipped config names or YAML paths")
     args = ap.parse_args()
-    print("| config | vec env | env steps/s, env only | env steps/s, PPO learning |")
-    print("|---|---|---|---|")
-    for c in CONFIGS:
-        cfg = load_config(c, {"total_timesteps": args.steps})
+    print("| config | vec env | bare env, steps/s | training env, steps/s | learning, steps/s | learning / bare |")
+    print("|---|---|---|---|---|---|")
+    for c in args.configs:
+        cfg = load_config(find_config(c, "agents"), {"total_timesteps": args.steps})
         cfg.eval.freq = 10 * args.steps  # no evaluation inside the timed run
-        env_only = vec_rate(cfg, args.steps)
+        bare = vec_rate(dataclasses.replace(cfg, residual=None), args.steps)
+        own = vec_rate(cfg, args.steps) if cfg.residual is not None else bare
         with tempfile.TemporaryDirectory() as d:
             m = train(cfg, Path(d) / "run", progress_bar=False)
-        print(f"| {Path(c).name} | {cfg.vec_env} x {cfg.n_envs} | {env_only:,.0f} | {m['env_steps_per_s']:,.0f} |")
+        rate = m["env_steps_per_s"]
+        print(f"| {Path(c).stem} ({cfg.algo}) | {cfg.vec_env} x {cfg.n_envs} | {bare:,.0f} | {own:,.0f} | {rate:,.0f} "
+              f"| {rate / bare:.2f} |")
 
 
 if __name__ == "__main__":

@@ -1,11 +1,13 @@
-"""Footstep placement and steps per push of the stepping policy over a fixed set of pushes (run by hand).
+"""Footstep placement, steps per push and leg crossing of the stepping policy over a fixed set of pushes (run by
+hand).
 
-    python -m hpe_baselines.stepping.landings            # thesis72, 10 pushes of 28-40 N·s x seeds 0 1 2
+    python -m hpe_baselines.stepping.landings            # thesis72, 14 pushes of 28-40 N·s x seeds 0 1 2
 
 Each push is a 0.1 s mid-torso push at 1 s of a 4.15 s Stand-v0 episode (the protocol's timing); a trial is
 recovered when the robot has not fallen and its COM moves slower than 0.1 m/s at the end. For the recovered
 trials it prints the distance between each planned and landed footstep (``SteppingPolicy.landings``) and how
-many steps each took.
+many steps each took; for every trial, the smallest lateral gap between the feet over all its ticks (the left
+sole's position minus the right's along the feet's mean heading's left axis, m: negative means crossed legs).
 """
 
 from __future__ import annotations
@@ -19,14 +21,26 @@ import numpy as np
 import humanoid_push_envs  # noqa: F401  (registers the ids)
 from hpe_baselines.stepping.policy import SteppingPolicy
 
-#: (impulse N·s, direction deg): forward, backward and diagonal pushes the ankle strategy cannot hold.
-PUSHES = ((28, 0), (34, 0), (38, 0), (30, 180), (36, 180), (40, 180), (28, 45), (28, 315), (29, 135), (29, 225))
+#: (impulse N·s, direction deg): forward, backward, diagonal and sideways pushes the ankle strategy cannot hold.
+PUSHES = ((28, 0), (34, 0), (38, 0), (30, 180), (36, 180), (40, 180), (28, 45), (28, 315), (29, 135), (29, 225),
+          (36, 90), (38, 90), (36, 270), (38, 270))
 
 
-def run(model: str = "thesis72", seeds=(0, 1, 2)) -> tuple[list[float], list[int], int]:
-    """(landing errors m, steps per recovered trial, number of trials)."""
+def lateral_gap(foot_pos: np.ndarray, foot_quat: np.ndarray) -> float:
+    """Left sole minus right sole (m) along the left axis of the feet's mean heading (``foot_pos`` (2, 3) m and
+    ``foot_quat`` (2, 4) wxyz, world frame, left first); negative when the legs are crossed."""
+    w, x, y, z = foot_quat.T
+    yaw = np.arctan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
+    mean = np.arctan2(np.sin(yaw).sum(), np.cos(yaw).sum())
+    dx, dy = foot_pos[0, :2] - foot_pos[1, :2]
+    return float(-np.sin(mean) * dx + np.cos(mean) * dy)
+
+
+def run(model: str = "thesis72", seeds=(0, 1, 2)) -> tuple[list[float], list[int], int, float]:
+    """(landing errors m, steps per recovered trial, number of trials, smallest lateral gap of the feet m)."""
     errors: list[float] = []
     steps: list[int] = []
+    gap = np.inf
     for impulse, direction in PUSHES:
         for seed in seeds:
             push = dict(impulse_range=(impulse, impulse), direction_deg=direction, duration=0.1, first_time=1.0,
@@ -38,13 +52,14 @@ def run(model: str = "thesis72", seeds=(0, 1, 2)) -> tuple[list[float], list[int
             for _ in range(1660):
                 action, _ = policy.predict(obs)
                 obs, _, fell, _, info = env.step(action)
+                gap = min(gap, lateral_gap(info["foot_pos"], info["foot_quat"]))
                 if fell:
                     break
             env.close()
             if not fell and float(np.hypot(*info["com_vel"][:2])) < 0.1:
                 steps.append(policy.steps)
                 errors += [float(np.hypot(*(planned - landed))) for planned, landed in policy.landings]
-    return errors, steps, len(PUSHES) * len(seeds)
+    return errors, steps, len(PUSHES) * len(seeds), float(gap)
 
 
 def main() -> None:
@@ -52,13 +67,15 @@ def main() -> None:
     ap.add_argument("--model", default="thesis72")
     ap.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
     args = ap.parse_args()
-    errors, steps, n = run(args.model, args.seeds)
+    errors, steps, n, gap = run(args.model, args.seeds)
     counts = dict(zip(*np.unique(steps, return_counts=True))) if steps else {}
     print(f"recovered {len(steps)} of {n} trials; steps per recovered trial: "
           f"{ {int(k): int(v) for k, v in counts.items()} }")
     if errors:
         e = np.array(errors) * 1000
         print(f"{len(e)} landings: planned vs landed footstep median {np.median(e):.1f} mm, max {e.max():.1f} mm")
+    print(f"smallest lateral gap between the feet over every tick of every trial: {gap:.3f} m "
+          f"({'legs crossed' if gap < 0 else 'never crossed'})")
 
 
 if __name__ == "__main__":
