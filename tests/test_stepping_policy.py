@@ -237,13 +237,15 @@ def test_stepping_on_the_feet_ekf_with_sensor_noise():
 
 
 @pytest.mark.parametrize("yaw", [0.0, 0.7, -2.5])
-def test_lateral_gap_of_the_feet_in_their_heading_frame(yaw):
-    """The leg-crossing measure of ``landings``: left minus right along the feet's left axis, any heading."""
-    from hpe_baselines.stepping.landings import lateral_gap
+def test_lateral_gap_and_foot_yaw_in_the_heading_frame(yaw):
+    """The leg-crossing measure of ``landings``: left minus right along the heading's left axis, any heading; the
+    foot yaw from its quaternion."""
+    from hpe_baselines.stepping.landings import foot_yaws, lateral_gap
 
     left_axis = np.array([-np.sin(yaw), np.cos(yaw), 0.0])
     forward = np.array([np.cos(yaw), np.sin(yaw), 0.0])
-    quat = np.tile([np.cos(yaw / 2), 0.0, 0.0, np.sin(yaw / 2)], (2, 1))
     feet = np.array([0.12 * left_axis + 0.3 * forward, -0.08 * left_axis])
-    assert lateral_gap(feet, quat) == pytest.approx(0.20, abs=1e-12)
-    assert lateral_gap(feet[::-1], quat) == pytest.approx(-0.20, abs=1e-12)  # crossed
+    assert lateral_gap(feet, yaw) == pytest.approx(0.20, abs=1e-12)
+    assert lateral_gap(feet[::-1], yaw) == pytest.approx(-0.20, abs=1e-12)  # crossed
+    quat = np.array([[np.cos(yaw / 2), 0.0, 0.0, np.sin(yaw / 2)], [1.0, 0.0, 0.0, 0.0]])
+    np.testing.assert_allclose(foot_yaws(quat), [yaw, 0.0], atol=1e-12)
