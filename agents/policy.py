@@ -20,12 +20,24 @@ MODEL_FILE, VECNORM_FILE, CONFIG_FILE = "model.zip", "vecnormalize.pkl", "config
 
 
 def run_dir_of(path: str | Path) -> Path:
+    """The training run folder of ``path``: the folder itself, its ``model.zip``, or one of its checkpoints
+    (``checkpoints/model_<N>_steps.zip``)."""
     p = Path(path)
     if p.is_dir() and (p / MODEL_FILE).exists():
         return p
     if p.suffix == ".zip" and p.exists():
-        return p.parent
-    raise ConfigError(f"{path}: not a training run folder (with {MODEL_FILE}) nor a saved model .zip")
+        return p.parent.parent if p.parent.name == "checkpoints" else p.parent
+    raise ConfigError(f"{path}: not a training run folder (with {MODEL_FILE}), a saved model .zip nor a checkpoint")
+
+
+def saved_files(path: str | Path) -> tuple[Path, Path | None]:
+    """(model file, its observation-normalization file or None) of a run folder, model or checkpoint."""
+    p, run = Path(path), run_dir_of(path)
+    if p.suffix == ".zip" and p.parent.name == "checkpoints":  # model_<N>_steps.zip: the same step's statistics
+        vec = p.with_name(p.name.replace("model_", "model_vecnormalize_", 1)).with_suffix(".pkl")
+        return p, vec if vec.exists() else None
+    model = p if p.suffix == ".zip" else run / MODEL_FILE
+    return model, (run / VECNORM_FILE) if (run / VECNORM_FILE).exists() else None
 
 
 class SB3Policy:
@@ -66,19 +78,20 @@ class ResidualPolicy:
 
 
 def load_run(path: str | Path):
-    """``factory(env) -> policy`` for a run folder or model file."""
+    """``factory(env) -> policy`` for a run folder, model file or checkpoint (with that checkpoint's
+    normalization statistics)."""
     import torch
 
     # Inference of a small MLP: one thread; evaluation workers run side by side on the cores.
     torch.set_num_threads(1)
-    run = run_dir_of(path)
-    cfg = load_config(run / CONFIG_FILE)
-    model = algorithm(cfg.algo).load(run / MODEL_FILE, device="cpu")
+    cfg = load_config(run_dir_of(path) / CONFIG_FILE)
+    model_file, vec_file = saved_files(path)
+    model = algorithm(cfg.algo).load(model_file, device="cpu")
     obs_rms = None
-    if (run / VECNORM_FILE).exists() and cfg.normalize.observations:
+    if vec_file is not None and cfg.normalize.observations:
         import pickle
 
-        with open(run / VECNORM_FILE, "rb") as f:
+        with open(vec_file, "rb") as f:
             obs_rms = pickle.load(f).obs_rms
     agent = SB3Policy(model, obs_rms, cfg.normalize.clip_obs)
     if cfg.residual is None:
@@ -92,8 +105,8 @@ def load_run(path: str | Path):
 
 
 def saved_run_source(spec: str):
-    """Policy source (entry point ``humanoid_push_envs.policy_sources: sb3_run``): an existing run folder or saved
-    ``.zip`` becomes :func:`load_run`'s factory; any other string is not ours (``None``)."""
+    """Policy source (entry point ``humanoid_push_envs.policy_sources: sb3_run``): an existing run folder, saved
+    ``.zip`` or checkpoint becomes :func:`load_run`'s factory; any other string is not ours (``None``)."""
     p = Path(spec)
     if p.exists() and (p.is_dir() or p.suffix == ".zip"):
         return load_run(p)

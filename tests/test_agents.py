@@ -75,6 +75,19 @@ def test_tiny_training_save_load_evaluate_resume(tmp_path):
     r2 = evaluate(str(run / "model.zip"), sc, **kw)
     assert r1.records == r2.records  # deterministic for fixed seeds, by folder or by file
     assert len(r1.records) == 4 and not r1.records[-1].success  # 30 N·s is beyond any ankle strategy
+    # A checkpoint is a policy too, with that checkpoint's own normalization statistics.
+    import pickle
+
+    from hpe_agents.policy import load_run, run_dir_of, saved_files
+
+    ckpt = sorted((run / "checkpoints").glob("model_*_steps.zip"))[0]
+    model_file, vec_file = saved_files(ckpt)
+    assert run_dir_of(ckpt) == run and model_file == ckpt
+    assert vec_file == ckpt.with_name(ckpt.name.replace("model_", "model_vecnormalize_")).with_suffix(".pkl")
+    agent = load_run(ckpt)(None)
+    np.testing.assert_array_equal(agent.obs_rms.mean, pickle.loads(vec_file.read_bytes()).obs_rms.mean)
+    assert not np.array_equal(agent.obs_rms.mean, pickle.loads((run / "vecnormalize.pkl").read_bytes()).obs_rms.mean)
+    assert len(evaluate(str(ckpt), sc, **kw).records) == 4
     m2 = resume(run, 128, progress_bar=False)
     assert m2["timesteps"] >= m["timesteps"] + 128 and len(m2["runs"]) == 2
 

@@ -65,7 +65,7 @@ def main(argv: list[str] | None = None) -> int:
     z = sub.add_parser("zoo-conf", help="print the path of the shipped rl-zoo3 hyperparameter file of an algorithm")
     z.add_argument("algo", help="ppo")
     e = sub.add_parser("evaluate", help="hpe-eval on the run's env with the saved policy")
-    e.add_argument("run", type=Path)
+    e.add_argument("run", type=Path, help="a run folder, its model.zip or a checkpoint (checkpoints/model_N_steps.zip)")
     if argv[:1] == ["evaluate"]:
         args, rest = p.parse_known_args(argv)
     else:
@@ -103,7 +103,7 @@ def main(argv: list[str] | None = None) -> int:
             # Training-time push schedule and episode length are the protocol's to set.
             # (and the info level: the protocol reads the full privileged info).
             kwargs = {k: v for k, v in cfg.env.kwargs.items() if k not in ("push", "episode_length_s", "info_level")}
-            base = ["--policy", str(run), "--env", cfg.env.id, "--env-kwargs", json.dumps(kwargs)]
+            base = ["--policy", str(args.run), "--env", cfg.env.id, "--env-kwargs", json.dumps(kwargs)]
             return eval_main(base + rest)
     except ConfigError as err:
         print(f"hpe-agents: error: {err}", file=sys.stderr)
