@@ -60,8 +60,8 @@ def run(model: str = "thesis72", seeds=(0, 1, 2)) -> tuple[list[float], list[int
                 action, _ = policy.predict(obs)
                 obs, _, fell, _, info = env.step(action)
                 trial_gap = min(trial_gap, lateral_gap(info["foot_pos"], physics.heading()))
-                trial_turn = max(trial_turn, float(np.abs(np.angle(np.exp(1j * (foot_yaws(info["foot_quat"]) - yaw0))))
-                                                   .max()))
+                turned = (foot_yaws(info["foot_quat"]) - yaw0 + np.pi) % (2 * np.pi) - np.pi  # wrapped to [-π, π)
+                trial_turn = max(trial_turn, float(np.abs(turned).max()))
                 if fell:
                     break
             env.close()

@@ -118,20 +118,17 @@ class SteppingPolicy:
         pos = d.foot_pos[list(feet), :2]
         return pos.min(axis=0) - half, pos.max(axis=0) + half
 
-    def _plan_state(self, d, com, com_vel, cop) -> np.ndarray:
-        return lipm_state(com[:2], com_vel[:2], cop)
-
-    def _momentum_velocity(self, d, com) -> np.ndarray:
-        """κ (L_y, −L_x) / (m z), m/s, world frame: what removing the centroidal angular momentum L (N·m·s, about
-        the COM) with ground moments adds to the COM velocity (module doc; κ = ``momentum_gain``)."""
-        z = max(com[2] - d.foot_pos[:, 2].mean(), 0.05)
+    def _momentum_velocity(self, d, height: float) -> np.ndarray:
+        """κ (L_y, −L_x) / (m z), m/s, world frame, z = ``height`` of the COM above the soles (m): what removing the
+        centroidal angular momentum L (N·m·s, about the COM) with ground moments adds to the COM velocity (module
+        doc; κ = ``momentum_gain``)."""
         L = d.h[3:]
-        return (self.cfg.momentum_gain / (d.mass * z)) * np.array([L[1], -L[0]])
+        return (self.cfg.momentum_gain / (d.mass * max(height, 0.05))) * np.array([L[1], -L[0]])
 
     def _replan(self, d, com, com_vel, cop) -> None:
         """Multi-Strategy PR-MPC from the current state and feet. A step: ``shift``; no step: stay."""
         lo, hi = self._support_box(d, (0, 1))
-        plan = self.mpc.plan(self._plan_state(d, com, com_vel, np.clip(cop, lo, hi)), tuple(d.foot_pos[0, :2]),
+        plan = self.mpc.plan(lipm_state(com[:2], com_vel[:2], np.clip(cop, lo, hi)), tuple(d.foot_pos[0, :2]),
                              tuple(d.foot_pos[1, :2]))
         if plan.strategy != "NS" and len(plan.footsteps):
             self.plan_, self.t0 = plan, self.t
@@ -153,7 +150,7 @@ class SteppingPolicy:
         if self.traj is not None:
             feet[self.swing_foot] = self.traj.start[:2]
         cop = self.last.get("cop_des", com[:2])
-        new = mpc.plan(self._plan_state(d, com, com_vel, cop), tuple(feet[0]), tuple(feet[1]), e,
+        new = mpc.plan(lipm_state(com[:2], com_vel[:2], cop), tuple(feet[0]), tuple(feet[1]), e,
                        **self._plan_options())
         # Same number of footsteps left, or the solve fell past the planned touchdown (a late foot) onto the next
         # step's phase, whose first footstep belongs to the other foot. Plan times are manoeuvre times: t0 stays.
@@ -207,11 +204,11 @@ class SteppingPolicy:
         com, com_vel = d.com.copy(), d.com_vel.copy()
         if st.com is not None:
             com[:2], com_vel[:2] = st.com, st.com_vel
+        height = com[2] - d.foot_pos[:, 2].mean()
         if self.cfg.momentum_in_plan:  # one effective velocity for the trigger, the plan and its tracking
-            com_vel[:2] += self._momentum_velocity(d, com)
+            com_vel[:2] += self._momentum_velocity(d, height)
         ev = self.contact.update(obs)
         t_state = time.perf_counter()
-        height = com[2] - d.foot_pos[:, 2].mean()
         xi = capture_point(com[:2], com_vel[:2], lipm_omega(height))
         self._decide(obs, d, com, com_vel, xi, ev)
         t_plan = time.perf_counter()

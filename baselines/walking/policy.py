@@ -34,7 +34,7 @@ import math
 
 import numpy as np
 
-from hpe_baselines.mpc import PRMPC, PRMPCConfig
+from hpe_baselines.mpc import PRMPC, PRMPCConfig, lipm_state
 from hpe_baselines.mpc.plan import MPCPlan
 from hpe_baselines.stepping.policy import SIDES, SteppingPolicy
 from hpe_baselines.walking.config import WalkingConfig, walking_stepping
@@ -144,7 +144,7 @@ class WalkingPolicy(SteppingPolicy):
         assert plan is not None and i is not None
         other = SIDES[1 - i]
         cop = self.last.get("cop_des", com[:2])
-        alt = self.walk[other, False].plan(self._plan_state(d, com, com_vel, cop), tuple(d.foot_pos[0, :2]),
+        alt = self.walk[other, False].plan(lipm_state(com[:2], com_vel[:2], cop), tuple(d.foot_pos[0, :2]),
                                            tuple(d.foot_pos[1, :2]), self.t - self.t0, desired_velocity=self._vd)
         if alt.ok and len(alt.footsteps) == len(plan.footsteps) and alt.cost < self.wcfg.switch_ratio * plan.cost:
             alt.strategy = WALK_STRATEGIES[other]
@@ -156,7 +156,7 @@ class WalkingPolicy(SteppingPolicy):
         (``start``: the first step of a walk, after the longer gait-initiation shift)."""
         lo, hi = self._support_box(d, (0, 1))
         cop = np.clip(self.last.get("cop_des", com[:2]), lo, hi)
-        plan = self.walk[SIDES[swing], start].plan(self._plan_state(d, com, com_vel, cop), tuple(d.foot_pos[0, :2]),
+        plan = self.walk[SIDES[swing], start].plan(lipm_state(com[:2], com_vel[:2], cop), tuple(d.foot_pos[0, :2]),
                                            tuple(d.foot_pos[1, :2]), 0.0, desired_velocity=self._vd)
         if not len(plan.footsteps):  # a HOLD plan has no footsteps: keep the current phase this tick
             return
