@@ -173,6 +173,28 @@ def test_reward_terms_sum_to_reward(env_id):
             break
 
 
+def test_stand_rest_and_joint_velocity_terms_match_their_closed_forms_and_are_off_by_default():
+    """rest = w exp(-(|v_xy| / 0.1 m/s)²), joint_velocity = -w mean(q̇_j²); both 0 with the default weights."""
+    on = gym.make("HumanoidPush/Stand-v0", reward_weights={"rest": 2.0, "joint_velocity": 0.5},
+                  push={"first_time": 0.05, "impulse_range": (30.0, 30.0)})
+    off = gym.make("HumanoidPush/Stand-v0", push={"first_time": 0.05, "impulse_range": (30.0, 30.0)})
+    on.reset(seed=4)
+    off.reset(seed=4)
+    rng = np.random.default_rng(1)
+    for _ in range(120):  # pushed: the COM and the joints move
+        a = rng.uniform(-0.1, 0.1, on.action_space.shape)
+        _, r_on, *_, info = on.step(a)
+        _, r_off, *_, info_off = off.step(a)
+        t = info["reward_terms"]
+        v = info["com_vel"][:2]
+        qd = on.unwrapped.data.qvel[6:]
+        assert t["rest"] == pytest.approx(2.0 * math.exp(-float(v @ v) / 0.1 ** 2), rel=1e-12)
+        assert t["joint_velocity"] == pytest.approx(-0.5 * float(qd @ qd) / 21, rel=1e-12)
+        assert info_off["reward_terms"]["rest"] == info_off["reward_terms"]["joint_velocity"] == 0.0
+        assert r_on == pytest.approx(r_off + t["rest"] + t["joint_velocity"], abs=1e-12)  # same physics
+    assert float(v @ v) > 0.01 and t["rest"] < 1.0 and t["joint_velocity"] < 0.0
+
+
 def test_fall_terminates_with_a_reason_and_truncation_by_time_limit():
     env = gym.make("HumanoidPush/Stand-v0", action_mode="pd",
                    push={"first_time": 0.1, "impulse_range": (150.0, 150.0), "direction_deg": 0.0})

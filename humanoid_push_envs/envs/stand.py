@@ -20,7 +20,11 @@ class StandEnv(HumanoidPushEnv):
       mid-point of the soles: a bounded bonus for balance;
     * ``upright``: ``-w_upright · tilt²`` (0.5; torso tilt from vertical, rad, below ``max_tilt`` = 1 rad);
     * ``com_velocity``: ``-w_com_velocity · min(|ẋ_com,xy|², 1)`` (0.1; m/s);
-    * ``effort``: ``-w_effort · mean(a²)`` (0.01) of the normalized action.
+    * ``effort``: ``-w_effort · mean(a²)`` (0.01) of the normalized action;
+    * ``rest``: ``w_rest · exp(-(|ẋ_com,xy| / 0.1 m/s)²)`` (0: off by default): a bounded bonus for being still,
+      steep where the protocol's rest test is (0.1 m/s), for agents that should come to rest after a push;
+    * ``joint_velocity``: ``-w_joint_velocity · mean(q̇_j²)`` (0: off by default; rad²/s² over the actuated
+      joints), the usual legged-RL damping term against jitter.
 
     With the default weights every step that does not end in a fall earns at least 1 - 0.5 - 0.1 - 0.01 > 0.3,
     so ending the episode early never pays (a quadratic capture-point penalty would reward falling after a
@@ -28,8 +32,9 @@ class StandEnv(HumanoidPushEnv):
     """
 
     DEFAULT_REWARD_WEIGHTS = {"alive": 1.0, "capture_point": 0.5, "upright": 0.5, "com_velocity": 0.1,
-                              "effort": 0.01}
+                              "effort": 0.01, "rest": 0.0, "joint_velocity": 0.0}
     CAPTURE_POINT_SCALE = 0.05  # m
+    REST_SPEED_SCALE = 0.1  # m/s, the protocol's default rest threshold (SuccessRule.speed_threshold)
 
     def _reward_terms(self, st: StepState, action: np.ndarray) -> dict[str, float]:
         w = self.reward_weights
@@ -37,10 +42,15 @@ class StandEnv(HumanoidPushEnv):
         cx, cy = st.capture_point
         ex, ey = cx - 0.5 * (lx + rx), cy - 0.5 * (ly + ry)
         vx, vy, _ = st.com_vel
+        v2 = vx * vx + vy * vy
+        wr, wq = w["rest"], w["joint_velocity"]
+        qd = self.data.qvel[6:] if wq else None  # the actuated joints (after the free joint's 6 dofs)
         return {
             "alive": w["alive"],
             "upright": -w["upright"] * st.torso_tilt ** 2,
             "capture_point": w["capture_point"] * math.exp(-(ex * ex + ey * ey) / self.CAPTURE_POINT_SCALE ** 2),
-            "com_velocity": -w["com_velocity"] * min(vx * vx + vy * vy, 1.0),
+            "com_velocity": -w["com_velocity"] * min(v2, 1.0),
             "effort": -w["effort"] * float(action @ action) / action.shape[0],
+            "rest": wr * math.exp(-v2 / self.REST_SPEED_SCALE ** 2) if wr else 0.0,
+            "joint_velocity": -wq * float(qd @ qd) / qd.shape[0] if qd is not None else 0.0,
         }

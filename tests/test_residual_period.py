@@ -1,0 +1,102 @@
+"""The residual agent's period: k env steps per agent step, the residual held, the base acting at every env step;
+training (the wrapper) and deployment (the saved policy) apply the same actions."""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+pytest.importorskip("stable_baselines3")
+
+from hpe_agents.config import ResidualSpec
+from hpe_agents.policy import ResidualPolicy
+from hpe_agents.residual import ResidualActionWrapper
+from humanoid_push_envs.core.errors import ConfigError
+
+LIPM = {"id": "HumanoidPush/LIPM-v0", "action_mode": "target", "push": {"enabled": False}}
+
+
+class StateBase:
+    """A base whose action depends on the observation, so that a base held over the period would show."""
+
+    def predict(self, obs, state=None, episode_start=None, deterministic=True):
+        return np.tanh(5.0 * np.asarray(obs[:2], np.float64)), state
+
+
+class FakeAgent:
+    """Deterministic residual from the agent's observation (the obs with the base action appended)."""
+
+    def predict(self, obs, deterministic=True):
+        return np.float32([np.sin(40.0 * obs[0]) + 0.5, np.cos(40.0 * obs[1]) - 0.5]), None
+
+
+def _lipm():
+    kw = {k: v for k, v in LIPM.items() if k != "id"}
+    return gym.make(LIPM["id"], **kw)
+
+
+@pytest.mark.parametrize("period", [1, 3])
+def test_a_period_runs_k_env_steps_with_the_residual_held_and_sums_their_rewards(period):
+    env = ResidualActionWrapper(_lipm(), StateBase(), scale=0.5, clip=0.6, base_in_obs=True, period=period)
+    plain, base = _lipm(), StateBase()
+    obs, _ = env.reset(seed=1)
+    p_obs, _ = plain.reset(seed=1)
+    r32 = np.float32([0.3, -0.8])
+    for _ in range(4):
+        o, reward, term, trunc, info = env.step(r32)
+        total = 0.0
+        for _ in range(period):
+            b, _ = base.predict(p_obs)
+            p_obs, rew, *_ = plain.step(b + 0.5 * np.clip(r32.astype(np.float64), -0.6, 0.6))
+            total += rew
+        np.testing.assert_array_equal(o[:-2], p_obs)
+        np.testing.assert_array_equal(o[-2:], base.predict(p_obs)[0].astype(np.float32))  # the next base action
+        assert reward == pytest.approx(total, abs=1e-12) and info["env_steps"] == period
+
+
+def test_a_period_ends_at_the_env_step_that_ends_the_episode():
+    env = ResidualActionWrapper(gym.make("HumanoidPush/LIPM-v0", action_mode="target", push={"enabled": False},
+                                         episode_length_s=0.05), StateBase(), scale=0.1, period=4)
+    env.reset(seed=0)
+    n_steps = round(0.05 / env.unwrapped.control_dt)
+    ran = 0
+    while True:
+        *_, term, trunc, info = env.step(np.zeros(2, np.float32))
+        ran += info["env_steps"]
+        if term or trunc:
+            break
+    assert trunc and ran == n_steps and info["env_steps"] == (n_steps - 1) % 4 + 1
+
+
+def test_the_deployed_residual_policy_applies_the_training_wrappers_actions():
+    """ResidualPolicy (what hpe-agents evaluate runs) recomputes the residual every period ticks, as the wrapper."""
+    period, agent = 3, FakeAgent()
+    env = ResidualActionWrapper(_lipm(), StateBase(), scale=0.5, clip=0.6, base_in_obs=True, period=period)
+    obs, _ = env.reset(seed=2)
+    applied = []
+    for _ in range(5):
+        r, _ = agent.predict(obs)
+        obs, *_, info = env.step(r)
+        applied.append(info["applied_action"])  # the last env step's action of each period
+    plain = _lipm()
+    pol = ResidualPolicy(StateBase(), agent, scale=0.5, clip=0.6, base_in_obs=True, period=period)
+    p_obs, _ = plain.reset(seed=2)
+    pol.reset()
+    last = []
+    for t in range(5 * period):
+        a, _ = pol.predict(p_obs, episode_start=np.array([t == 0]))
+        p_obs, *_ = plain.step(a)
+        if t % period == period - 1:
+            last.append(a)
+    np.testing.assert_allclose(np.array(last), np.array(applied), rtol=0, atol=1e-6)  # the policy scales the float32 residual
+    np.testing.assert_allclose(p_obs, obs[:-2], rtol=0, atol=1e-6)
+
+
+def test_the_residual_period_is_checked():
+    for bad in (0, 2.5, True, 10_000):
+        with pytest.raises(ConfigError, match=r"residual period must be an integer in \[1, 1000\]"):
+            ResidualSpec(base_policy="hpe_baselines.policies:pd_hold", period=bad)
+    with pytest.raises(ConfigError, match="residual period"):
+        gym.make("HumanoidPush/Residual-v0", env_id="HumanoidPush/Stand-v0",
+                 base_policy="hpe_baselines.policies:pd_hold", residual_period=0)
