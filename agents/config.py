@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import dataclasses
 import inspect
+import numbers
 import types
 import typing
 from dataclasses import dataclass, field
@@ -51,12 +52,24 @@ class EvalSpec:
     seed: int = 10_000
 
 
+def check_period(period) -> int:
+    """``period`` (env steps per agent step) as an int in [1, 1000], or a ConfigError naming it."""
+    if isinstance(period, bool) or not isinstance(period, numbers.Integral) or not 1 <= period <= 1000:
+        raise ConfigError(f"residual period must be an integer in [1, 1000] (env steps per agent step), "
+                          f"got {period!r}")
+    return int(period)
+
+
 @dataclass
 class ResidualSpec:
     base_policy: str  # "module:attribute"
     scale: float = 0.2
     clip: float = 1.0
     base_in_obs: bool = True
+    period: int = 1  # env steps per agent step (hpe_agents.residual)
+
+    def __post_init__(self) -> None:
+        self.period = check_period(self.period)
 
 
 @dataclass

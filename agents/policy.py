@@ -59,22 +59,31 @@ class SB3Policy:
 
 
 class ResidualPolicy:
-    """base + scale · clip(agent residual) on the base env's observation (see hpe_agents.residual)."""
+    """base + scale · clip(agent residual) on the base env's observation (see hpe_agents.residual); the agent's
+    residual is recomputed every ``period`` calls (from the episode's first) and held in between, as in training."""
 
-    def __init__(self, base, agent: SB3Policy, scale: float, clip: float, base_in_obs: bool):
+    def __init__(self, base, agent: SB3Policy, scale: float, clip: float, base_in_obs: bool, period: int = 1):
         self.base, self.agent, self.scale, self.clip, self.base_in_obs = as_policy(base), agent, scale, clip, \
             base_in_obs
+        self.period = period
+        self._tick, self._residual = 0, None
 
     def reset(self) -> None:
         reset_policy(self.base)
+        self._tick, self._residual = 0, None
 
     def predict(self, observation, state=None, episode_start=None, deterministic=True):
         obs = np.asarray(observation, dtype=np.float32)
+        if episode_start is not None and np.any(episode_start):
+            self._tick = 0
         b, _ = self.base.predict(obs, episode_start=episode_start)
         b = np.asarray(b, dtype=np.float64)
-        agent_obs = np.concatenate([obs, b]).astype(np.float32) if self.base_in_obs else obs
-        r, _ = self.agent.predict(agent_obs, deterministic=deterministic)
-        return b + self.scale * np.clip(r, -self.clip, self.clip), state
+        if self._tick % self.period == 0 or self._residual is None:
+            agent_obs = np.concatenate([obs, b]).astype(np.float32) if self.base_in_obs else obs
+            r, _ = self.agent.predict(agent_obs, deterministic=deterministic)
+            self._residual = self.scale * np.clip(r, -self.clip, self.clip)
+        self._tick += 1
+        return b + self._residual, state
 
 
 def load_run(path: str | Path):
@@ -99,7 +108,7 @@ def load_run(path: str | Path):
 
     def factory(env):
         r = cfg.residual
-        return ResidualPolicy(policy_factory(r.base_policy)(env), agent, r.scale, r.clip, r.base_in_obs)
+        return ResidualPolicy(policy_factory(r.base_policy)(env), agent, r.scale, r.clip, r.base_in_obs, r.period)
 
     return factory
 

@@ -1,5 +1,10 @@
 """Residual RL: the applied action is base_action + scale · clip(residual, ±clip).
 
+With ``period`` k > 1 the agent acts every k env steps (its residual held over them) while the base acts at every
+env step: the agent's step runs k env steps, its reward is their sum, its observation the last one's, and it ends
+at the first env step that ends the episode (``info["env_steps"]`` says how many ran). A residual at the env's
+400 Hz gives an agent with γ = 0.99 a 0.25 s horizon, shorter than a push recovery; k = 8 gives 2 s at 50 Hz.
+
 The base is any policy with the stable-baselines3 ``predict`` signature (the model-based reference policies,
 the joint-PD hold, the analytic LIPM controller), given as an object or as ``"module:attribute"`` resolved
 by the evaluation's policy rules. The env still clips the sum to its action bounds (and says so in
@@ -14,6 +19,7 @@ from __future__ import annotations
 import gymnasium as gym
 import numpy as np
 
+from hpe_agents.config import check_period
 from humanoid_push_envs.core.errors import ConfigError, PolicyError, check_range
 from humanoid_push_envs.core.policy import as_policy, reset_policy
 from humanoid_push_envs.envs.actions import validate_action
@@ -29,10 +35,13 @@ class ResidualActionWrapper(gym.Wrapper):
         scale: residual scale (action units per unit residual).
         clip: the residual is clipped to ±clip before scaling.
         base_in_obs: append the base action to the observation.
+        period: env steps per agent step (the residual is held over them; the base acts at every one).
     """
 
-    def __init__(self, env: gym.Env, base_policy, scale: float = 0.2, clip: float = 1.0, base_in_obs: bool = True):
+    def __init__(self, env: gym.Env, base_policy, scale: float = 0.2, clip: float = 1.0, base_in_obs: bool = True,
+                 period: int = 1):
         super().__init__(env)
+        self.period = check_period(period)
         self.base = as_policy(policy_factory(base_policy)(env))
         self.scale = check_range("residual_scale", scale, 0.0, 10.0)
         self.clip = check_range("residual_clip", clip, 0.0, 10.0, lo_open=True)
@@ -90,18 +99,26 @@ class ResidualActionWrapper(gym.Wrapper):
 
     def step(self, residual):
         r = self._residual(residual)
-        base = self._base_action.copy()
-        applied = base + self.scale * r
-        obs, reward, terminated, truncated, info = self.env.step(applied)
+        total = 0.0
+        for k in range(1, self.period + 1):
+            base = self._base_action.copy()
+            applied = base + self.scale * r
+            obs, reward, terminated, truncated, info = self.env.step(applied)
+            total += float(reward)
+            obs = self._obs(obs)
+            if terminated or truncated:
+                break
         info["base_action"], info["residual_action"], info["applied_action"] = base, r, applied
-        return self._obs(obs), reward, terminated, truncated, info
+        info["env_steps"] = k
+        return obs, total, terminated, truncated, info
+
 
 
 def make_residual_env(env_id: str = "HumanoidPush/Stand-v0", base_policy: str = "hpe_baselines.policies:pd_hold",
                       residual_scale: float = 0.2, residual_clip: float = 1.0, base_in_obs: bool = True,
-                      **env_kwargs) -> ResidualActionWrapper:
+                      residual_period: int = 1, **env_kwargs) -> ResidualActionWrapper:
     """Factory behind ``HumanoidPush/Residual-v0``: ``gym.make(env_id, **env_kwargs)`` wrapped for residual RL."""
     if not env_id.startswith("HumanoidPush/") or env_id == "HumanoidPush/Residual-v0":
         raise ConfigError(f"env_id={env_id!r} must be a HumanoidPush env other than Residual-v0")
     return ResidualActionWrapper(gym.make(env_id, **env_kwargs), base_policy, residual_scale, residual_clip,
-                                 base_in_obs)
+                                 base_in_obs, residual_period)

@@ -28,7 +28,8 @@ def _env_fn(cfg: TrainConfig, rank: int, monitor_dir: Path | None):
         if cfg.residual is not None:
             r = cfg.residual
             env = gym.make("HumanoidPush/Residual-v0", env_id=cfg.env.id, base_policy=r.base_policy,
-                           residual_scale=r.scale, residual_clip=r.clip, base_in_obs=r.base_in_obs, **cfg.env.kwargs)
+                           residual_scale=r.scale, residual_clip=r.clip, base_in_obs=r.base_in_obs,
+                           residual_period=r.period, **cfg.env.kwargs)
         else:
             env = gym.make(cfg.env.id, **cfg.env.kwargs)
         return Monitor(env, str(monitor_dir / f"env{rank}") if monitor_dir else None)
