@@ -79,7 +79,7 @@ class StepState:
     def foot_contact(self) -> list[bool]:
         """(left, right): each foot's normal force above the contact threshold (as the snapshot's)."""
         if self._contact is None:
-            self._contact = self._p._cop_scalars(*self._p._wrench_scalars())[2]
+            self._contact = self._p.contact_flags()
         return self._contact
 
 
@@ -174,6 +174,12 @@ class RobotPhysics:
         force = ext[3:].copy()
         lever = self.data.site_xpos[self.soles[i]] - self.data.subtree_com[self._root]
         return force, ext[:3] - cross(lever, force)
+
+    def contact_flags(self) -> list[bool]:
+        """(left, right): each foot's ground normal force (``cfrc_ext``'s F_z) above ``contact_threshold``, the
+        rule of :meth:`_cop_scalars` without the COP arithmetic."""
+        c, th = self._cfrc, self.contact_threshold
+        return [float(c[self._lf, 5]) > th, float(c[self._rf, 5]) > th]
 
     def _cop_scalars(self, forces: list, moments: list, soles: list) -> tuple[list, list, list]:
         """Total COP, per-foot COPs and contact flags on the ground plane z = 0 (see :meth:`cop`)."""

@@ -116,3 +116,19 @@ def test_a_quiet_control_step_equals_the_substep_loop():
     for a, b in zip(quiet, loop):
         for x, y in zip(a, b):
             np.testing.assert_array_equal(x, y)
+
+
+def test_the_step_states_contact_flags_are_the_snapshots():
+    """The rewards' contact flags (F_z only) equal the privileged snapshot's (the full COP computation)."""
+    env = gym.make("HumanoidPush/Walk-v0", model="thesis72", push=PUSH)
+    rng = np.random.default_rng(2)
+    env.reset(seed=3)
+    seen = set()
+    for _ in range(800):
+        _, _, term, trunc, info = env.step(rng.uniform(-1.0, 1.0, env.action_space.shape))
+        flags = env.unwrapped.physics.contact_flags()
+        assert flags == info["foot_contact"].tolist() == env.unwrapped.physics.step_state().foot_contact
+        seen.add(tuple(flags))
+        if term or trunc:
+            env.reset(seed=int(rng.integers(100)))
+    assert len(seen) >= 3  # both, one and no foot loaded all occurred
