@@ -1,6 +1,8 @@
 """Training throughput with 2 envs (run by hand): env steps/s of the bare vectorized env (the config's env id and
 kwargs, no residual base policy; random actions), of the config's own training env (with its base policy, for
 the residual configs), and of learning (sampling + updates, the config's algorithm), side by side in one run.
+A residual config with a period k > 1 takes k env steps per agent step: its rates are given in env steps/s (agent
+steps/s × k; ``--steps`` counts agent steps), with the agent steps/s in brackets.
 
     python benchmarks/bench_training_throughput.py --steps 20000
     python benchmarks/bench_training_throughput.py --steps 10000 --configs sac_residual_ankle ppo_stand_scratch
@@ -21,7 +23,7 @@ from hpe_agents.train import make_vec_env, train
 from humanoid_push_envs.core.config_files import find_config
 
 CONFIGS = ["ppo_lipm", "ppo_stand_pd", "ppo_stand_scratch", "ppo_residual_ankle", "sac_residual_ankle",
-           "ppo_residual_stepping"]
+           "ppo_residual_stepping", "ppo_residual_ankle_50hz", "ppo_residual_stepping_50hz"]
 
 
 def vec_rate(cfg, steps: int) -> float:
@@ -50,9 +52,15 @@ def main() -> None:
         own = vec_rate(cfg, args.steps) if cfg.residual is not None else bare
         with tempfile.TemporaryDirectory() as d:
             m = train(cfg, Path(d) / "run", progress_bar=False)
-        rate = m["env_steps_per_s"]
-        print(f"| {Path(c).stem} ({cfg.algo}) | {cfg.vec_env} x {cfg.n_envs} | {bare:,.0f} | {own:,.0f} | {rate:,.0f} "
-              f"| {rate / bare:.2f} |")
+        k = cfg.residual.period if cfg.residual is not None else 1
+        rate, own = m["env_steps_per_s"] * k, own * k
+        print(f"| {Path(c).stem} ({cfg.algo}) | {cfg.vec_env} x {cfg.n_envs} | {bare:,.0f} | {_rate(own, k)} | "
+              f"{_rate(rate, k)} | {rate / bare:.2f} |")
+
+
+def _rate(env_steps_per_s: float, period: int) -> str:
+    """env steps/s, with the agent steps/s in brackets when an agent step is ``period`` > 1 env steps."""
+    return f"{env_steps_per_s:,.0f}" + (f" ({env_steps_per_s / period:,.0f})" if period > 1 else "")
 
 
 if __name__ == "__main__":
