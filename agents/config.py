@@ -54,7 +54,7 @@ class EvalSpec:
 
 def check_period(period) -> int:
     """``period`` (env steps per agent step) as an int in [1, 1000], or a ConfigError naming it."""
-    if isinstance(period, bool) or not isinstance(period, numbers.Integral) or not 1 <= period <= 1000:
+    if isinstance(period, bool) or not isinstance(period, numbers.Integral) or not 1 <= int(period) <= 1000:
         raise ConfigError(f"residual period must be an integer in [1, 1000] (env steps per agent step), "
                           f"got {period!r}")
     return int(period)

@@ -56,8 +56,8 @@ def test_a_period_runs_k_env_steps_with_the_residual_held_and_sums_their_rewards
 
 
 def test_a_period_ends_at_the_env_step_that_ends_the_episode():
-    env = ResidualActionWrapper(gym.make("HumanoidPush/LIPM-v0", action_mode="target", push={"enabled": False},
-                                         episode_length_s=0.05), StateBase(), scale=0.1, period=4)
+    inner = gym.make("HumanoidPush/LIPM-v0", action_mode="target", push={"enabled": False}, episode_length_s=0.05)
+    env = ResidualActionWrapper(inner, StateBase(), scale=0.1, period=4)
     env.reset(seed=0)
     n_steps = round(0.05 / env.unwrapped.control_dt)
     ran = 0
@@ -89,7 +89,8 @@ def test_the_deployed_residual_policy_applies_the_training_wrappers_actions():
         p_obs, *_ = plain.step(a)
         if t % period == period - 1:
             last.append(a)
-    np.testing.assert_allclose(np.array(last), np.array(applied), rtol=0, atol=1e-6)  # the policy scales the float32 residual
+    # (the deployed policy scales the agent's float32 residual, the wrapper its float64 copy)
+    np.testing.assert_allclose(np.array(last), np.array(applied), rtol=0, atol=1e-6)
     np.testing.assert_allclose(p_obs, obs[:-2], rtol=0, atol=1e-6)
 
 
