@@ -113,7 +113,6 @@ class ResidualActionWrapper(gym.Wrapper):
         return obs, total, terminated, truncated, info
 
 
-
 def make_residual_env(env_id: str = "HumanoidPush/Stand-v0", base_policy: str = "hpe_baselines.policies:pd_hold",
                       residual_scale: float = 0.2, residual_clip: float = 1.0, base_in_obs: bool = True,
                       residual_period: int = 1, **env_kwargs) -> ResidualActionWrapper:
