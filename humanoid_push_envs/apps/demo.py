@@ -1,10 +1,13 @@
 """The main job of the quick start: one ``HumanoidPush/Stand-v0`` episode under random pushes.
 
-The reference policy (DBFC-VMC standing balance, ankle strategy: ``hpe_baselines.wbc.standing``) or the joint-PD
-hold stands the robot; each push is printed (impulse in N·s, Δv in m/s, direction), then whether the robot
-fell; a plot of COM, COP and push force over time and a JSON summary go to ``--out``.
+The reference policy, PR-MPC + DBFC (``hpe_baselines.stepping.policy:prmpc_dbfc``: the ankle strategy below its
+limit, a step when a push needs one), the standing DBFC-VMC ankle strategy alone (``hpe_baselines.wbc.standing``)
+or the joint-PD hold controls the robot; each push is printed (impulse in N·s, Δv in m/s, direction) and each step
+(landed against planned footstep), then whether the robot fell; a plot of COM, COP and push force over time and a
+JSON summary go to ``--out``. The defaults (thesis72, 25-35 N·s every 3-4 s: above the ankle strategy's forward
+limit, below the stepping policy's maxima) make it step.
 
-    hpe-demo --model thesis72 --seed 3 --duration 12 --policy reference --out runs/demo
+    hpe-demo --model primus --seed 3 --duration 12 --policy ankle --impulse-range 10 40 --out runs/demo
 """
 
 from __future__ import annotations
@@ -25,17 +28,18 @@ from hpe_baselines.pd_hold import JointPDHoldPolicy
 from humanoid_push_envs.core.policy import Policy
 from humanoid_push_envs.models import PRESETS
 
-POLICIES = {"reference": "DBFC-VMC ankle strategy", "pd_hold": "joint-PD hold",
-            "stepping": "PR-MPC + DBFC stepping (experimental)"}
+POLICIES = {"stepping": "PR-MPC + DBFC stepping (the reference policy)", "ankle": "DBFC-VMC ankle strategy",
+            "reference": "DBFC-VMC ankle strategy", "pd_hold": "joint-PD hold"}  # "reference": the old name of ankle
 
 
 def run_episode(model: str, seed: int, duration: float, impulse_range: tuple[float, float],
-                action_mode: str = "torque", policy: str = "reference", observer=None) -> dict:
+                action_mode: str = "torque", policy: str = "stepping", observer=None,
+                interval_range: tuple[float, float] = (3.0, 4.0)) -> dict:
     """Run one episode; return the time series and the push records. ``observer(env, info)`` sees every step."""
     env = gym.make("HumanoidPush/Stand-v0", model=model, action_mode=action_mode, episode_length_s=duration,
-                   push={"impulse_range": impulse_range, "first_time": 1.0, "interval_range": (1.5, 2.5)})
+                   push={"impulse_range": impulse_range, "first_time": 1.0, "interval_range": interval_range})
     pol: Policy
-    if policy == "reference":
+    if policy in ("ankle", "reference"):
         from hpe_baselines.wbc.standing import ankle
 
         pol = ankle(env)
@@ -112,14 +116,17 @@ def plot_episode(result: dict, path: Path) -> None:
 
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(prog="hpe-demo", description=__doc__.splitlines()[0])
-    p.add_argument("--model", default="primus", choices=sorted(PRESETS))
+    p.add_argument("--model", default="thesis72", choices=sorted(PRESETS))
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--duration", type=float, default=10.0, help="episode length (s)")
-    p.add_argument("--impulse-range", type=float, nargs=2, default=(10.0, 40.0), metavar=("LOW", "HIGH"),
+    p.add_argument("--impulse-range", type=float, nargs=2, default=(25.0, 35.0), metavar=("LOW", "HIGH"),
                    help="push impulse range (N·s)")
-    p.add_argument("--policy", default="reference", choices=sorted(POLICIES),
-                   help="reference: the model-based DBFC-VMC controller; pd_hold: the joint-PD baseline; "
-                        "stepping: PR-MPC + DBFC, steps when the ankle strategy cannot hold a push (experimental)")
+    p.add_argument("--interval", type=float, nargs=2, default=(3.0, 4.0), metavar=("LOW", "HIGH"),
+                   help="gap between the end of a push and the next (s)")
+    p.add_argument("--policy", default="stepping", choices=sorted(POLICIES),
+                   help="stepping: PR-MPC + DBFC, the reference policy (steps when the ankle strategy cannot hold a "
+                        "push); ankle (or its old name reference): the DBFC-VMC ankle strategy alone; pd_hold: the "
+                        "joint-PD baseline")
     p.add_argument("--action-mode", default="torque", choices=("torque", "pd"),
                    help="pd works with --policy pd_hold only (the reference policy outputs torques)")
     p.add_argument("--out", type=Path, default=Path("runs/demo"))
@@ -139,8 +146,11 @@ def main(argv: list[str] | None = None) -> int:
         p.error("--action-mode pd needs --policy pd_hold (the model-based policies output torques)")
     print(f"HumanoidPush/Stand-v0, model={args.model}, {POLICIES[args.policy]} ({args.action_mode} mode), "
           f"seed {args.seed}, {args.duration:g} s, pushes of {args.impulse_range[0]:g}-{args.impulse_range[1]:g} N·s")
+    lo, hi = args.interval
+    if not (math.isfinite(lo) and math.isfinite(hi) and 0.0 <= lo <= hi):
+        p.error(f"--interval must be 0 <= LOW <= HIGH (s), got {lo:g} {hi:g}")
     result = run_episode(args.model, args.seed, args.duration, tuple(args.impulse_range), args.action_mode,
-                         args.policy, recorder)
+                         args.policy, recorder, (lo, hi))
     result["policy"] = args.policy
     o = result["outcome"]
     print(f"fell: {'yes' if o['fell'] else 'no'}" + (f" ({o['reason']} at t = {o['time']:.2f} s)" if o["fell"] else "")
