@@ -78,7 +78,7 @@ class ResidualPolicy:
             self._tick = 0
         b, _ = self.base.predict(obs, episode_start=episode_start)
         b = np.asarray(b, dtype=np.float64)
-        if self._tick % self.period == 0 or self._residual is None:
+        if self._tick % self.period == 0:  # the episode's first tick included (reset and episode_start)
             agent_obs = np.concatenate([obs, b]).astype(np.float32) if self.base_in_obs else obs
             r, _ = self.agent.predict(agent_obs, deterministic=deterministic)
             self._residual = self.scale * np.clip(r, -self.clip, self.clip)
