@@ -30,7 +30,7 @@ def test_demo_prints_pushes_and_writes_plot(tmp_path, capsys):
 
 @pytest.mark.slow
 def test_the_default_demo_steps_and_stays_up(tmp_path, capsys):
-    assert demo.main(["--duration", "6", "--out", str(tmp_path)]) == 0
+    assert demo.main(["--duration", "8", "--out", str(tmp_path)]) == 0
     out = capsys.readouterr().out
     summary = json.loads((tmp_path / "summary.json").read_text())
     assert summary["policy"] == "stepping" and summary["model"] == "thesis72"

@@ -39,11 +39,39 @@ def _run(env, pol, seed=0, hook=None):
 
 
 def test_below_the_trigger_it_is_the_standing_policy():
-    """A push the ankle strategy holds (10 N·s): no plan, no step, the standing policy's actions exactly."""
+    """A push the ankle strategy holds (10 N·s): no plan, no step; with the feet's corners kept (``corner=2``) the
+    standing policy's actions exactly, with the default cut the same phases and no step."""
     e1, e2 = _env(10.0), _env(10.0)
-    step, stand = SteppingPolicy(e1), ankle(e2)
+    step, stand = SteppingPolicy(e1, SteppingConfig(corner=2.0)), ankle(e2)
     assert_same_actions((e1, e2), (step, stand), seed=3, ticks=800)
     assert step.steps == 0 and step.last["phase"] == "stand"
+    env = _env(10.0, seconds=3.0)
+    pol = SteppingPolicy(env)
+    log, fell, _ = _run(env, pol, seed=3)
+    assert not fell and pol.steps == 0 and {r["phase"] for r in log} == {"stand"}
+
+
+@pytest.mark.parametrize(("seed", "direction"), [(3, 67.5), (6, 292.5)])
+def test_off_axis_push_keeps_the_loaded_foot_flat_with_the_corners_cut(seed, direction):
+    """28 N·s a little off sideways, where the standing phase's COP goes to a corner of the loaded foot: with the
+    corners kept the foot rolls onto the corner (one contact point, no torsional friction), turns by more than
+    45° and the robot falls; with the default cut (``corner=1.6``) it recovers and no foot turns by 10°."""
+    from hpe_baselines.stepping.landings import foot_yaws
+
+    turns = {}
+    for corner in (2.0, 1.6):
+        env = _env(28.0, direction, seconds=4.15)
+        yaw0 = foot_yaws(env.reset(seed=seed)[1]["foot_quat"])
+        turn = [0.0]
+
+        def hook(p, info, turn=turn, yaw0=yaw0):
+            turn[0] = max(turn[0], float(np.abs((foot_yaws(info["foot_quat"]) - yaw0 + np.pi) % (2 * np.pi)
+                                                - np.pi).max()))
+
+        _, fell, info = _run(env, SteppingPolicy(env, SteppingConfig(corner=corner)), seed=seed, hook=hook)
+        turns[corner] = (fell, np.degrees(turn[0]), float(np.hypot(*info["com_vel"][:2])))
+    assert turns[2.0][0] and turns[2.0][1] > 45.0, turns
+    assert not turns[1.6][0] and turns[1.6][1] < 10.0 and turns[1.6][2] < 0.1, turns
 
 
 @pytest.mark.slow
@@ -212,6 +240,8 @@ def test_config_errors_name_the_field():
         SteppingConfig(replan="sometimes")
     with pytest.raises(ConfigError, match="support_scale"):
         SteppingConfig(support_scale=1.5)
+    with pytest.raises(ConfigError, match="corner"):
+        SteppingConfig(corner=0.5)
     with pytest.raises(ConfigError, match="SWNG"):
         SteppingConfig(weights={"SWNG": 1.0})
 

@@ -186,3 +186,26 @@ def test_weighted_id_soft_dynamics_rows_agree_with_hard(standing):
     resid = dyn.M @ soft.qdd - dyn.S @ soft.tau - np.vstack(dyn.J_feet).T @ soft.F.ravel() + dyn.N
     assert np.abs(resid).max() < 1.0
     np.testing.assert_allclose(soft.F[:, 2], hard.F[:, 2], rtol=0.05)
+
+
+@pytest.mark.parametrize("corner", [2.0, 1.7, 1.0])
+def test_contact_cop_corner_cut(standing, corner):
+    """``corner``: the COP of each foot stays in |x|/d_x + |y|/d_y ≤ corner (sole frame). A request that drives the
+    COP beyond the front-left corner of one foot gets the corner itself with 2 (no cut) and the cut's edge below 2,
+    every other constraint still met."""
+    _, dyn = standing
+    cs = ContactForceSolver(ContactForceConfig(corner=corner))
+    u = np.r_[dyn.mass * np.array([-4.0, -4.0, 0.0]) + [0, 0, dyn.mass * GRAVITY], np.zeros(3)]
+    res = cs.solve(u, dyn.foot_pos[:1], dyn.foot_rot[:1], dyn.com)
+    assert res.solve is ContactSolve.LEAST_SQUARES
+    B, c = cs.inequalities(dyn.foot_rot[:1])
+    assert np.all(B @ res.F.ravel() <= c + 1e-7)
+    R = dyn.foot_rot[0]
+    yaw = np.arctan2(R[1, 0], R[0, 0])
+    cop = np.array([[np.cos(yaw), np.sin(yaw)], [-np.sin(yaw), np.cos(yaw)]]) @ (_cop(res.F, dyn.foot_pos[:1])
+                                                                                 - dyn.foot_pos[0, :2])
+    x, y = cop / [0.1, 0.05]
+    assert x > 0 and y > 0  # toward the front-left corner
+    assert x + y == pytest.approx(corner, abs=1e-3)  # on the cut (or the corner), not inside it
+    with pytest.raises(ConfigError, match="corner"):
+        ContactForceConfig(corner=2.5)

@@ -75,6 +75,16 @@ class SteppingConfig:
             leg at its footstep) would otherwise bend its knee less than this (rad).
         support_scale: the COP region used by the COM tracking and the force controller's COP constraints, as a
             fraction of the foot (a COP on the edge lets the foot roll over it at the smallest model error).
+        corner: the corners cut off every foot's COP region in the standing phase (the ankle strategy's contact
+            solve): |x|/d_x + |y|/d_y ≤ ``corner`` (:class:`~hpe_baselines.wbc.contact_forces.ContactForceConfig`;
+            2 cuts nothing; the stepping phase keeps its ``support_scale`` rectangles). **Decision** (not in the
+            thesis): 1.6. A box sole loaded at its corner rests on one MuJoCo contact point, with no torsional
+            friction. Pushes a little off sideways (67.5°, 112.5°, ...) drove the standing phase's COP into the
+            front- or rear-outer corner of the loaded foot, which rolled onto it, turned by 50-120° and slid;
+            10 of 20 pushes of 28 N·s there were not recovered (falls after 4-10 steps). Measured on 16
+            directions × seeds 3-7 (80 trials): at 28 N·s the rectangle recovers 70, the cut 80; at 33 N·s 67
+            and 76. Cutting the stepping phase's regions as well (1.6: 80 and 74; 1.7: 80 and 70; 1.85: 77 at
+            28 N·s) cost 1-7 N·s of the protocol's maxima and was not kept (see the README's stepping section).
     """
 
     standing: StandingConfig = field(default_factory=StandingConfig)
@@ -106,6 +116,7 @@ class SteppingConfig:
     weights: dict = field(default_factory=lambda: dict(STEP_WEIGHTS))
     touchdown_after: float = 0.5
     support_scale: float = 0.8
+    corner: float = 1.6
     min_knee_bend: float = 0.3
     contact: ContactDetectorConfig = field(default_factory=ContactDetectorConfig)
 
@@ -142,3 +153,4 @@ class SteppingConfig:
         check_range("touchdown_after", self.touchdown_after, 0.0, 1.0)
         check_range("min_knee_bend", self.min_knee_bend, 0.0, 1.5)
         check_range("support_scale", self.support_scale, 0.1, 1.0)
+        check_range("corner", self.corner, 1.0, 2.0)

@@ -14,7 +14,8 @@ direction on thesis72 (forward 43, backward 51; the ankle strategy: 20-34), land
 millimetres of the planned footstep and never outputs NaN. See the stepping issue's notes for the measured
 tables and what is still weak.
 
-Phases: ``stand`` (the standing DBFC-VMC ankle policy, unchanged: pushes it holds never cause a step),
+Phases: ``stand`` (the standing DBFC-VMC ankle policy with the corners of the feet cut from its COP region,
+``SteppingConfig.corner``; pushes it holds never cause a step),
 ``shift`` (double support, the COP moves onto the stance foot), ``swing`` (single support, until the F/T
 touchdown) and ``balance`` (double support on the new feet, capture-point regulation to their centre; a
 new trigger plans again). Replanning at touchdown (4.3.6) by default; ``replan="every_tick"`` re-optimizes
@@ -44,6 +45,7 @@ d/dt (ẋ + L_y/(m z)) = ω² (x − p) whatever τ is; ``momentum_in_plan``, of
 
 from __future__ import annotations
 
+import dataclasses
 import time
 
 import numpy as np
@@ -53,6 +55,7 @@ from hpe_baselines.mpc.multi_strategy import MultiStrategyPRMPC
 from hpe_baselines.mpc.plan import MPCPlan
 from hpe_baselines.stepping.config import SteppingConfig
 from hpe_baselines.stepping.tasks import StepTasks
+from hpe_baselines.wbc.contact_forces import robot_feet
 from hpe_baselines.wbc.standing import StandingBalancePolicy, StandingConfig
 from hpe_baselines.wbc.swing import SwingTrajectory
 from humanoid_push_envs.contact import FootContactDetector
@@ -73,8 +76,11 @@ class SteppingPolicy:
 
     def __init__(self, env, cfg: SteppingConfig | None = None):
         self.cfg = cfg or SteppingConfig()
-        self.stand = StandingBalancePolicy(env, self.cfg.standing)
         u = env.unwrapped
+        standing = self.cfg.standing
+        contact = standing.contact or robot_feet(u.desc.params)
+        self.stand = StandingBalancePolicy(env, dataclasses.replace(
+            standing, contact=dataclasses.replace(contact, corner=self.cfg.corner)))
         self.dt = u.control_dt
         p = simple_params(u.desc.params)
         full = PRMPCConfig().for_robot(p)

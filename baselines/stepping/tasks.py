@@ -45,7 +45,8 @@ class StepTasks:
         self.wid = WeightedInverseDynamics(stand.dyn, stand.limits, WeightedIDConfig(
             weights=dict(cfg.weights, ANG=cfg.weights["ANG"] if cfg.momentum_damping else 0.0),
             contact=dataclasses.replace(stand.cfg.contact, foot_half_length=cfg.support_scale * c.foot_half_length,
-                                        foot_half_width=cfg.support_scale * c.foot_half_width)))
+                                        foot_half_width=cfg.support_scale * c.foot_half_width,
+                                        corner=2.0)))  # SteppingConfig.corner cuts the standing phase's only
         names = stand.desc.joint_names
         self.legs = np.array([any(k in n for k in ("hip", "knee", "ankle")) for n in names])
         #: the hip-yaw joints: with ``hip_yaw_weight`` set, held at their home angle (the pelvis faces the feet)

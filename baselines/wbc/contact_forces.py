@@ -42,6 +42,10 @@ class ContactForceConfig:
         min_normal_force: smallest F_z per foot in contact (N).
         weights: W = diag over (f_x, f_y, f_z, m_x, m_y, m_z) of each foot (5.3).
         lsq_residual_weight: weight of ‖KF − u‖² against FᵀWF in (5.11).
+        corner: the COP is also kept inside |x|/d_x + |y|/d_y ≤ ``corner`` (sole-centre frame): 2 (default) adds
+            nothing (the rectangle's corners have |x|/d_x + |y|/d_y = 2); below 2 the corners are cut off (1: the
+            inscribed diamond). Not in the thesis: a rigid sole loaded at a corner rests on one contact point,
+            with no torsional friction (see the stepping policy's notes).
     """
 
     foot_half_length: float = 0.1
@@ -50,6 +54,7 @@ class ContactForceConfig:
     min_normal_force: float = 5.0
     weights: tuple[float, ...] = (1e-3, 1e-3, 1e-4, 1e-2, 1e-2, 1e-2)
     lsq_residual_weight: float = 1.0
+    corner: float = 2.0
 
     def __post_init__(self) -> None:
         check_range("foot_half_length", self.foot_half_length, 0.0, 1.0, lo_open=True)
@@ -59,6 +64,14 @@ class ContactForceConfig:
         if len(self.weights) != 6 or min(self.weights) <= 0:
             raise ConfigError("weights must be 6 positive values (f_x, f_y, f_z, m_x, m_y, m_z)")
         check_range("lsq_residual_weight", self.lsq_residual_weight, 0.0, 1e9, lo_open=True)
+        check_range("corner", self.corner, 1.0, 2.0)
+
+
+def robot_feet(params, **changes) -> ContactForceConfig:
+    """The contact config of a robot's feet (``HumanoidParams``): COP limits at the sole's edges, μ = 0.8, and
+    ``changes`` (other :class:`ContactForceConfig` fields)."""
+    return ContactForceConfig(**{"foot_half_length": params.foot_length / 2, "foot_half_width": params.foot_width / 2,
+                                 **changes})
 
 
 @dataclass
@@ -87,6 +100,9 @@ class ContactForceSolver:
             [1, 0, -mu, 0, 0, 0], [-1, 0, -mu, 0, 0, 0], [0, 1, -mu, 0, 0, 0], [0, -1, -mu, 0, 0, 0],
             [0, 0, -mu * min(lx, ly), 0, 0, 1], [0, 0, -mu * min(lx, ly), 0, 0, -1],
             [0, 0, -1, 0, 0, 0]], dtype=float)
+        if c.corner < 2.0:  # sx (−m_y)/d_x + sy m_x/d_y ≤ corner f_z: the COP's corners cut off
+            cut = [[0, 0, -c.corner, sy / ly, -sx / lx, 0] for sx in (1, -1) for sy in (1, -1)]
+            self._local = np.vstack([np.array(cut, dtype=float), self._local])
         k = self._local.shape[0]
         self._c = np.tile(np.concatenate([np.zeros(k - 1), [-c.min_normal_force]]), 2)
         self._W = {n: np.diag(np.tile(c.weights, n)) for n in (1, 2)}

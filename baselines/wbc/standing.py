@@ -27,7 +27,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from hpe_baselines.wbc.contact_forces import ContactForceConfig, ContactForceSolver
+from hpe_baselines.wbc.contact_forces import ContactForceConfig, ContactForceSolver, robot_feet
 from hpe_baselines.wbc.dbfc import DBFC, CopIntegral, task_com_wrench, torso_posture
 from hpe_baselines.wbc.dynamics import ModelMismatch, RobotDynamics
 from hpe_baselines.wbc.hip import HipStrategy
@@ -81,9 +81,7 @@ class StandingBalancePolicy:
         cfg = cfg or StandingConfig()
         u = env.unwrapped
         if cfg.contact is None:
-            p = u.desc.params
-            cfg = dataclasses.replace(cfg, contact=ContactForceConfig(foot_half_length=p.foot_length / 2,
-                                                                      foot_half_width=p.foot_width / 2))
+            cfg = dataclasses.replace(cfg, contact=robot_feet(u.desc.params))
         self.cfg = cfg
         if getattr(u, "action_mode", "torque") != "torque":
             raise ConfigError("StandingBalancePolicy outputs torque-mode actions; make the env with "

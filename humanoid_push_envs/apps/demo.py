@@ -4,8 +4,9 @@ The reference policy, PR-MPC + DBFC (``hpe_baselines.stepping.policy:prmpc_dbfc`
 limit, a step when a push needs one), the standing DBFC-VMC ankle strategy alone (``hpe_baselines.wbc.standing``)
 or the joint-PD hold controls the robot; each push is printed (impulse in N·s, Δv in m/s, direction) and each step
 (landed against planned footstep), then whether the robot fell; a plot of COM, COP and push force over time and a
-JSON summary go to ``--out``. The defaults (thesis72, 25-35 N·s every 3-4 s: above the ankle strategy's forward
-limit, below the stepping policy's maxima) make it step.
+JSON summary go to ``--out``. The defaults (thesis72, 25-35 N·s every 4-5 s: above the ankle strategy's forward
+limit, below the stepping policy's maxima) make it step. Not every seed stays up: a second push soon after a
+recovery is the stepping policy's known weakness (the README's stepping section has the measured rates).
 
     hpe-demo --model primus --seed 3 --duration 12 --policy ankle --impulse-range 10 40 --out runs/demo
 """
@@ -34,7 +35,7 @@ POLICIES = {"stepping": "PR-MPC + DBFC stepping (the reference policy)", "ankle"
 
 def run_episode(model: str, seed: int, duration: float, impulse_range: tuple[float, float],
                 action_mode: str = "torque", policy: str = "stepping", observer=None,
-                interval_range: tuple[float, float] = (3.0, 4.0)) -> dict:
+                interval_range: tuple[float, float] = (4.0, 5.0)) -> dict:
     """Run one episode; return the time series and the push records. ``observer(env, info)`` sees every step."""
     env = gym.make("HumanoidPush/Stand-v0", model=model, action_mode=action_mode, episode_length_s=duration,
                    push={"impulse_range": impulse_range, "first_time": 1.0, "interval_range": interval_range})
@@ -121,7 +122,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--duration", type=float, default=10.0, help="episode length (s)")
     p.add_argument("--impulse-range", type=float, nargs=2, default=(25.0, 35.0), metavar=("LOW", "HIGH"),
                    help="push impulse range (N·s)")
-    p.add_argument("--interval", type=float, nargs=2, default=(3.0, 4.0), metavar=("LOW", "HIGH"),
+    p.add_argument("--interval", type=float, nargs=2, default=(4.0, 5.0), metavar=("LOW", "HIGH"),
                    help="gap between the end of a push and the next (s)")
     p.add_argument("--policy", default="stepping", choices=sorted(POLICIES),
                    help="stepping: PR-MPC + DBFC, the reference policy (steps when the ankle strategy cannot hold a "
