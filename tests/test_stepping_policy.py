@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from hpe_baselines.stepping.config import SteppingConfig
-from hpe_baselines.stepping.policy import SteppingPolicy
+from hpe_baselines.stepping.policy import SteppingPolicy, prmpc_dbfc_full_feet
 from hpe_baselines.wbc.standing import ankle
 from hpe_baselines.wbc.swing import SwingTrajectory
 from humanoid_push_envs.contact import ContactEvents
@@ -42,7 +42,7 @@ def test_below_the_trigger_it_is_the_standing_policy():
     """A push the ankle strategy holds (10 N·s): no plan, no step; with the feet's corners kept (``corner=2``) the
     standing policy's actions exactly, with the default cut the same phases and no step."""
     e1, e2 = _env(10.0), _env(10.0)
-    step, stand = SteppingPolicy(e1, SteppingConfig(corner=2.0)), ankle(e2)
+    step, stand = prmpc_dbfc_full_feet(e1), ankle(e2)
     assert_same_actions((e1, e2), (step, stand), seed=3, ticks=800)
     assert step.steps == 0 and step.last["phase"] == "stand"
     env = _env(10.0, seconds=3.0)

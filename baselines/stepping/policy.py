@@ -364,3 +364,9 @@ def prmpc_dbfc_feet_ekf(env) -> SteppingPolicy:
     """The same on the walking issue's feet-extension EKF (6.6; :class:`~hpe_baselines.wbc.state.FeetEKFState`),
     whose base velocity comes from the loaded feet, instead of the standing estimator's (both feet planted)."""
     return SteppingPolicy(env, SteppingConfig(standing=StandingConfig(state="feet_ekf")))
+
+
+def prmpc_dbfc_full_feet(env) -> SteppingPolicy:
+    """The standing phase on the feet's whole COP rectangles (``corner=2``: the policy before the corner cut, and
+    action for action the DBFC-VMC ankle policy below the trigger)."""
+    return SteppingPolicy(env, SteppingConfig(corner=2.0))
