@@ -9,8 +9,8 @@ the feet unable to hold the capture point.
                 -> force control on the feet in contact with the swing foot's acceleration row (5.34) and a
                    posture row toward the IK pose (7.2.1) -> torque-mode action
 
-**Status: experimental.** With 0.25 s steps (``SteppingConfig.step_time``) it recovers 40-51 N·s in every
-direction on thesis72 (forward 43, backward 51; the ankle strategy: 20-34), lands the swing foot within
+**Status: experimental.** With 0.25 s steps (``SteppingConfig.step_time``) it recovers 40-50 N·s in every
+direction on thesis72 (forward 42.5, backward 50; the ankle strategy: 20-34), lands the swing foot within
 millimetres of the planned footstep and never outputs NaN. See the stepping issue's notes for the measured
 tables and what is still weak.
 
