@@ -81,7 +81,7 @@ class SteppingConfig:
             thesis): 1.6. A box sole loaded at its corner rests on one MuJoCo contact point, with no torsional
             friction. Pushes a little off sideways (67.5°, 112.5°, ...) drove the standing phase's COP into the
             front- or rear-outer corner of the loaded foot, which rolled onto it, turned by 50-120° and slid;
-            10 of 20 pushes of 28 N·s there were not recovered (falls after 4-10 steps). Measured on 16
+            10 of 20 pushes of 28 N·s there were not recovered (9 falls after 4-10 steps). Measured on 16
             directions × seeds 3-7 (80 trials): at 28 N·s the rectangle recovers 70, the cut 80; at 33 N·s 67
             and 76. Cutting the stepping phase's regions as well (1.6: 80 and 74; 1.7: 80 and 70; 1.85: 77 at
             28 N·s) cost 1-7 N·s of the protocol's maxima and was not kept (see the README's stepping section).
