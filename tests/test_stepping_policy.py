@@ -56,7 +56,7 @@ def test_off_axis_push_keeps_the_loaded_foot_flat_with_the_corners_cut(seed, dir
     """28 N·s a little off sideways, where the standing phase's COP goes to a corner of the loaded foot: with the
     corners kept the foot rolls onto the corner (one contact point, no torsional friction), turns by more than
     45° and the robot falls; with the default cut (``corner=1.6``) it recovers and no foot turns by 10°."""
-    from hpe_baselines.stepping.landings import foot_yaws
+    from hpe_baselines.stepping.landings import foot_turn, foot_yaws
 
     turns = {}
     for corner in (2.0, 1.6):
@@ -65,8 +65,7 @@ def test_off_axis_push_keeps_the_loaded_foot_flat_with_the_corners_cut(seed, dir
         turn = [0.0]
 
         def hook(p, info, turn=turn, yaw0=yaw0):
-            turn[0] = max(turn[0], float(np.abs((foot_yaws(info["foot_quat"]) - yaw0 + np.pi) % (2 * np.pi)
-                                                - np.pi).max()))
+            turn[0] = max(turn[0], foot_turn(info["foot_quat"], yaw0))
 
         _, fell, info = _run(env, SteppingPolicy(env, SteppingConfig(corner=corner)), seed=seed, hook=hook)
         turns[corner] = (fell, np.degrees(turn[0]), float(np.hypot(*info["com_vel"][:2])))

@@ -40,6 +40,12 @@ def foot_yaws(foot_quat: np.ndarray) -> np.ndarray:
     return np.arctan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
 
 
+def foot_turn(foot_quat: np.ndarray, yaw0: np.ndarray) -> float:
+    """The larger turn of the two feet about the vertical since their yaws ``yaw0`` (rad, wrapped to [-π, π))."""
+    turned = (foot_yaws(foot_quat) - yaw0 + np.pi) % (2 * np.pi) - np.pi
+    return float(np.abs(turned).max())
+
+
 def run(model: str = "thesis72", seeds=(0, 1, 2)) -> tuple[list[float], list[int], int, dict[int, float], float]:
     """(landing errors m, steps per recovered trial, number of trials, smallest lateral gap of the feet by push
     direction m, largest foot turn rad); the last two over every tick of the recovered trials."""
@@ -60,8 +66,7 @@ def run(model: str = "thesis72", seeds=(0, 1, 2)) -> tuple[list[float], list[int
                 action, _ = policy.predict(obs)
                 obs, _, fell, _, info = env.step(action)
                 trial_gap = min(trial_gap, lateral_gap(info["foot_pos"], physics.heading()))
-                turned = (foot_yaws(info["foot_quat"]) - yaw0 + np.pi) % (2 * np.pi) - np.pi  # wrapped to [-π, π)
-                trial_turn = max(trial_turn, float(np.abs(turned).max()))
+                trial_turn = max(trial_turn, foot_turn(info["foot_quat"], yaw0))
                 if fell:
                     break
             env.close()
