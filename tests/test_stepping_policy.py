@@ -12,7 +12,7 @@ import pytest
 from hpe_baselines.stepping.config import SteppingConfig
 from hpe_baselines.stepping.policy import SteppingPolicy, prmpc_dbfc_full_feet
 from hpe_baselines.wbc.standing import ankle
-from hpe_baselines.wbc.swing import SwingTrajectory
+from hpe_baselines.wbc.swing import SwingTrajectory, landing_height
 from humanoid_push_envs.contact import ContactEvents
 from humanoid_push_envs.core.errors import ConfigError
 from tests.helpers.rollouts import assert_same_actions
@@ -55,7 +55,8 @@ def test_below_the_trigger_it_is_the_standing_policy():
 def test_off_axis_push_keeps_the_loaded_foot_flat_with_the_corners_cut(seed, direction):
     """28 N·s a little off sideways, where the standing phase's COP goes to a corner of the loaded foot: with the
     corners kept the foot rolls onto the corner (one contact point, no torsional friction), turns by more than
-    45° and the robot falls; with the default cut (``corner=1.6``) it recovers and no foot turns by 10°."""
+    45° and the robot falls; with the default cut (``corner=1.6``) it recovers and no foot turns by 10°. Both
+    without the stall trigger (``stall_residual=None``), which recovers these pushes with either region."""
     from hpe_baselines.stepping.landings import foot_turn, foot_yaws
 
     turns = {}
@@ -67,10 +68,39 @@ def test_off_axis_push_keeps_the_loaded_foot_flat_with_the_corners_cut(seed, dir
         def hook(p, info, turn=turn, yaw0=yaw0):
             turn[0] = max(turn[0], foot_turn(info["foot_quat"], yaw0))
 
-        _, fell, info = _run(env, SteppingPolicy(env, SteppingConfig(corner=corner)), seed=seed, hook=hook)
+        _, fell, info = _run(env, SteppingPolicy(env, SteppingConfig(corner=corner, stall_residual=None)), seed=seed,
+                          hook=hook)
         turns[corner] = (fell, np.degrees(turn[0]), float(np.hypot(*info["com_vel"][:2])))
     assert turns[2.0][0] and turns[2.0][1] > 45.0, turns
     assert not turns[1.6][0] and turns[1.6][1] < 10.0 and turns[1.6][2] < 0.1, turns
+
+
+def test_the_swing_foot_lands_at_the_height_of_a_foot_on_the_ground():
+    """The stance foot's sole height when its F/T sensor reads contact; a stance foot tipped up on an edge (3.2 cm,
+    no contact) gives the swing foot's own height; with neither in contact, the lower sole."""
+    z = np.array([0.001, 0.032])
+    assert landing_height(z, (True, True), 1) == pytest.approx(0.032)
+    assert landing_height(z, (True, False), 1) == pytest.approx(0.001)
+    assert landing_height(z, (False, True), 0) == pytest.approx(0.032)
+    assert landing_height(z, (False, False), 1) == pytest.approx(0.001)
+
+
+def test_a_stalled_ankle_strategy_steps_before_the_capture_point_leaves_the_box():
+    """37 N·s at 60°: ξ stops 1 cm behind the toe of the loaded foot, inside the box the unloaded foot carries
+    forward, while the ankle strategy's contact solve misses its wrench. Without the stall trigger no step is
+    planned until ξ leaves the box and the robot falls; with it the step starts within 0.1 s of the push's end
+    and the robot comes to rest."""
+    env = _env(37.0, 60.0, seconds=4.0)
+    off = SteppingPolicy(env, SteppingConfig(stall_residual=None))
+    log, fell, _ = _run(env, off)
+    starts = [r["time"] for r in log if r["phase"] == "shift"]
+    assert fell and (not starts or starts[0] > 1.3), starts
+    env = _env(37.0, 60.0, seconds=4.0)
+    pol = SteppingPolicy(env)
+    log, fell, info = _run(env, pol)
+    start = next(r["time"] for r in log if r["phase"] == "shift")
+    assert not fell and pol.trigger == "stall" and pol.steps >= 1
+    assert start < 1.2 and float(np.hypot(*info["com_vel"][:2])) < 0.1, (start, info["com_vel"])
 
 
 @pytest.mark.slow
@@ -241,6 +271,10 @@ def test_config_errors_name_the_field():
         SteppingConfig(support_scale=1.5)
     with pytest.raises(ConfigError, match="corner"):
         SteppingConfig(corner=0.5)
+    with pytest.raises(ConfigError, match=r"stall_residual=0.*\(0"):
+        SteppingConfig(stall_residual=0.0)
+    with pytest.raises(ConfigError, match="stall_depth"):
+        SteppingConfig(stall_depth=-0.01)
     with pytest.raises(ConfigError, match="SWNG"):
         SteppingConfig(weights={"SWNG": 1.0})
 

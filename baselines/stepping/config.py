@@ -39,6 +39,19 @@ class SteppingConfig:
             tips over a foot edge before its capture point leaves the support). Off: measured, it fires on
             the brief unloading of a foot in pushes the ankle strategy holds, and halves the recoveries.
         trigger_margin: plan when ξ is farther than this outside the support box (m).
+        stall_residual, stall_time, stall_depth: also plan a step (the best feasible stepping strategy, even
+            where the no-step one costs less) when the standing phase's contact solve (5.11) has missed the wrench
+            the COM and torso tasks ask for by more than ``stall_residual`` (‖K F − u‖∞, N or N·m) on every tick
+            of ``stall_time`` (s) while ξ is more than ``stall_depth`` (m) inside the support box;
+            ``stall_residual=None``: off. **Decision** (not in the thesis, whose Multi-Strategy PR-MPC is the
+            only trigger): 150, 0.05 s and 0.02 m. Pushes of 31-41 N·s between the protocol's directions
+            (60-70°, 290-300°) left ξ inside the box of both feet, 1 cm behind the toe of the loaded foot, the
+            box's front edge carried forward by the other, unloaded foot: the ankle strategy's COP saturated, the
+            torso tipped 15-25° and both feet turned and slid for 0.4 s before ξ left the (by then moved) box,
+            too late for any step. The depth: nearer the edge the capture-point trigger is about to fire, and
+            plans from the state it then has; without it a stall plan made 1 mm inside the edge of a sideways
+            push (90°, 40 N·s, still acting) chose the inside foot first and fell, and the sideways maxima
+            dropped to 38.75 N·s. See the README's stepping section for the measured sweeps.
         xi_gain: k_ξ of the plan's capture-point tracking.
         cop_lead: the COM tracking reads the plan's COP this far ahead of now (s). A plan re-optimized on every
             tick starts from the current COP (the model's COP state), so read at "now" it gives that COP back
@@ -95,6 +108,9 @@ class SteppingConfig:
     replan_at_touchdown: bool = False
     liftoff_trigger: bool = False
     trigger_margin: float = 0.0
+    stall_residual: float | None = 150.0
+    stall_time: float = 0.05
+    stall_depth: float = 0.02
     xi_gain: float = 1.5
     cop_lead: float = 0.0
     momentum_damping: float = 2.0
@@ -139,6 +155,10 @@ class SteppingConfig:
         self.weights = {**STEP_WEIGHTS, **self.weights}
         check_range("cop_lead", self.cop_lead, 0.0, 0.1)
         check_range("trigger_margin", self.trigger_margin, -0.1, 0.5)
+        if self.stall_residual is not None:
+            check_range("stall_residual", self.stall_residual, 0.0, 1e5, lo_open=True)
+        check_range("stall_time", self.stall_time, 0.0, 1.0)
+        check_range("stall_depth", self.stall_depth, 0.0, 0.5)
         for name in ("xi_gain", "momentum_damping", "swing_kp", "swing_kd", "torso_kp", "torso_kd", "posture_kp",
                      "posture_kd"):
             check_range(name, getattr(self, name), 0.0, 1e5)

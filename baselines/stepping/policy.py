@@ -2,7 +2,8 @@
 the feet unable to hold the capture point.
 
     observation -> state (privileged | estimator)            (the standing policy's, ch. 6)
-                -> trigger: capture point beyond the support -> Multi-Strategy PR-MPC (4.4): NS / L / R, 1-2 steps
+                -> trigger: capture point beyond the support, or the ankle strategy stalled inside it
+                   -> Multi-Strategy PR-MPC (4.4): NS / L / R, 1-2 steps
                 -> contact phase from the F/T sensors (lift-off, touchdown; early and late)
                 -> COM: the plan's capture point tracked with a clamped COP; swing foot: a quintic to the
                    footstep (re-targeted when a replan moves it)
@@ -15,7 +16,8 @@ millimetres of the planned footstep and never outputs NaN. See the stepping issu
 tables and what is still weak.
 
 Phases: ``stand`` (the standing DBFC-VMC ankle policy with the corners of the feet cut from its COP region,
-``SteppingConfig.corner``; pushes it holds never cause a step),
+``SteppingConfig.corner``; pushes it holds never cause a step; a step is also planned when its contact solve
+has missed its wrench for ``stall_time`` with ξ still inside the support box, ``SteppingConfig.stall_residual``),
 ``shift`` (double support, the COP moves onto the stance foot), ``swing`` (single support, until the F/T
 touchdown) and ``balance`` (double support on the new feet, capture-point regulation to their centre; a
 new trigger plans again). Replanning at touchdown (4.3.6) by default; ``replan="every_tick"`` re-optimizes
@@ -57,7 +59,7 @@ from hpe_baselines.stepping.config import SteppingConfig
 from hpe_baselines.stepping.tasks import StepTasks
 from hpe_baselines.wbc.contact_forces import robot_feet
 from hpe_baselines.wbc.standing import StandingBalancePolicy, StandingConfig
-from hpe_baselines.wbc.swing import SwingTrajectory
+from hpe_baselines.wbc.swing import SwingTrajectory, landing_height
 from humanoid_push_envs.contact import FootContactDetector
 from humanoid_push_envs.core.capture import capture_point, lipm_omega
 from humanoid_push_envs.core.errors import ConfigError
@@ -112,6 +114,10 @@ class SteppingPolicy:
         self.last: dict = {}
         self._started = False
         self._t_touch = 0.0
+        self._stall_ticks = 0
+        #: what started the latest plan: ``"capture_point"`` (ξ left the support box), ``"liftoff"``, ``"stall"``
+        #: (the ankle strategy's contact solve stalled) or ``"touchdown"`` (ξ outside the new feet); None before
+        self.trigger: str | None = None
 
     # -- decisions --------------------------------------------------------------------------------------
     def _support_violation(self, d, xi: np.ndarray, feet=(0, 1)) -> float:
@@ -131,12 +137,17 @@ class SteppingPolicy:
         L = d.h[3:]
         return (self.cfg.momentum_gain / (d.mass * max(height, 0.05))) * np.array([L[1], -L[0]])
 
-    def _replan(self, d, com, com_vel, cop) -> None:
-        """Multi-Strategy PR-MPC from the current state and feet. A step: ``shift``; no step: stay."""
+    def _replan(self, d, com, com_vel, cop, trigger: str, step: bool = False) -> None:
+        """Multi-Strategy PR-MPC from the current state and feet. A step: ``shift``; no step: stay. ``step``: the
+        best feasible stepping strategy even where the no-step one costs less (a stalled ankle strategy)."""
         lo, hi = self._support_box(d, (0, 1))
         plan = self.mpc.plan(lipm_state(com[:2], com_vel[:2], np.clip(cop, lo, hi)), tuple(d.foot_pos[0, :2]),
                              tuple(d.foot_pos[1, :2]))
+        if step and plan.strategy == "NS":
+            steps = [p for name, p in self.mpc.last_plans.items() if name != "NS" and p.ok and len(p.footsteps)]
+            plan = min(steps, key=lambda p: p.cost) if steps else plan
         if plan.strategy != "NS" and len(plan.footsteps):
+            self.trigger = trigger
             self.plan_, self.t0 = plan, self.t
             self.phase, self.swing_foot = "shift", SIDES.index(plan.footstep_feet[0])
             if not self.tasks.started:
@@ -166,6 +177,19 @@ class SteppingPolicy:
             if self.traj is not None:
                 self.traj = self.traj.retarget(self.t, np.array([*new.footsteps[0], self.traj.end[2]]))
 
+    def _stalled(self, d, xi: np.ndarray) -> bool:
+        """Whether the standing phase's contact solve (5.11) has missed the wrench its COM and torso tasks ask for
+        by more than ``stall_residual`` (‖K F − u‖∞, N or N·m) on every tick of the last ``stall_time`` while ξ is
+        more than ``stall_depth`` inside the support box: the ankle strategy is failing where the capture-point
+        trigger does not see it (SteppingConfig)."""
+        c = self.cfg
+        if c.stall_residual is None:
+            return False
+        last = self.last
+        missed = last.get("contact_solve") == "least_squares" and last.get("residual", 0.0) > c.stall_residual
+        self._stall_ticks = self._stall_ticks + 1 if missed else 0
+        return self._stall_ticks * self.dt >= c.stall_time - 1e-9 and self._support_violation(d, xi) < -c.stall_depth
+
     def _controller(self, strategy: str):
         """The PR-MPC that re-optimizes the plan of ``strategy``."""
         return self.mpc.controllers[strategy]
@@ -185,9 +209,11 @@ class SteppingPolicy:
         s = self.stand
         lifted = self.cfg.liftoff_trigger and not all(ev.contact)  # a foot stood on left the ground (F/T)
         beyond = self._support_violation(d, xi) > self.cfg.trigger_margin
-        if self.phase in ("stand", "balance") and (lifted or beyond):
+        stalled = self.phase == "stand" and self._stalled(d, xi)
+        if self.phase in ("stand", "balance") and (lifted or beyond or stalled):
             cop = s.last.get("cop_des", com[:2]) if self.phase == "stand" else self.last.get("cop_des", com[:2])
-            self._replan(d, com, com_vel, cop)
+            trigger = "capture_point" if beyond else "liftoff" if lifted else "stall"
+            self._replan(d, com, com_vel, cop, trigger, step=trigger == "stall")
         elif self.phase == "shift" or (self.phase == "swing" and self.cfg.replan == "every_tick"):
             self._reoptimize(d, com, com_vel)
 
@@ -289,7 +315,7 @@ class SteppingPolicy:
         t_shift, t_down = self._liftoff_time(plan), float(plan.touchdown_times[0])
         if self.phase == "shift" and e >= t_shift - 1e-9:
             self.phase = "swing"
-            end = np.array([*plan.footsteps[0], d.foot_pos[1 - i, 2]])
+            end = np.array([*plan.footsteps[0], landing_height(d.foot_pos[:, 2], ev.contact, 1 - i)])
             self.traj = SwingTrajectory(d.foot_pos[i].copy(), end, self.t, max(t_down - e, 0.05),
                                         clearance=c.swing_clearance)
         if self.phase == "shift":
@@ -326,7 +352,7 @@ class SteppingPolicy:
         lo, hi = self._support_box(d, (0, 1))
         xi = capture_point(com[:2], com_vel[:2], lipm_omega(com[2] - d.foot_pos[:, 2].mean()))
         if self._support_violation(d, xi) > self.cfg.trigger_margin or self.cfg.replan_at_touchdown:
-            self._replan(d, com, com_vel, np.clip(plan.cop_at(e), lo, hi))
+            self._replan(d, com, com_vel, np.clip(plan.cop_at(e), lo, hi), "touchdown")
 
 
 def prmpc_dbfc(env) -> SteppingPolicy:
@@ -367,6 +393,6 @@ def prmpc_dbfc_feet_ekf(env) -> SteppingPolicy:
 
 
 def prmpc_dbfc_full_feet(env) -> SteppingPolicy:
-    """The standing phase on the feet's whole COP rectangles (``corner=2``: the policy before the corner cut, and
-    action for action the DBFC-VMC ankle policy below the trigger)."""
+    """The standing phase on the feet's whole COP rectangles (``corner=2``; below the trigger, action for action the
+    DBFC-VMC ankle policy)."""
     return SteppingPolicy(env, SteppingConfig(corner=2.0))

@@ -35,6 +35,19 @@ _POWERS = np.array([3, 4, 5])
 _LATE = 1e-6
 
 
+def landing_height(sole_z: np.ndarray, contact: tuple[bool, bool], stance: int) -> float:
+    """The sole height (m, world) a swing foot lands at, from the feet's sole heights ``sole_z`` (m, world; 0 left,
+    1 right) and their F/T contact flags: the stance foot's when it is in contact, else the swing foot's own (it
+    stood on the ground until lift-off), else the lower sole's. A stance foot tipped up on an edge at lift-off sits
+    centimetres above the ground, and a target at its height left the swing foot hovering there: touchdown came
+    late by the time it took to descend at the stepping policy's ``landing_speed``."""
+    if contact[stance]:
+        return float(sole_z[stance])
+    if contact[1 - stance]:
+        return float(sole_z[1 - stance])
+    return float(np.min(sole_z))
+
+
 @dataclass(frozen=True)
 class SwingTrajectory:
     start: np.ndarray
