@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from hpe_baselines.stepping.config import SteppingConfig
-from hpe_baselines.stepping.policy import SteppingPolicy, prmpc_dbfc_full_feet
+from hpe_baselines.stepping.policy import SteppingPolicy, prmpc_dbfc_full_feet, prmpc_dbfc_no_stall
 from hpe_baselines.wbc.standing import ankle
 from hpe_baselines.wbc.swing import SwingTrajectory, landing_height
 from humanoid_push_envs.contact import ContactEvents
@@ -91,7 +91,7 @@ def test_a_stalled_ankle_strategy_steps_before_the_capture_point_leaves_the_box(
     planned until ξ leaves the box and the robot falls; with it the step starts within 0.1 s of the push's end
     and the robot comes to rest."""
     env = _env(37.0, 60.0, seconds=4.0)
-    off = SteppingPolicy(env, SteppingConfig(stall_residual=None))
+    off = prmpc_dbfc_no_stall(env)
     log, fell, _ = _run(env, off)
     starts = [r["time"] for r in log if r["phase"] == "shift"]
     assert fell and (not starts or starts[0] > 1.3), starts

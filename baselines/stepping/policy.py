@@ -396,3 +396,9 @@ def prmpc_dbfc_full_feet(env) -> SteppingPolicy:
     """The standing phase on the feet's whole COP rectangles (``corner=2``; below the trigger, action for action the
     DBFC-VMC ankle policy)."""
     return SteppingPolicy(env, SteppingConfig(corner=2.0))
+
+
+def prmpc_dbfc_no_stall(env) -> SteppingPolicy:
+    """Without the stall trigger (``stall_residual=None``): a step only when ξ leaves the support box. Through the
+    hydraulic adapter it holds more than the default (see the README's stepping section)."""
+    return SteppingPolicy(env, SteppingConfig(stall_residual=None))
