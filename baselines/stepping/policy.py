@@ -177,18 +177,18 @@ class SteppingPolicy:
             if self.traj is not None:
                 self.traj = self.traj.retarget(self.t, np.array([*new.footsteps[0], self.traj.end[2]]))
 
-    def _stalled(self, d, xi: np.ndarray) -> bool:
-        """Whether the standing phase's contact solve (5.11) has missed the wrench its COM and torso tasks ask for
-        by more than ``stall_residual`` (‖K F − u‖∞, N or N·m) on every tick of the last ``stall_time`` while ξ is
-        more than ``stall_depth`` inside the support box: the ankle strategy is failing where the capture-point
-        trigger does not see it (SteppingConfig)."""
+    def _stalled(self, violation: float) -> bool:
+        """Count this standing tick and say whether the contact solve (5.11) has missed the wrench its COM and
+        torso tasks ask for by more than ``stall_residual`` (‖K F − u‖∞, N or N·m) on every tick of the last
+        ``stall_time`` while ξ is more than ``stall_depth`` inside the support box (``violation``: ξ's distance
+        outside it, m): the ankle strategy is failing where the capture-point trigger does not see it."""
         c = self.cfg
         if c.stall_residual is None:
             return False
         last = self.last
         missed = last.get("contact_solve") == "least_squares" and last.get("residual", 0.0) > c.stall_residual
         self._stall_ticks = self._stall_ticks + 1 if missed else 0
-        return self._stall_ticks * self.dt >= c.stall_time - 1e-9 and self._support_violation(d, xi) < -c.stall_depth
+        return self._stall_ticks * self.dt >= c.stall_time - 1e-9 and violation < -c.stall_depth
 
     def _controller(self, strategy: str):
         """The PR-MPC that re-optimizes the plan of ``strategy``."""
@@ -208,8 +208,9 @@ class SteppingPolicy:
         shift (and every swing tick with ``replan="every_tick"``) re-optimize the chosen strategy."""
         s = self.stand
         lifted = self.cfg.liftoff_trigger and not all(ev.contact)  # a foot stood on left the ground (F/T)
-        beyond = self._support_violation(d, xi) > self.cfg.trigger_margin
-        stalled = self.phase == "stand" and self._stalled(d, xi)
+        violation = self._support_violation(d, xi)
+        beyond = violation > self.cfg.trigger_margin
+        stalled = self.phase == "stand" and self._stalled(violation)
         if self.phase in ("stand", "balance") and (lifted or beyond or stalled):
             cop = s.last.get("cop_des", com[:2]) if self.phase == "stand" else self.last.get("cop_des", com[:2])
             trigger = "capture_point" if beyond else "liftoff" if lifted else "stall"
