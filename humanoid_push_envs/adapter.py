@@ -152,6 +152,10 @@ class TorqueModeView:
     ``unwrapped`` is the view itself, so policies that read ``env.unwrapped.*`` see the same."""
 
     action_mode = "torque"
+    #: the actuation behind the view (the env's own ``action_mode``): a torque-mode policy may tune itself to it
+    #: (the stepping policy's stall trigger is off through the valves). A plain env has no ``actuation``; its
+    #: ``action_mode`` is its actuation.
+    actuation = "hydraulic"
 
     def __init__(self, env: gym.Env):
         self._view_of = env.unwrapped

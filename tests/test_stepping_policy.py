@@ -13,6 +13,7 @@ from hpe_baselines.stepping.config import SteppingConfig
 from hpe_baselines.stepping.policy import SteppingPolicy, prmpc_dbfc_full_feet, prmpc_dbfc_no_stall
 from hpe_baselines.wbc.standing import ankle
 from hpe_baselines.wbc.swing import SwingTrajectory, landing_height
+from humanoid_push_envs.adapter import adapted
 from humanoid_push_envs.contact import ContactEvents
 from humanoid_push_envs.core.errors import ConfigError
 from tests.helpers.rollouts import assert_same_actions
@@ -31,7 +32,7 @@ def _run(env, pol, seed=0, hook=None):
         a, _ = pol.predict(obs)
         assert np.all(np.isfinite(a))
         obs, _, term, trunc, info = env.step(a)
-        log.append(dict(pol.last, time=info["time"]))
+        log.append(dict(getattr(pol, "last", {}), time=info["time"]))
         if hook is not None:
             hook(pol, info)
         if term or trunc:
@@ -101,6 +102,26 @@ def test_a_stalled_ankle_strategy_steps_before_the_capture_point_leaves_the_box(
     start = next(r["time"] for r in log if r["phase"] == "shift")
     assert not fell and pol.trigger == "stall" and pol.steps >= 1
     assert start < 1.2 and float(np.hypot(*info["com_vel"][:2])) < 0.1, (start, info["com_vel"])
+
+
+def test_through_the_hydraulic_adapter_the_stall_trigger_is_off():
+    """32.5 N·s sideways (90°), seed 0: the stall fires in torque mode and its one step recovers; through the
+    valves the same stall step fell (its balance phase lost the new stance), while the ankle strategy alone holds
+    the push. So the default policy is built without the trigger there (``stall_actuations``) and recovers."""
+    env = _env(32.5, 90.0, seconds=3.0)
+    pol = SteppingPolicy(env)
+    _, fell, _ = _run(env, pol)
+    assert pol.stall_on and not fell and pol.trigger == "stall"
+    env = _env(32.5, 90.0, seconds=3.0, action_mode="hydraulic")
+    made = {}
+    policy = adapted(lambda e: made.setdefault("p", SteppingPolicy(e)))(env)
+    _, fell, info = _run(env, policy)
+    step = made["p"]
+    assert not step.stall_on and not fell and step.trigger != "stall", (step.trigger, info["time"])
+    forced = SteppingPolicy(_env(1.0), SteppingConfig(stall_actuations=("torque", "hydraulic")))
+    assert forced.stall_on
+    with pytest.raises(ConfigError, match="stall_actuations entry='valves'"):
+        SteppingConfig(stall_actuations=("valves",))
 
 
 @pytest.mark.slow

@@ -9,6 +9,7 @@ from hpe_baselines.mpc import PRMPCConfig
 from hpe_baselines.mpc.multi_strategy import STRATEGIES
 from hpe_baselines.wbc.standing import StandingConfig
 from hpe_baselines.wbc.weighted_id import STEPPING_ROWS, TABLE_7_1
+from humanoid_push_envs.actuators import action_modes
 from humanoid_push_envs.contact import ContactDetectorConfig
 from humanoid_push_envs.core.errors import ConfigError, check_choice, check_range
 
@@ -52,6 +53,12 @@ class SteppingConfig:
             plans from the state it then has; without it a stall plan made 1 mm inside the edge of a sideways
             push (90°, 40 N·s, still acting) chose the inside foot first and fell, and the sideways maxima
             dropped to 38.75 N·s. See the README's stepping section for the measured sweeps.
+        stall_actuations: the actuations (the env's ``action_mode``, or the ``actuation`` of the hydraulic
+            adapter's torque view) under which the stall trigger is on. **Decision**: ``("torque",)``. Through
+            the hydraulic adapter the stall fires on the same pushes as in torque mode (residuals of 150-170 at
+            32.5 N·s, 90°), but the steps it starts fail there while the ankle strategy alone holds them: with
+            it the hydraulic maxima at 90°, 135°, 225° and 270° fell 4-7 N·s below the ankle policy's on the same
+            adapter (README's stepping section).
         xi_gain: k_ξ of the plan's capture-point tracking.
         cop_lead: the COM tracking reads the plan's COP this far ahead of now (s). A plan re-optimized on every
             tick starts from the current COP (the model's COP state), so read at "now" it gives that COP back
@@ -111,6 +118,7 @@ class SteppingConfig:
     stall_residual: float | None = 150.0
     stall_time: float = 0.05
     stall_depth: float = 0.02
+    stall_actuations: tuple[str, ...] = ("torque",)
     xi_gain: float = 1.5
     cop_lead: float = 0.0
     momentum_damping: float = 2.0
@@ -159,6 +167,10 @@ class SteppingConfig:
             check_range("stall_residual", self.stall_residual, 0.0, 1e5, lo_open=True)
         check_range("stall_time", self.stall_time, 0.0, 1.0)
         check_range("stall_depth", self.stall_depth, 0.0, 0.5)
+        self.stall_actuations = tuple(self.stall_actuations)
+        modes = action_modes()
+        for mode in self.stall_actuations:
+            check_choice("stall_actuations entry", mode, modes)
         for name in ("xi_gain", "momentum_damping", "swing_kp", "swing_kd", "torso_kp", "torso_kd", "posture_kp",
                      "posture_kd"):
             check_range(name, getattr(self, name), 0.0, 1e5)

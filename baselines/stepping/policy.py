@@ -84,6 +84,9 @@ class SteppingPolicy:
         self.stand = StandingBalancePolicy(env, dataclasses.replace(
             standing, contact=dataclasses.replace(contact, corner=self.cfg.corner)))
         self.dt = u.control_dt
+        #: the stall trigger is on under this env's actuation (``SteppingConfig.stall_actuations``)
+        self.stall_on = self.cfg.stall_residual is not None and \
+            getattr(u, "actuation", u.action_mode) in self.cfg.stall_actuations
         p = simple_params(u.desc.params)
         full = PRMPCConfig().for_robot(p)
         #: the feet's COP half-sizes about the sole centre (m): the trigger's support
@@ -183,7 +186,7 @@ class SteppingPolicy:
         ``stall_time`` while ξ is more than ``stall_depth`` inside the support box (``violation``: ξ's distance
         outside it, m): the ankle strategy is failing where the capture-point trigger does not see it."""
         c = self.cfg
-        if c.stall_residual is None:
+        if not self.stall_on or c.stall_residual is None:
             return False
         last = self.last
         missed = last.get("contact_solve") == "least_squares" and last.get("residual", 0.0) > c.stall_residual
@@ -401,5 +404,5 @@ def prmpc_dbfc_full_feet(env) -> SteppingPolicy:
 
 def prmpc_dbfc_no_stall(env) -> SteppingPolicy:
     """Without the stall trigger (``stall_residual=None``): a step only when ξ leaves the support box. Through the
-    hydraulic adapter it holds more than the default (see the README's stepping section)."""
+    hydraulic adapter this is the default (``SteppingConfig.stall_actuations``)."""
     return SteppingPolicy(env, SteppingConfig(stall_residual=None))
