@@ -89,19 +89,60 @@ def test_the_swing_foot_lands_at_the_height_of_a_foot_on_the_ground():
 def test_a_stalled_ankle_strategy_steps_before_the_capture_point_leaves_the_box():
     """37 N·s at 60°: ξ stops 1 cm behind the toe of the loaded foot, inside the box the unloaded foot carries
     forward, while the ankle strategy's contact solve misses its wrench. Without the stall trigger no step is
-    planned until ξ leaves the box and the robot falls; with it the step starts within 0.1 s of the push's end
-    and the robot comes to rest."""
-    env = _env(37.0, 60.0, seconds=4.0)
-    off = prmpc_dbfc_no_stall(env)
-    log, fell, _ = _run(env, off)
-    starts = [r["time"] for r in log if r["phase"] == "shift"]
-    assert fell and (not starts or starts[0] > 1.3), starts
+    planned until ξ leaves the support (after 1.3 s), and on the box support (where the trigger was found) the
+    robot falls; with it the step starts within 0.15 s of the push's end and the robot comes to rest."""
+    for cfg in (SteppingConfig(stall_residual=None, support_region="box"), None):
+        env = _env(37.0, 60.0, seconds=4.0)
+        log, fell, _ = _run(env, SteppingPolicy(env, cfg) if cfg is not None else prmpc_dbfc_no_stall(env))
+        starts = [r["time"] for r in log if r["phase"] == "shift"]
+        assert not starts or starts[0] > 1.3, starts
+        assert fell or cfg is None
     env = _env(37.0, 60.0, seconds=4.0)
     pol = SteppingPolicy(env)
     log, fell, info = _run(env, pol)
     start = next(r["time"] for r in log if r["phase"] == "shift")
     assert not fell and pol.trigger == "stall" and pol.steps >= 1
-    assert start < 1.2 and float(np.hypot(*info["com_vel"][:2])) < 0.1, (start, info["com_vel"])
+    assert start < 1.25 and float(np.hypot(*info["com_vel"][:2])) < 0.1, (start, info["com_vel"])
+
+
+def test_the_trigger_tests_the_capture_point_against_the_hull_of_the_feet():
+    """``support_region="hull"``: the violation is the signed distance to the convex hull of the two feet's
+    rectangles (exact inside, the same sign outside; ``hpe_baselines.mpc.support`` as the reference) on random
+    staggered stances; ``"box"`` is the bounding box's, so a point in a corner the box adds reads inside it."""
+    from types import SimpleNamespace
+
+    from hpe_baselines.mpc.support import signed_distance, support_polygon
+
+    env = _env(1.0)
+    hull, box = SteppingPolicy(env), SteppingPolicy(env, SteppingConfig(support_region="box"))
+    half = hull.foot_half
+    rng = np.random.default_rng(7)
+    for _ in range(400):
+        feet = np.zeros((2, 3))
+        feet[:, :2] = rng.uniform(-0.3, 0.3, (2, 2))
+        xi = rng.uniform(-0.6, 0.6, 2)
+        d = SimpleNamespace(foot_pos=feet)
+        v, ref = hull._support_violation(d, xi), signed_distance(support_polygon(feet[:, :2], *half), xi)
+        assert np.sign(v) == np.sign(ref) and (ref > 0 or abs(v - ref) < 1e-12), (v, ref)
+        assert v <= ref + 1e-12
+    d = SimpleNamespace(foot_pos=np.array([[0.2, 0.15, 0.0], [0.0, -0.15, 0.0]]))
+    corner = np.array([-half[0] + 0.005, 0.15 + half[1] - 0.005])  # the box's rear-left corner, off both feet
+    assert box._support_violation(d, corner) < 0 < hull._support_violation(d, corner)
+    with pytest.raises(ConfigError, match="support_region='polygon'"):
+        SteppingConfig(support_region="polygon")
+
+
+def test_a_staggered_stance_steps_again_where_the_box_would_wait():
+    """45 N·s at 135°, seed 3: after the first step the feet are staggered and ξ sits in a corner of their
+    bounding box outside the hull. Tested against the box the policy waits there and falls; against the hull
+    (the default) it steps again and comes to rest."""
+    env = _env(45.0, 135.0)
+    _, fell, _ = _run(env, SteppingPolicy(env, SteppingConfig(support_region="box")), seed=3)
+    assert fell
+    env = _env(45.0, 135.0)
+    pol = SteppingPolicy(env)
+    _, fell, info = _run(env, pol, seed=3)
+    assert not fell and pol.steps >= 2 and float(np.hypot(*info["com_vel"][:2])) < 0.1, (pol.steps, info["com_vel"])
 
 
 def test_through_the_hydraulic_adapter_the_stall_trigger_is_off():

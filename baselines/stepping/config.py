@@ -95,6 +95,13 @@ class SteppingConfig:
             leg at its footstep) would otherwise bend its knee less than this (rad).
         support_scale: the COP region used by the COM tracking and the force controller's COP constraints, as a
             fraction of the foot (a COP on the edge lets the foot roll over it at the smallest model error).
+        support_region: the base of support the capture point is tested against (the trigger, the stall's depth,
+            the touchdown replan): ``"hull"``, the convex hull of the feet's rectangles (3.2's "the capture point
+            remains inside the base of support"), or ``"box"``, their bounding box. **Decision**: the hull. The
+            box holds points outside the support once the feet are staggered, so after a step, or after a foot
+            slid, the policy waited where a step was due: at 45 N·s on 16 directions × seeds 3-7 the hull
+            recovers 66 of 80 trials and the box 45 (at 40 N·s 73 and 74). The COM tracking's COP clamp stays
+            the box (a hull clamp cost 0.3-2.2 N·s in 6 of 8 directions when measured).
         corner: the corners cut off every foot's COP region in the standing phase (the ankle strategy's contact
             solve): |x|/d_x + |y|/d_y ≤ ``corner`` (:class:`~hpe_baselines.wbc.contact_forces.ContactForceConfig`;
             2 cuts nothing; the stepping phase keeps its ``support_scale`` rectangles). **Decision** (not in the
@@ -140,6 +147,7 @@ class SteppingConfig:
     weights: dict = field(default_factory=lambda: dict(STEP_WEIGHTS))
     touchdown_after: float = 0.5
     support_scale: float = 0.8
+    support_region: str = "hull"
     corner: float = 1.6
     min_knee_bend: float = 0.3
     contact: ContactDetectorConfig = field(default_factory=ContactDetectorConfig)
@@ -154,6 +162,7 @@ class SteppingConfig:
         if bad:
             raise ConfigError(f"mpc has unknown keys {sorted(bad)}; allowed {sorted(fields)}")
         check_choice("replan", self.replan, ("touchdown", "every_tick"))
+        check_choice("support_region", self.support_region, ("hull", "box"))
         check_choice("leg_posture", self.leg_posture, ("touchdown", "ik"))
         check_range("step_time", self.step_time, 0.05, 2.0)
         allowed = {**TABLE_7_1, **STEPPING_ROWS}

@@ -55,6 +55,7 @@ import numpy as np
 from hpe_baselines.mpc import PRMPCConfig, lipm_state
 from hpe_baselines.mpc.multi_strategy import MultiStrategyPRMPC
 from hpe_baselines.mpc.plan import MPCPlan
+from hpe_baselines.mpc.support import double_support_strip
 from hpe_baselines.stepping.config import SteppingConfig
 from hpe_baselines.stepping.tasks import StepTasks
 from hpe_baselines.wbc.contact_forces import robot_feet
@@ -124,9 +125,19 @@ class SteppingPolicy:
 
     # -- decisions --------------------------------------------------------------------------------------
     def _support_violation(self, d, xi: np.ndarray, feet=(0, 1)) -> float:
-        """How far (m) ξ lies outside the box around the feet ``feet`` (negative inside)."""
+        """How far (m) ξ lies outside the base of support of the feet ``feet`` (``SteppingConfig.support_region``),
+        negative inside: the largest signed distance to its edges' lines (the box's, and for the hull of two
+        feet the two angled edges of Eq. 4.29-4.31). Inside, and in sign outside, this is the exact distance to
+        the boundary; outside a corner it is a lower bound."""
         lo, hi = self._support_box(d, feet)
-        return float(np.max(np.concatenate([lo - xi, xi - hi])))
+        v = float(np.max(np.concatenate([lo - xi, xi - hi])))
+        if self.cfg.support_region == "hull" and len(feet) == 2:
+            b = d.foot_pos[feet[1], :2]
+            strip = double_support_strip(d.foot_pos[feet[0], :2], b, *self.foot_half)
+            if strip is not None:
+                n, h = strip
+                v = max(v, abs(float(n @ (xi - b))) - h)
+        return v
 
     def _support_box(self, d, feet, scale: float = 1.0) -> tuple[np.ndarray, np.ndarray]:
         half = scale * self.foot_half
