@@ -194,7 +194,7 @@ class SteppingPolicy:
     def _stalled(self, violation: float) -> bool:
         """Count this standing tick and say whether the contact solve (5.11) has missed the wrench its COM and
         torso tasks ask for by more than ``stall_residual`` (‖K F − u‖∞, N or N·m) on every tick of the last
-        ``stall_time`` while ξ is more than ``stall_depth`` inside the support box (``violation``: ξ's distance
+        ``stall_time`` while ξ is more than ``stall_depth`` inside the support (``violation``: ξ's distance
         outside it, m): the ankle strategy is failing where the capture-point trigger does not see it."""
         c = self.cfg
         if not self.stall_on or c.stall_residual is None:
@@ -414,6 +414,6 @@ def prmpc_dbfc_full_feet(env) -> SteppingPolicy:
 
 
 def prmpc_dbfc_no_stall(env) -> SteppingPolicy:
-    """Without the stall trigger (``stall_residual=None``): a step only when ξ leaves the support box. Through the
+    """Without the stall trigger (``stall_residual=None``): a step only when ξ leaves the support. Through the
     hydraulic adapter this is the default (``SteppingConfig.stall_actuations``)."""
     return SteppingPolicy(env, SteppingConfig(stall_residual=None))
