@@ -147,7 +147,7 @@ def test_a_staggered_stance_steps_again_where_the_box_would_wait():
 
 def test_through_the_hydraulic_adapter_the_stall_trigger_is_off():
     """32.5 N·s sideways (90°), seed 0: the stall fires in torque mode and its one step recovers; through the
-    valves the same stall step fell (its balance phase lost the new stance), while the ankle strategy alone holds
+    valves the same stall step falls (its balance phase loses the new stance), while the ankle strategy alone holds
     the push. So the default policy is built without the trigger there (``stall_actuations``) and recovers."""
     env = _env(32.5, 90.0, seconds=3.0)
     pol = SteppingPolicy(env)
@@ -159,8 +159,12 @@ def test_through_the_hydraulic_adapter_the_stall_trigger_is_off():
     _, fell, info = _run(env, policy)
     step = made["p"]
     assert not step.stall_on and not fell and step.trigger != "stall", (step.trigger, info["time"])
-    forced = SteppingPolicy(_env(1.0), SteppingConfig(stall_actuations=("torque", "hydraulic")))
-    assert forced.stall_on
+    env = _env(32.5, 90.0, seconds=3.0, action_mode="hydraulic")
+    both = SteppingConfig(stall_actuations=("torque", "hydraulic"))
+    forced = {}
+    policy = adapted(lambda e: forced.setdefault("p", SteppingPolicy(e, both)))(env)
+    _, fell, _ = _run(env, policy)
+    assert forced["p"].stall_on and fell  # forced on through the valves: the stall step and a fall
     with pytest.raises(ConfigError, match="stall_actuations entry='valves'"):
         SteppingConfig(stall_actuations=("valves",))
 
