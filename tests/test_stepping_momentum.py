@@ -56,7 +56,7 @@ def test_the_plan_starts_from_the_momentum_adjusted_velocity_and_tracks_it(gain)
 def test_gain_zero_is_the_policy_without_the_adjustment():
     e1, e2 = _env(35.0, 45.0), _env(35.0, 45.0)
     p1 = SteppingPolicy(e1, SteppingConfig(momentum_in_plan=True, momentum_gain=0.0))
-    p2 = SteppingPolicy(e2)
+    p2 = SteppingPolicy(e2, SteppingConfig(momentum_in_plan=False))
     assert_same_actions((e1, e2), (p1, p2), seed=1, ticks=700)
     assert p1.steps == p2.steps >= 1
 

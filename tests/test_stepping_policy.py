@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from hpe_baselines.stepping.config import SteppingConfig
-from hpe_baselines.stepping.policy import SteppingPolicy, prmpc_dbfc_full_feet, prmpc_dbfc_no_stall
+from hpe_baselines.stepping.policy import SteppingPolicy
 from hpe_baselines.wbc.standing import ankle
 from hpe_baselines.wbc.swing import SwingTrajectory, landing_height
 from humanoid_push_envs.adapter import adapted
@@ -40,10 +40,11 @@ def _run(env, pol, seed=0, hook=None):
 
 
 def test_below_the_trigger_it_is_the_standing_policy():
-    """A push the ankle strategy holds (10 N·s): no plan, no step; with the feet's corners kept (``corner=2``) the
-    standing policy's actions exactly, with the default cut the same phases and no step."""
+    """A push the ankle strategy holds (10 N·s): no plan, no step; with the feet's corners kept (``corner=2``) and
+    the plain COM velocity (``momentum_in_plan=False``) the standing policy's actions exactly; the default (the
+    corners cut, the standing phase's COM feedback on the momentum-adjusted velocity) the same phases, no step."""
     e1, e2 = _env(10.0), _env(10.0)
-    step, stand = prmpc_dbfc_full_feet(e1), ankle(e2)
+    step, stand = SteppingPolicy(e1, SteppingConfig(corner=2.0, momentum_in_plan=False)), ankle(e2)
     assert_same_actions((e1, e2), (step, stand), seed=3, ticks=800)
     assert step.steps == 0 and step.last["phase"] == "stand"
     env = _env(10.0, seconds=3.0)
@@ -56,8 +57,9 @@ def test_below_the_trigger_it_is_the_standing_policy():
 def test_off_axis_push_keeps_the_loaded_foot_flat_with_the_corners_cut(seed, direction):
     """28 N·s a little off sideways, where the standing phase's COP goes to a corner of the loaded foot: with the
     corners kept the foot rolls onto the corner (one contact point, no torsional friction), turns by more than
-    45° and the robot falls; with the default cut (``corner=1.6``) it recovers and no foot turns by 10°. Both
-    without the stall trigger (``stall_residual=None``), which recovers these pushes with either region."""
+    30° (39-40° measured) and the robot falls; with the default cut (``corner=1.6``) it recovers and no foot
+    turns by 10°. Both without the stall trigger (``stall_residual=None``), which recovers these pushes with
+    either region."""
     from hpe_baselines.stepping.landings import foot_turn, foot_yaws
 
     turns = {}
@@ -72,7 +74,7 @@ def test_off_axis_push_keeps_the_loaded_foot_flat_with_the_corners_cut(seed, dir
         _, fell, info = _run(env, SteppingPolicy(env, SteppingConfig(corner=corner, stall_residual=None)), seed=seed,
                           hook=hook)
         turns[corner] = (fell, np.degrees(turn[0]), float(np.hypot(*info["com_vel"][:2])))
-    assert turns[2.0][0] and turns[2.0][1] > 45.0, turns
+    assert turns[2.0][0] and turns[2.0][1] > 30.0, turns
     assert not turns[1.6][0] and turns[1.6][1] < 10.0 and turns[1.6][2] < 0.1, turns
 
 
@@ -87,22 +89,30 @@ def test_the_swing_foot_lands_at_the_height_of_a_foot_on_the_ground():
 
 
 def test_a_stalled_ankle_strategy_steps_before_the_capture_point_leaves_the_box():
-    """37 N·s at 60°: ξ stops 1 cm behind the toe of the loaded foot, inside the box the unloaded foot carries
-    forward, while the ankle strategy's contact solve misses its wrench. Without the stall trigger no step is
-    planned until ξ leaves the support (after 1.3 s), and on the box support (where the trigger was found) the
-    robot falls; with it the step starts within 0.15 s of the push's end and the robot comes to rest."""
-    for cfg in (SteppingConfig(stall_residual=None, support_region="box"), None):
+    """37 N·s at 60°, on the plain COM velocity (``momentum_in_plan=False``, the policy the trigger was found on):
+    ξ stops 1 cm behind the toe of the loaded foot, inside the box the unloaded foot carries forward, while the
+    ankle strategy's contact solve misses its wrench. Without the stall trigger no step is planned until ξ leaves
+    the support (after 1.3 s), and on the box support the robot falls; with it the step starts within 0.15 s of
+    the push's end and the robot comes to rest. The default (the momentum-adjusted velocity) does not stall here:
+    its capture point leaves the hull at 1.36 s and two steps recover the push."""
+    plain = {"momentum_in_plan": False}
+    for cfg in (SteppingConfig(stall_residual=None, support_region="box", **plain),
+                SteppingConfig(stall_residual=None, **plain)):
         env = _env(37.0, 60.0, seconds=4.0)
-        log, fell, _ = _run(env, SteppingPolicy(env, cfg) if cfg is not None else prmpc_dbfc_no_stall(env))
+        log, fell, _ = _run(env, SteppingPolicy(env, cfg))
         starts = [r["time"] for r in log if r["phase"] == "shift"]
         assert not starts or starts[0] > 1.3, starts
-        assert fell or cfg is None
-    env = _env(37.0, 60.0, seconds=4.0)
-    pol = SteppingPolicy(env)
-    log, fell, info = _run(env, pol)
-    start = next(r["time"] for r in log if r["phase"] == "shift")
-    assert not fell and pol.trigger == "stall" and pol.steps >= 1
-    assert start < 1.25 and float(np.hypot(*info["com_vel"][:2])) < 0.1, (start, info["com_vel"])
+        assert fell or cfg.support_region == "hull"
+    for cfg, trigger in ((SteppingConfig(**plain), "stall"), (SteppingConfig(), "capture_point")):
+        env = _env(37.0, 60.0, seconds=4.0)
+        pol = SteppingPolicy(env, cfg)
+        triggers: list = []
+        log, fell, info = _run(env, pol, hook=lambda p, _, triggers=triggers: triggers.append(p.trigger))
+        start = next(r["time"] for r in log if r["phase"] == "shift")
+        first = next(t for t in triggers if t is not None)
+        assert not fell and first == trigger and pol.steps >= 1, (first, pol.steps)
+        assert start < (1.25 if trigger == "stall" else 1.4), start
+        assert float(np.hypot(*info["com_vel"][:2])) < 0.1, info["com_vel"]
 
 
 def test_the_trigger_tests_the_capture_point_against_the_hull_of_the_feet():
@@ -147,8 +157,9 @@ def test_a_staggered_stance_steps_again_where_the_box_would_wait():
 
 def test_through_the_hydraulic_adapter_the_stall_trigger_is_off():
     """32.5 N·s sideways (90°), seed 0: the stall fires in torque mode and its one step recovers; through the
-    valves the same stall step falls (its balance phase loses the new stance), while the ankle strategy alone holds
-    the push. So the default policy is built without the trigger there (``stall_actuations``) and recovers."""
+    valves the stall step on the plain COM velocity (the policy for which ``stall_actuations`` was decided) falls
+    (its balance phase loses the new stance), while the ankle strategy alone holds the push. So the default
+    policy is built without the trigger there and recovers."""
     env = _env(32.5, 90.0, seconds=3.0)
     pol = SteppingPolicy(env)
     _, fell, _ = _run(env, pol)
@@ -160,7 +171,7 @@ def test_through_the_hydraulic_adapter_the_stall_trigger_is_off():
     step = made["p"]
     assert not step.stall_on and not fell and step.trigger != "stall", (step.trigger, info["time"])
     env = _env(32.5, 90.0, seconds=3.0, action_mode="hydraulic")
-    both = SteppingConfig(stall_actuations=("torque", "hydraulic"))
+    both = SteppingConfig(stall_actuations=("torque", "hydraulic"), momentum_in_plan=False)
     forced = {}
     policy = adapted(lambda e: forced.setdefault("p", SteppingPolicy(e, both)))(env)
     _, fell, _ = _run(env, policy)

@@ -69,8 +69,10 @@ class SteppingConfig:
         momentum_in_plan: use the momentum-adjusted COM velocity ċ + κ (L_y, −L_x)/(m z) (L: the centroidal
             angular momentum) everywhere the policy reads the COM velocity: the trigger's capture point,
             PR-MPC's start and the plan's tracking (one velocity: a plan started from it but tracked with the
-            plain one pushes the COM toward the virtual velocity; that first version lost 3-12 N·s). Off by
-            default (see the stepping issue's notes for the measured rows).
+            plain one pushes the COM toward the virtual velocity; that first version lost 3-12 N·s). On by
+            default (decision, tenth session): on the hull support it lifts the forward maximum from 39.69 to
+            47.50 N·s and backward from 50.31 to 59.38 (README's stepping section; thesis 8.1 names the missing
+            momentum as a reason real pushes failed); False is ``prmpc_dbfc_damping_only``.
         momentum_gain: κ in [0, 1]: the fraction of L the controller is expected to hand to the COM (1: all of
             it, the torso task stops the body's rotation within ~0.1 s of a push; 0: the plain velocity).
         swing_clearance: apex of the swing (m; 5.6.5: "a predefined height of 5cm").
@@ -129,7 +131,7 @@ class SteppingConfig:
     xi_gain: float = 1.5
     cop_lead: float = 0.0
     momentum_damping: float = 2.0
-    momentum_in_plan: bool = False
+    momentum_in_plan: bool = True
     momentum_gain: float = 1.0
     swing_clearance: float = 0.05
     swing_kp: float = 400.0

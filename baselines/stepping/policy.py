@@ -41,8 +41,8 @@ damps it, Ḣ_des = −K_H L (``momentum_damping``, on by default); and the poli
 COM velocity ẋ + κ L_y / (m z), ẏ − κ L_x / (m z) in place of the plain one, for the trigger, PR-MPC's start
 and the plan's tracking alike (stopping the body's rotation with ground moments hands that momentum to the
 COM: with ground force m g at the COP p and moment τ about the COM, m z ẍ = m g (x − p) − τ_y and L̇_y = τ_y, so
-d/dt (ẋ + L_y/(m z)) = ω² (x − p) whatever τ is; ``momentum_in_plan``, off by default;
-``prmpc_dbfc_momentum_plan``). See the README for the measured rows.
+d/dt (ẋ + L_y/(m z)) = ω² (x − p) whatever τ is; ``momentum_in_plan``, on by default;
+``prmpc_dbfc_damping_only`` without it). See the README for the measured rows.
 """
 
 from __future__ import annotations
@@ -371,7 +371,8 @@ class SteppingPolicy:
 
 
 def prmpc_dbfc(env) -> SteppingPolicy:
-    """PR-MPC + DBFC stepping, every strategy (no step, 1 or 2 steps with either foot), privileged state."""
+    """PR-MPC + DBFC stepping, every strategy (no step, 1 or 2 steps with either foot), privileged state, both
+    angular-momentum additions (Ḣ damping and the momentum-adjusted COM velocity)."""
     return SteppingPolicy(env)
 
 
@@ -385,9 +386,10 @@ def prmpc_dbfc_no_momentum(env) -> SteppingPolicy:
     return SteppingPolicy(env, SteppingConfig(momentum_damping=0.0, momentum_in_plan=False))
 
 
-def prmpc_dbfc_momentum_plan(env) -> SteppingPolicy:
-    """Both angular-momentum additions: Ḣ damping and the momentum-adjusted COM velocity as PR-MPC's start."""
-    return SteppingPolicy(env, SteppingConfig(momentum_in_plan=True))
+def prmpc_dbfc_damping_only(env) -> SteppingPolicy:
+    """Ḣ damping alone: the plain COM velocity for the trigger, PR-MPC and the tracking (the default before the
+    tenth session)."""
+    return SteppingPolicy(env, SteppingConfig(momentum_in_plan=False))
 
 
 def prmpc_dbfc_touchdown_posture(env) -> SteppingPolicy:
@@ -408,8 +410,8 @@ def prmpc_dbfc_feet_ekf(env) -> SteppingPolicy:
 
 
 def prmpc_dbfc_full_feet(env) -> SteppingPolicy:
-    """The standing phase on the feet's whole COP rectangles (``corner=2``; below the trigger, action for action the
-    DBFC-VMC ankle policy)."""
+    """The standing phase on the feet's whole COP rectangles (``corner=2``; with ``momentum_in_plan=False`` as well,
+    below the trigger action for action the DBFC-VMC ankle policy)."""
     return SteppingPolicy(env, SteppingConfig(corner=2.0))
 
 

@@ -6,7 +6,9 @@ or the joint-PD hold controls the robot; each push is printed (impulse in N·s, 
 (landed against planned footstep), then whether the robot fell; a plot of COM, COP and push force over time and a
 JSON summary go to ``--out``. The defaults (thesis72, 25-35 N·s every 4-5 s: above the ankle strategy's forward
 limit, below the stepping policy's maxima) make it step. Not every seed stays up: a second push soon after a
-recovery is the stepping policy's known weakness (the README's stepping section has the measured rates).
+recovery is the stepping policy's known weakness (the README's stepping section has the measured rates). The
+default seed is 1: on seed 0 the second push (33.9 N·s at 81.8°) ends in a fall with the momentum-adjusted
+stepping default (an episode in 8-9 falls so, README).
 
     hpe-demo --model primus --seed 3 --duration 12 --policy ankle --impulse-range 10 40 --out runs/demo
 """
@@ -118,7 +120,7 @@ def plot_episode(result: dict, path: Path) -> None:
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(prog="hpe-demo", description=__doc__.splitlines()[0])
     p.add_argument("--model", default="thesis72", choices=sorted(PRESETS))
-    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--seed", type=int, default=1)
     p.add_argument("--duration", type=float, default=10.0, help="episode length (s)")
     p.add_argument("--impulse-range", type=float, nargs=2, default=(25.0, 35.0), metavar=("LOW", "HIGH"),
                    help="push impulse range (N·s)")
