@@ -80,3 +80,15 @@ def test_a_diagonal_push_the_inconsistent_version_lost_is_recovered():
 def test_momentum_gain_range_is_checked():
     with pytest.raises(ConfigError, match="momentum_gain"):
         SteppingConfig(momentum_gain=1.5)
+
+
+def test_the_adjusted_velocity_is_the_stepping_default_and_the_walker_keeps_the_plain_one():
+    """The stepping default reads the momentum-adjusted velocity; ``prmpc_dbfc_damping_only`` and the walker (its
+    tables were measured so) the plain one, with the Ḣ damping kept."""
+    from hpe_baselines.stepping.policy import prmpc_dbfc_damping_only
+    from hpe_baselines.walking.config import WalkingConfig
+
+    env = _env(1.0, 0.0)
+    assert SteppingConfig().momentum_in_plan and SteppingPolicy(env).cfg.momentum_in_plan
+    for cfg in (prmpc_dbfc_damping_only(env).cfg, WalkingConfig().stepping):
+        assert not cfg.momentum_in_plan and cfg.momentum_damping == SteppingConfig().momentum_damping > 0
