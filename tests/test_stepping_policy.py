@@ -157,27 +157,30 @@ def test_a_staggered_stance_steps_again_where_the_box_would_wait():
 
 def test_through_the_hydraulic_adapter_the_stall_trigger_is_off():
     """32.5 N·s sideways (90°), seed 0: the stall fires in torque mode and its one step recovers; through the
-    valves the stall step on the plain COM velocity (the policy for which ``stall_actuations`` was decided) falls
-    (its balance phase loses the new stance), while the ankle strategy alone holds the push. So the default
-    policy is built without the trigger there and recovers."""
+    valves the same stall step falls (its balance phase loses the new stance), while the ankle strategy alone
+    holds the push. So the default policy is built without the trigger there and recovers. The momentum-adjusted
+    velocity is off through the valves too (``momentum_actuations``), on in torque mode."""
     env = _env(32.5, 90.0, seconds=3.0)
     pol = SteppingPolicy(env)
     _, fell, _ = _run(env, pol)
-    assert pol.stall_on and not fell and pol.trigger == "stall"
+    assert pol.stall_on and pol.momentum_on and not fell and pol.trigger == "stall"
     env = _env(32.5, 90.0, seconds=3.0, action_mode="hydraulic")
     made = {}
     policy = adapted(lambda e: made.setdefault("p", SteppingPolicy(e)))(env)
     _, fell, info = _run(env, policy)
     step = made["p"]
-    assert not step.stall_on and not fell and step.trigger != "stall", (step.trigger, info["time"])
+    assert not step.stall_on and not step.momentum_on and not fell and step.trigger != "stall", step.trigger
+    on = adapted(lambda e: SteppingPolicy(e, SteppingConfig(momentum_actuations=("torque", "hydraulic"))))(env)
+    assert on.policy.momentum_on
     env = _env(32.5, 90.0, seconds=3.0, action_mode="hydraulic")
-    both = SteppingConfig(stall_actuations=("torque", "hydraulic"), momentum_in_plan=False)
+    both = SteppingConfig(stall_actuations=("torque", "hydraulic"))
     forced = {}
     policy = adapted(lambda e: forced.setdefault("p", SteppingPolicy(e, both)))(env)
     _, fell, _ = _run(env, policy)
     assert forced["p"].stall_on and fell  # forced on through the valves: the stall step and a fall
-    with pytest.raises(ConfigError, match="stall_actuations entry='valves'"):
-        SteppingConfig(stall_actuations=("valves",))
+    for field in ("stall_actuations", "momentum_actuations"):
+        with pytest.raises(ConfigError, match=f"{field} entry='valves'"):
+            SteppingConfig(**{field: ("valves",)})
 
 
 @pytest.mark.slow

@@ -73,6 +73,10 @@ class SteppingConfig:
             default (decision, tenth session): on the hull support it lifts the forward maximum from 39.69 to
             47.50 N·s and backward from 50.31 to 59.38 (README's stepping section; thesis 8.1 names the missing
             momentum as a reason real pushes failed); False is ``prmpc_dbfc_damping_only``.
+        momentum_actuations: the actuations (as for ``stall_actuations``) under which ``momentum_in_plan``
+            applies. **Decision**: ``("torque",)``. Through the hydraulic adapter the momentum-adjusted velocity
+            lowered the maxima in 7 of 8 directions (by up to 8.75 N·s at 135° and 225°), below the ankle
+            policy's on the same adapter at 90°, 135° and 225° (README's stepping section).
         momentum_gain: κ in [0, 1]: the fraction of L the controller is expected to hand to the COM (1: all of
             it, the torso task stops the body's rotation within ~0.1 s of a push; 0: the plain velocity).
         swing_clearance: apex of the swing (m; 5.6.5: "a predefined height of 5cm").
@@ -133,6 +137,7 @@ class SteppingConfig:
     momentum_damping: float = 2.0
     momentum_in_plan: bool = True
     momentum_gain: float = 1.0
+    momentum_actuations: tuple[str, ...] = ("torque",)
     swing_clearance: float = 0.05
     swing_kp: float = 400.0
     swing_kd: float = 40.0
@@ -178,10 +183,11 @@ class SteppingConfig:
             check_range("stall_residual", self.stall_residual, 0.0, 1e5, lo_open=True)
         check_range("stall_time", self.stall_time, 0.0, 1.0)
         check_range("stall_depth", self.stall_depth, 0.0, 0.5)
-        self.stall_actuations = tuple(self.stall_actuations)
         modes = action_modes()
-        for mode in self.stall_actuations:
-            check_choice("stall_actuations entry", mode, modes)
+        for name in ("stall_actuations", "momentum_actuations"):
+            setattr(self, name, tuple(getattr(self, name)))
+            for mode in getattr(self, name):
+                check_choice(f"{name} entry", mode, modes)
         for name in ("xi_gain", "momentum_damping", "swing_kp", "swing_kd", "torso_kp", "torso_kd", "posture_kp",
                      "posture_kd"):
             check_range(name, getattr(self, name), 0.0, 1e5)

@@ -85,9 +85,11 @@ class SteppingPolicy:
         self.stand = StandingBalancePolicy(env, dataclasses.replace(
             standing, contact=dataclasses.replace(contact, corner=self.cfg.corner)))
         self.dt = u.control_dt
+        actuation = getattr(u, "actuation", u.action_mode)
         #: the stall trigger is on under this env's actuation (``SteppingConfig.stall_actuations``)
-        self.stall_on = self.cfg.stall_residual is not None and \
-            getattr(u, "actuation", u.action_mode) in self.cfg.stall_actuations
+        self.stall_on = self.cfg.stall_residual is not None and actuation in self.cfg.stall_actuations
+        #: the momentum-adjusted COM velocity is read under it (``momentum_in_plan``, ``momentum_actuations``)
+        self.momentum_on = self.cfg.momentum_in_plan and actuation in self.cfg.momentum_actuations
         p = simple_params(u.desc.params)
         full = PRMPCConfig().for_robot(p)
         #: the feet's COP half-sizes about the sole centre (m): the trigger's support
@@ -252,7 +254,7 @@ class SteppingPolicy:
         if st.com is not None:
             com[:2], com_vel[:2] = st.com, st.com_vel
         height = com[2] - d.foot_pos[:, 2].mean()
-        if self.cfg.momentum_in_plan:  # one effective velocity for the trigger, the plan and its tracking
+        if self.momentum_on:  # one effective velocity for the trigger, the plan and its tracking
             com_vel[:2] += self._momentum_velocity(d, height)
         ev = self.contact.update(obs)
         t_state = time.perf_counter()
