@@ -4,17 +4,22 @@
 #
 #   benchmarks/before_after.sh 907c874 bench_env_throughput.py --steps 3000 --repeats 3
 #
-# Both runs use the working tree's benchmark script (one measurement method); the earlier revision's
-# humanoid_push_envs, from a temporary git worktree, is put first on PYTHONPATH for the "before" run (the
-# controllers and agents, installed from the working tree, are the current ones).
+# Both runs use the working tree's benchmark script (one measurement method); the earlier revision's packages
+# (humanoid_push_envs, and baselines/ and agents/ under their import names hpe_baselines and hpe_agents), from a
+# temporary git worktree, are put first on PYTHONPATH for the "before" run.
 set -euo pipefail
 rev=$1; script=$2; shift 2
 root=$(cd "$(dirname "$0")/.." && pwd)
 py=${PYTHON:-$root/.venv/bin/python}
-wt=$(mktemp -d)/before
+tmp=$(mktemp -d)
+wt=$tmp/before
 git -C "$root" worktree add -q --detach "$wt" "$rev"
-trap 'git -C "$root" worktree remove --force "$wt"' EXIT
+trap 'git -C "$root" worktree remove --force "$wt"; rm -rf "$tmp"' EXIT
+mkdir "$tmp/path"
+ln -s "$wt/humanoid_push_envs" "$tmp/path/humanoid_push_envs"
+ln -s "$wt/baselines" "$tmp/path/hpe_baselines"
+ln -s "$wt/agents" "$tmp/path/hpe_agents"
 echo "## before: $rev"
-(cd "$root/benchmarks" && PYTHONPATH="$wt" "$py" "$script" "$@")
+(cd "$root/benchmarks" && PYTHONPATH="$tmp/path" "$py" "$script" "$@")
 echo "## after: $(git -C "$root" rev-parse --short HEAD)$(git -C "$root" diff --quiet || echo ' + uncommitted changes')"
 (cd "$root/benchmarks" && "$py" "$script" "$@")

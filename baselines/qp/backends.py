@@ -98,21 +98,20 @@ class DaqpSolver:
     def solve(self, p: QPProblem) -> QPResult:
         m = p.m
         A = p.A if m else np.zeros((1, p.n))
-        u = np.where(np.isfinite(p.u), p.u, 1e30) if m else np.array([1e30])
-        lo = np.where(np.isfinite(p.l), p.l, -1e30) if m else np.array([-1e30])
-        sense = np.where(p.l == p.u, self._EQUALITY, self._inequality_sense).astype(np.int32) if m else \
-            np.zeros(1, np.int32)
+        u = np.clip(p.u, -1e30, 1e30) if m else np.array([1e30])  # DAQP's infinity
+        lo = np.clip(p.l, -1e30, 1e30) if m else np.array([-1e30])
+        eq = p.l == p.u
+        sense = np.where(eq, self._EQUALITY, self._inequality_sense).astype(np.int32) if m else np.zeros(1, np.int32)
         kwargs = dict(self.settings)
         if self._lam is not None and self._lam.shape[0] == A.shape[0]:
             kwargs["dual_start"] = self._lam
         t0 = time.perf_counter()
         x, fval, flag, info = self._daqp.solve(np.ascontiguousarray(p.H), p.f, np.ascontiguousarray(A), u, lo, sense,
-                                         **kwargs)
+                                               **kwargs)
         elapsed = time.perf_counter() - t0
         status = _DAQP_STATUS.get(int(flag), QPStatus.NUMERICAL_ERROR)
-        x = np.asarray(x, dtype=float)
-        lam = np.asarray(info["lam"], dtype=float)[:m] if m else np.zeros(0)
-        if status is not QPStatus.SOLVED or not np.all(np.isfinite(x)):
+        lam = info["lam"][:m] if m else np.zeros(0)
+        if status is not QPStatus.SOLVED or not np.isfinite(x).all():
             status = status if status is not QPStatus.SOLVED else QPStatus.NUMERICAL_ERROR
             x = np.where(np.isfinite(x), x, 0.0)
             self._lam = None

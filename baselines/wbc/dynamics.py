@@ -83,6 +83,7 @@ class RobotDynamics:
         self.torso = self.model.getFrameId("torso")
         self.hands = [self.model.getFrameId(f"{s}_forearm") for s in SIDES]
         self._zero = np.zeros(self.nv)
+        self._lower = np.tril_indices(self.nv, -1)  # Pinocchio fills M's upper triangle only
 
     def update_mujoco(self, qpos: np.ndarray, qvel: np.ndarray) -> RobotDynamics:
         return self.update(mujoco_to_pin_q(qpos), mujoco_velocity_to_pin(qpos, qvel))
@@ -92,7 +93,8 @@ class RobotDynamics:
         self.q, self.v = np.asarray(q, float), np.asarray(v, float)
         # one pass for M, nle, the joint Jacobians, COM, its velocity and Jacobian, Ag and h
         pin.computeAllTerms(m, d, self.q, self.v)
-        self.M = np.triu(d.M) + np.triu(d.M, 1).T
+        self.M = d.M.copy()
+        self.M[self._lower] = self.M.T[self._lower]
         self.N = d.nle + self.damping * self.v
         self.com, self.com_vel = d.com[0].copy(), d.vcom[0].copy()
         self.J_com, self.Ag, self.h = d.Jcom.copy(), d.Ag.copy(), np.array(d.hg.vector)

@@ -107,97 +107,93 @@ class WeightedInverseDynamics:
             raise ConfigError(f"contacts={contacts!r}: one or both of 0 (left), 1 (right)")
         if swing is not None and swing[0] in contacts:
             raise ConfigError(f"swing foot {swing[0]} is also in contacts={contacts!r}")
-        nF = 6 * len(contacts)
-        n = nv + nj + nF
-        iq, it, iF = slice(0, nv), slice(nv, nv + nj), slice(nv + nj, n)
-        J = np.vstack([d.J_feet[i] for i in contacts])
-        Jdv = np.concatenate([d.Jdv_feet[i] for i in contacts])
+        hard = self.cfg.hard
+        nF, nt = 6 * len(contacts), 0 if hard else nj
+        # Unknowns y = (q̈, F) when DYN and CON are hard: τ = M_j q̈ + N_j − J_jᵀ F (the joint rows of DYN) is
+        # substituted out and the floating-base rows of DYN and CON stay as equalities; y = x = (q̈, τ, F) else.
+        n = nv + nt + nF
+        iq, iF = slice(0, nv), slice(nv + nt, n)
+        J = np.vstack([d.J_feet[i] for i in contacts]) if len(contacts) == 2 else d.J_feet[contacts[0]]
+        Jdv = np.concatenate([d.Jdv_feet[i] for i in contacts]) if len(contacts) == 2 else d.Jdv_feet[contacts[0]]
         feet = d.foot_pos[contacts]
         K = ContactForceSolver.matrix(feet, d.com)
-        rows: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []  # (A rows, b, weights)
+        T = np.zeros((nj, n))  # τ = T y + t0
+        if hard:
+            T[:, iq], T[:, iF], t0 = d.M[6:], -J[:, 6:].T, d.N[6:]
+        else:
+            T[:, nv:nv + nj], t0 = self._eye_j, np.zeros(nj)
+        sizes = [3, 3, 3, nj] + [2] * (cop_des is not None and bool(w["COP"])) + [6] * (swing is not None) \
+            + [nj] * (posture is not None) + [nv, nF] * (not hard)
+        A, b, W = np.zeros((sum(sizes), n)), np.empty(sum(sizes)), np.empty(sum(sizes))
+        k = 0
 
-        def row(cols: slice, A: np.ndarray, b: np.ndarray, weight) -> None:
-            full = np.zeros((A.shape[0], n))
-            full[:, cols] = A
-            rows.append((full, b, np.broadcast_to(np.asarray(weight, float), b.shape)))
+        def row(m: int, weight, rhs) -> slice:  # the next m objective rows; their A block is filled by the caller
+            nonlocal k
+            r = slice(k, k + m)
+            b[r], W[r], k = rhs, weight, k + m
+            return r
 
-        dyn_A = np.hstack([d.M, -d.S, -J.T])  # DYN over x
-        if not self.cfg.hard:
-            rows.append((dyn_A, -d.N, np.full(nv, w["DYN"])))
-            row(iq, J, -Jdv, w["CON"])
-        row(iF, K[:3], d.mass * np.asarray(com_acc_des, float) + [0.0, 0.0, d.mass * GRAVITY], w["COM"])
-        row(iF, K[3:], np.asarray(hdot_des, float), w["ANG"])
-        row(iq, d.frame_jacobian(d.torso)[3:], np.asarray(torso_acc_des, float) - d.frame_drift(d.torso)[3:],
-            w["HIP"])
-        row(it, self._eye_j, np.zeros(nj), w["TOR"])
+        A[row(3, w["COM"], d.mass * np.asarray(com_acc_des, float) + [0.0, 0.0, d.mass * GRAVITY]), iF] = K[:3]
+        A[row(3, w["ANG"], hdot_des), iF] = K[3:]
+        A[row(3, w["HIP"], np.asarray(torso_acc_des, float) - d.frame_drift(d.torso)[3:]), iq] = \
+            d.frame_jacobian(d.torso)[3:]
+        A[row(nj, w["TOR"], -t0)] = T
         if cop_des is not None and w["COP"]:
-            Dc = np.zeros((2, nF))
-            for k, p in enumerate(feet):  # Eq. (7.11)
-                Dc[0, 6 * k + 2], Dc[0, 6 * k + 4] = p[0] - cop_des[0], -1.0
-                Dc[1, 6 * k + 2], Dc[1, 6 * k + 3] = p[1] - cop_des[1], 1.0
-            row(iF, Dc, np.zeros(2), w["COP"])
+            r = row(2, w["COP"], 0.0)
+            for j, p in enumerate(feet):  # Eq. (7.11)
+                c0 = iF.start + 6 * j
+                A[r.start, c0 + 2], A[r.start, c0 + 4] = p[0] - cop_des[0], -1.0
+                A[r.start + 1, c0 + 2], A[r.start + 1, c0 + 3] = p[1] - cop_des[1], 1.0
         if swing is not None:
             i, acc = swing
-            row(iq, d.J_feet[i], np.asarray(acc, float) - d.Jdv_feet[i], w["SWING"])
+            A[row(6, w["SWING"], np.asarray(acc, float) - d.Jdv_feet[i]), iq] = d.J_feet[i]
         if posture is not None:
-            pw = np.ones(nj) if posture_weights is None else np.asarray(posture_weights, float)
-            row(slice(6, nv), self._eye_j, np.asarray(posture, float), w["POSTURE"] * pw)
-        A = np.vstack([r[0] for r in rows])
-        b = np.concatenate([r[1] for r in rows])
-        W2 = np.concatenate([r[2] for r in rows]) ** 2
+            pw = 1.0 if posture_weights is None else np.asarray(posture_weights, float)
+            A[row(nj, w["POSTURE"] * pw, posture), 6:nv] = self._eye_j
+        if not hard:
+            A[row(nv, w["DYN"], -d.N)] = np.hstack([d.M, -d.S, -J.T])
+            A[row(nF, w["CON"], -Jdv), iq] = J
         B, c = self._contacts.inequalities(d.foot_rot[contacts])
-        ineq = np.zeros((len(c) + nj, n))
-        ineq[:len(c), iF] = B
-        ineq[len(c):, it] = self._eye_j
-        lo = np.concatenate([np.full(len(c), -np.inf), -self.limits])
-        hi = np.concatenate([c, self.limits])
+        nc = len(c)
         n_relax = nj  # rows the relaxed fallback drops: the torque limits, then the joint-range rows
+        n_range = nj if joint_limits is not None else 0
+        n_eq = 6 + nF if hard else 0
+        C, lo, hi = np.zeros((nc + nj + n_range + n_eq, n)), np.empty(nc + nj + n_range + n_eq), \
+            np.empty(nc + nj + n_range + n_eq)
+        C[:nc, iF], lo[:nc], hi[:nc] = B, -np.inf, c
+        C[nc:nc + nj], lo[nc:nc + nj], hi[nc:nc + nj] = T, -self.limits - t0, self.limits - t0
         if joint_limits is not None:
-            q_min, q_max, T = joint_limits
+            q_min, q_max, Th = joint_limits
             q, qd = d.q[7:], d.v[6:]
-            rng = np.zeros((nj, n))
-            rng[:, 6:nv] = self._eye_j
-            ineq = np.vstack([ineq, rng])
-            lo = np.concatenate([lo, np.minimum(2.0 * (q_min - q - qd * T) / T ** 2, 0.0)])
-            hi = np.concatenate([hi, np.maximum(2.0 * (q_max - q - qd * T) / T ** 2, 0.0)])
+            r = slice(nc + nj, nc + 2 * nj)
+            C[r, 6:nv] = self._eye_j
+            lo[r] = np.minimum(2.0 * (q_min - q - qd * Th) / Th ** 2, 0.0)
+            hi[r] = np.maximum(2.0 * (q_max - q - qd * Th) / Th ** 2, 0.0)
             n_relax += nj
-        if self.cfg.hard:
-            # τ = M_j q̈ + N_j − J_jᵀ F substituted out (x = P y + p0, y = (q̈, F)); the floating-base rows of DYN
-            # and CON stay as equalities.
-            P = np.zeros((n, nv + nF))
-            P[iq, :nv] = np.eye(nv)
-            P[iF, nv:] = np.eye(nF)
-            P[it, :nv], P[it, nv:] = d.M[6:], -J[:, 6:].T
-            p0 = np.zeros(n)
-            p0[it] = d.N[6:]
-            eq = np.zeros((6 + len(Jdv), n))
-            eq[:6] = dyn_A[:6]
-            eq[6:, iq] = J
-            ineq = np.vstack([ineq, eq])
-            lo = np.concatenate([lo, -d.N[:6], -Jdv])
-            hi = np.concatenate([hi, -d.N[:6], -Jdv])
-        else:
-            P, p0 = np.eye(n), np.zeros(n)
-        Ay, by = A @ P, b - A @ p0
-        Cy, off = ineq @ P, ineq @ p0
-        H = 2 * Ay.T @ (W2[:, None] * Ay)
-        H.flat[::H.shape[0] + 1] += 1e-9
-        f = -2 * Ay.T @ (W2 * by)
-        res = self._solver.solve(QPProblem.trusted(H, f, Cy, lo - off, hi - off))
+        if hard:
+            r, e = slice(nc + nj + n_range, nc + nj + n_range + 6), slice(nc + nj + n_range + 6, None)
+            C[r, iq], C[r, iF], lo[r] = d.M[:6], -J[:, :6].T, -d.N[:6]
+            C[e, iq], lo[e] = J, -Jdv
+            hi[r], hi[e] = lo[r], lo[e]
+        W2 = W * W
+        H = 2 * A.T @ (W2[:, None] * A)
+        H.flat[::n + 1] += 1e-9
+        f = -2 * A.T @ (W2 * b)
+        res = self._solver.solve(QPProblem.trusted(H, f, C, lo, hi))
         relaxed = False
         if not res.ok and self.relax_torque_limits:
             # Fallback 1: the same QP without the torque limits and joint-range rows (the caller clips τ).
             # Infeasible with them when a foot must stop at once (an impact: CON with a moving foot) or the
             # stance wrench needs more torque.
-            drop = np.s_[len(c):len(c) + n_relax]
-            res = self._solver.solve(QPProblem.trusted(H, f, np.delete(Cy, drop, axis=0), np.delete(lo - off, drop),
-                                                       np.delete(hi - off, drop)))
+            drop = np.s_[nc:nc + n_relax]
+            res = self._solver.solve(QPProblem.trusted(H, f, np.delete(C, drop, axis=0), np.delete(lo, drop),
+                                                       np.delete(hi, drop)))
             relaxed = res.ok
         if res.ok:
-            x = P @ res.x + p0
+            y = res.x
             F = np.zeros((2, 6))
-            F[contacts] = x[iF].reshape(len(contacts), 6)
-            out = WeightedIDResult(x[it], x[iq], F, res.status.value, True, relaxed, K @ x[iF])
+            F[contacts] = y[iF].reshape(len(contacts), 6)
+            out = WeightedIDResult(T @ y + t0, y[iq], F, res.status.value, True, relaxed, K @ y[iF])
             self._last = out
             return out
         if self._last is not None:  # documented fallback: the last good torques
