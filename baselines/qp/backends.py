@@ -12,6 +12,7 @@ import time
 from typing import Any
 
 import numpy as np
+from scipy.linalg.lapack import dposv
 
 from hpe_baselines.qp.problem import QPProblem, QPResult, QPStatus
 from humanoid_push_envs.core.errors import ConfigError
@@ -79,16 +80,22 @@ class DaqpSolver:
             ``soft_penalty``⁻¹ · violation² instead of making the QP infeasible; equalities stay hard. The
             "softened" retry of PR-MPC uses this.
         soft_penalty: DAQP's ``rho_soft`` (smaller = stiffer), used with ``soft_inequalities``.
+        unconstrained_first: first solve H x = −f by Cholesky (LAPACK ``dposv``); when that x satisfies every
+            row to 1e-12 it is the QP's solution (H positive definite: the minimizer is unique), returned with
+            ``iterations=0`` and zero multipliers, and DAQP is not called. For QPs whose rows bind on few solves
+            (the IK's joint limits, Eq. 7.8); an H that is not positive definite goes to DAQP.
         settings: other DAQP settings (``iter_limit``, …).
     """
 
     name = "daqp"
     _HARD, _EQUALITY, _SOFT = 0, 5, 8  # DAQP constraint sense codes
 
-    def __init__(self, soft_inequalities: bool = False, soft_penalty: float = 1e-8, **settings):
+    def __init__(self, soft_inequalities: bool = False, soft_penalty: float = 1e-8, unconstrained_first: bool = False,
+                 **settings):
         import daqp  # import error surfaces at construction
 
         self._daqp = daqp
+        self.unconstrained_first = unconstrained_first
         self.settings = {"iter_limit": 10_000, **settings}
         self._inequality_sense = self._SOFT if soft_inequalities else self._HARD
         if soft_inequalities:
@@ -97,6 +104,14 @@ class DaqpSolver:
 
     def solve(self, p: QPProblem) -> QPResult:
         m = p.m
+        if self.unconstrained_first and m:
+            t0 = time.perf_counter()
+            _, x, info = dposv(p.H, -p.f)
+            if info == 0 and np.isfinite(x).all():
+                Ax = p.A @ x
+                if (Ax <= p.u + 1e-12).all() and (Ax >= p.l - 1e-12).all():
+                    return QPResult(x=x, y=np.zeros(m), status=QPStatus.SOLVED, objective=p.objective(x), iterations=0,
+                                    solve_time=time.perf_counter() - t0, backend=self.name, problem=p)
         A = p.A if m else np.zeros((1, p.n))
         u = np.clip(p.u, -1e30, 1e30) if m else np.array([1e30])  # DAQP's infinity
         lo = np.clip(p.l, -1e30, 1e30) if m else np.array([-1e30])

@@ -84,7 +84,7 @@ class InverseKinematics:
             raise ConfigError("IK start configuration q0 violates the joint limits")
         self.torso = self.model.getFrameId("torso")
         self.v = np.zeros(self.model.nv)
-        self._solver = make_solver("daqp")
+        self._solver = make_solver("daqp", unconstrained_first=True)  # the limits bind on few ticks
         nj = self.model.nv - 6
         self._sel = np.hstack([np.zeros((nj, 6)), np.eye(nj)])  # the joint rows of ẋ (the limit constraints)
 
@@ -97,19 +97,25 @@ class InverseKinematics:
         return {"left": feet[0].copy(), "right": feet[1].copy(), "com": com.copy(),
                 "torso": self.data.oMf[self.torso].rotation.copy()}
 
-    def _pose_rows(self, frame: int, target: FeatureTarget, current: pin.SE3, K: float):
+    def _pose_rows(self, frame: int, target: FeatureTarget, K: float, A: np.ndarray, b: np.ndarray, k: int) -> int:
+        """Write the rows of a frame's feature (position: 3, rotation: 3; LOCAL_WORLD_ALIGNED) into A[k:], b[k:];
+        returns the next free row."""
+        current = self.data.oMf[frame]
         J = pin.getFrameJacobian(self.model, self.data, frame, LWA)
-        b = np.zeros(6)
-        rows = []
         if target.position is not None:
-            vel = np.zeros(3) if target.velocity is None else np.asarray(target.velocity, float)
-            b[:3] = vel + K * (np.asarray(target.position, float) - current.translation)
-            rows += [0, 1, 2]
+            A[k:k + 3] = J[:3]
+            b[k:k + 3] = K * (target.position - current.translation)
+            if target.velocity is not None:
+                b[k:k + 3] += target.velocity
+            k += 3
         if target.rotation is not None:
-            w = np.zeros(3) if target.angular_velocity is None else np.asarray(target.angular_velocity, float)
-            b[3:] = w + K * (current.rotation @ pin.log3(current.rotation.T @ np.asarray(target.rotation, float)))
-            rows += [3, 4, 5]
-        return J[rows], b[rows]
+            R = current.rotation
+            A[k:k + 3] = J[3:]
+            b[k:k + 3] = K * (R @ pin.log3(R.T @ target.rotation))
+            if target.angular_velocity is not None:
+                b[k:k + 3] += target.angular_velocity
+            k += 3
+        return k
 
     def point(self, target: PointTarget) -> tuple[np.ndarray, np.ndarray]:
         """World position (m) of a frame point and its LOCAL_WORLD_ALIGNED linear Jacobian (3 × nv), at the IK
@@ -132,26 +138,29 @@ class InverseKinematics:
         m, d = self.model, self.data
         pin.computeJointJacobians(m, d, self.q)
         pin.updateFramePlacements(m, d)
-        feats = {"left": d.oMf[self.robot.sole[0]], "right": d.oMf[self.robot.sole[1]]}
-        A, b, W = [], [], []
-        for name, frame, tgt in (("left", self.robot.sole[0], left), ("right", self.robot.sole[1], right)):
-            Ji, bi = self._pose_rows(frame, tgt, feats[name], K)
-            A.append(Ji), b.append(bi), W.append(np.full(len(bi), w["foot"]))
-        if com is not None and com.position is not None:
-            cpos = pin.centerOfMass(m, d, self.q, False)
-            Jc = pin.jacobianCenterOfMass(m, d, self.q, False)
-            vel = np.zeros(3) if com.velocity is None else np.asarray(com.velocity, float)
-            A.append(Jc), b.append(vel + K * (np.asarray(com.position, float) - cpos)), W.append(np.full(3, w["com"]))
-        if torso is not None and torso.rotation is not None:
-            Jt, bt = self._pose_rows(self.torso, FeatureTarget(rotation=torso.rotation,
-                                                               angular_velocity=torso.angular_velocity),
-                                     d.oMf[self.torso], K)
-            A.append(Jt), b.append(bt), W.append(np.full(3, w["torso"]))
+        com = com if com is not None and com.position is not None else None
+        torso = torso if torso is not None and torso.rotation is not None else None
+        rows = sum(3 * ((t.position is not None) + (t.rotation is not None)) for t in (left, right)) \
+            + 3 * ((com is not None) + (torso is not None) + len(markers))
+        A, b, W = np.empty((rows, m.nv)), np.empty(rows), np.empty(rows)
+        k = 0
+        for frame, tgt in zip(self.robot.sole, (left, right)):
+            k0, k = k, self._pose_rows(frame, tgt, K, A, b, k)
+            W[k0:k] = w["foot"]
+        if com is not None:
+            A[k:k + 3] = pin.jacobianCenterOfMass(m, d, self.q, False)  # also computes the COM (data.com[0])
+            b[k:k + 3] = K * (com.position - d.com[0])
+            if com.velocity is not None:
+                b[k:k + 3] += com.velocity
+            W[k:k + 3], k = w["com"], k + 3
+        if torso is not None:
+            k0, k = k, self._pose_rows(self.torso, FeatureTarget(rotation=torso.rotation,
+                                                                 angular_velocity=torso.angular_velocity), K, A, b, k)
+            W[k0:k] = w["torso"]
         for mk in markers:
-            x, Jm = self.point(mk)
-            A.append(Jm), b.append(c.marker_gain * (np.asarray(mk.position, float) - x))
-            W.append(np.full(3, w["marker"]))
-        A, b, W = np.vstack(A), np.concatenate(b), np.concatenate(W)
+            x, A[k:k + 3] = self.point(mk)
+            b[k:k + 3] = c.marker_gain * (np.asarray(mk.position, float) - x)
+            W[k:k + 3], k = w["marker"], k + 3
         W2 = W * W
         H = 2 * A.T @ (W2[:, None] * A)
         f = -2 * A.T @ (W2 * b)
