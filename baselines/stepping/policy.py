@@ -132,7 +132,7 @@ class SteppingPolicy:
         feet the two angled edges of Eq. 4.29-4.31). Inside, and in sign outside, this is the exact distance to
         the boundary; outside a corner it is a lower bound."""
         lo, hi = self._support_box(d, feet)
-        v = float(np.max(np.concatenate([lo - xi, xi - hi])))
+        v = float(max((lo - xi).max(), (xi - hi).max()))
         if self.cfg.support_region == "hull" and len(feet) == 2:
             b = d.foot_pos[feet[1], :2]
             strip = double_support_strip(d.foot_pos[feet[0], :2], b, *self.foot_half)
@@ -143,8 +143,10 @@ class SteppingPolicy:
 
     def _support_box(self, d, feet, scale: float = 1.0) -> tuple[np.ndarray, np.ndarray]:
         half = scale * self.foot_half
-        pos = d.foot_pos[list(feet), :2]
-        return pos.min(axis=0) - half, pos.max(axis=0) + half
+        if len(feet) == 1:
+            return d.foot_pos[feet[0], :2] - half, d.foot_pos[feet[0], :2] + half
+        a, b = d.foot_pos[feet[0], :2], d.foot_pos[feet[1], :2]
+        return np.minimum(a, b) - half, np.maximum(a, b) + half
 
     def _momentum_velocity(self, d, height: float) -> np.ndarray:
         """κ (L_y, −L_x) / (m z), m/s, world frame, z = ``height`` of the COM above the soles (m): what removing the
@@ -253,7 +255,7 @@ class SteppingPolicy:
         com, com_vel = d.com.copy(), d.com_vel.copy()
         if st.com is not None:
             com[:2], com_vel[:2] = st.com, st.com_vel
-        height = com[2] - d.foot_pos[:, 2].mean()
+        height = com[2] - d.feet_mid[2]
         if self.momentum_on:  # one effective velocity for the trigger, the plan and its tracking
             com_vel[:2] += self._momentum_velocity(d, height)
         ev = self.contact.update(obs)
@@ -263,7 +265,7 @@ class SteppingPolicy:
         t_plan = time.perf_counter()
         diag: dict = {"contact": ev.contact, "capture_point": xi}
         if self.phase == "stand":
-            acc, cop = s.com_feedback(com, com_vel, d.foot_pos[:, :2].mean(axis=0), height)
+            acc, cop = s.com_feedback(com, com_vel, d.feet_mid[:2], height)
             tau = s.force_control(d, acc, -s.cfg.momentum_damping * d.h[3:], (0, 1), None, diag,
                                   s._joint_task(st.q[7:], st.v[6:]))
             diag.pop("_t_qp")
@@ -291,10 +293,10 @@ class SteppingPolicy:
         asks for a COP outside the foot as soon as the state leaves the plan, this is feasible by construction
         once the COP is clamped. Without a plan (``balance``): ξ_plan = COP_plan = the centre of the feet.
         """
-        omega = lipm_omega(com[2] - d.foot_pos[:, 2].mean())
+        omega = lipm_omega(com[2] - d.feet_mid[2])
         xi = capture_point(com[:2], com_vel[:2], omega)
         if plan is None:
-            ref = xi_plan = d.foot_pos[feet, :2].mean(axis=0)
+            ref = xi_plan = d.feet_mid[:2] if len(feet) == 2 else d.foot_pos[feet[0], :2]
         else:
             p, v, _ = plan.com_at(e)
             ref, xi_plan = plan.cop_at(e + self.cfg.cop_lead), capture_point(p, v, omega)
@@ -367,7 +369,7 @@ class SteppingPolicy:
         """F/T touchdown: record it, replan from the new feet when ξ is outside them (4.3.6)."""
         self._land(d, plan, e, diag)
         lo, hi = self._support_box(d, (0, 1))
-        xi = capture_point(com[:2], com_vel[:2], lipm_omega(com[2] - d.foot_pos[:, 2].mean()))
+        xi = capture_point(com[:2], com_vel[:2], lipm_omega(com[2] - d.feet_mid[2]))
         if self._support_violation(d, xi) > self.cfg.trigger_margin or self.cfg.replan_at_touchdown:
             self._replan(d, com, com_vel, np.clip(plan.cop_at(e), lo, hi), "touchdown")
 

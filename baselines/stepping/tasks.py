@@ -134,7 +134,7 @@ class StepTasks:
         """τ for this tick; ``com_ref``: the planned COM position and velocity (3,) (m, m/s), which the IK posture
         (``leg_posture="ik"``) tracks."""
         c = self.cfg
-        yaw = float(np.mean([_heading(R) for R in d.foot_rot])) if self.heading is None else self.heading
+        yaw = 0.5 * (_heading(d.foot_rot[0]) + _heading(d.foot_rot[1])) if self.heading is None else self.heading
         R = d.frame_pose(d.torso).rotation
         R_des = pin.rpy.rpyToMatrix(0.0, 0.0, yaw)
         err = R @ pin.log3(R.T @ R_des)

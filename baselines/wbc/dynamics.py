@@ -66,7 +66,8 @@ class RobotDynamics:
 
     Call :meth:`update` (Pinocchio q, v) or :meth:`update_mujoco` (qpos, qvel) once per control tick; the
     quantities are then attributes (``M``, ``N``, ``J_feet``, ``Jdv_feet``, ``com``, ``com_vel``, ``J_com``,
-    ``h`` = centroidal momentum (linear, angular about the COM), ``Ag``, ``foot_pos``, ``foot_rot``).
+    ``h`` = centroidal momentum (linear, angular about the COM), ``Ag``, ``foot_pos``, ``foot_rot``, ``feet_mid`` =
+    the midpoint of the two sole centres (3,), m, world: its z is the ground height the COM height is taken from).
     """
 
     def __init__(self, desc: HumanoidDescription, mismatch: ModelMismatch | None = None):
@@ -109,6 +110,7 @@ class RobotDynamics:
             a = pin.getFrameClassicalAcceleration(m, d, f, LWA)
             self.Jdv_feet.append(np.concatenate([a.linear, a.angular]))
         self.foot_pos = np.array([d.oMf[f].translation for f in self.sole])
+        self.feet_mid = 0.5 * (self.foot_pos[0] + self.foot_pos[1])
         self.foot_rot = np.array([d.oMf[f].rotation for f in self.sole])
         return self
 

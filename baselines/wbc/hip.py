@@ -96,7 +96,7 @@ class HipStrategy:
 
     def objectives(self, d, com, com_vel, feet_center, height_ref: float):
         c = self.cfg
-        z0 = com[2] - d.foot_pos[:, 2].mean()
+        z0 = com[2] - d.feet_mid[2]
         az = c.height_kp * (height_ref - com[2]) - c.height_kd * com_vel[2]
         theta, w = self._tilt(d)
         if self.plan_kind == "capture_point":

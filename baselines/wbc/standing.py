@@ -152,13 +152,13 @@ class StandingBalancePolicy:
         st = self.source.read(obs, self.dyn)
         d = self.dyn if st.updated else self.dyn.update(st.q, st.v)
         t_model = time.perf_counter()
-        ground = d.foot_pos[:, 2].mean()
+        ground = d.feet_mid[2]
         if self._height is None:
             self._height = d.com[2]
         com, com_vel = d.com.copy(), d.com_vel.copy()
         if st.com is not None:
             com[:2], com_vel[:2] = st.com, st.com_vel
-        feet_center = d.foot_pos[:, :2].mean(axis=0)
+        feet_center = d.feet_mid[:2]
         acc, cop_des = self.com_feedback(com, com_vel, feet_center, com[2] - ground)
         hdot = -self.cfg.momentum_damping * d.h[3:]
         diag = {"com": com, "com_vel": com_vel, "com_acc_des": acc, "cop_des": cop_des}
