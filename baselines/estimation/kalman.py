@@ -5,9 +5,23 @@ from __future__ import annotations
 from collections.abc import Callable
 
 import numpy as np
+from scipy.linalg.lapack import dposv
 
 from hpe_baselines.estimation.models import EstimatorModel
 from humanoid_push_envs.core.errors import ConfigError, NumericalError
+
+
+def correct(x: np.ndarray, P: np.ndarray, C: np.ndarray, R: np.ndarray, y: np.ndarray
+            ) -> tuple[np.ndarray, np.ndarray]:
+    """The measurement update of Eqs. (6.16)-(6.17): K = P Cᵀ S⁻¹ with S = C P Cᵀ + R, x + K (y − C x), and P in
+    Joseph form (I − K C) P (I − K C)ᵀ + K R Kᵀ (stays symmetric positive semi-definite). S is solved by Cholesky
+    (LAPACK ``dposv``; by LU should S have lost definiteness to rounding)."""
+    CP = C @ P
+    S = CP @ C.T + R
+    _, X, info = dposv(S, CP)
+    K = (X if info == 0 else np.linalg.solve(S, CP)).T
+    IKC = np.eye(x.shape[0]) - K @ C
+    return x + K @ (y - C @ x), IKC @ P @ IKC.T + K @ R @ K.T
 
 
 class KalmanFilter:
@@ -36,11 +50,7 @@ class KalmanFilter:
         y = np.asarray(y, dtype=float).ravel()
         if y.shape != (m.C.shape[0],) or not np.all(np.isfinite(y)):
             raise ConfigError(f"measurement {y!r} must be {m.C.shape[0]} finite values for {m.sensors}")
-        S = m.C @ self.P @ m.C.T + m.R
-        K = np.linalg.solve(S, m.C @ self.P).T
-        self.x = self.x + K @ (y - m.C @ self.x)
-        IKC = np.eye(self.x.shape[0]) - K @ m.C
-        self.P = IKC @ self.P @ IKC.T + K @ m.R @ K.T
+        self.x, self.P = correct(self.x, self.P, m.C, m.R, y)
         return self.x
 
     def step(self, u, y) -> np.ndarray:
@@ -67,9 +77,5 @@ class ExtendedKalmanFilter:
         y = np.asarray(y, dtype=float)
         if not np.all(np.isfinite(y)):
             raise NumericalError("Kalman filter measurement contains NaN or inf")
-        S = self.C @ self.P @ self.C.T + self.R
-        K = np.linalg.solve(S, self.C @ self.P).T
-        self.x = self.x + K @ (y - self.C @ self.x)
-        IKC = np.eye(self.x.shape[0]) - K @ self.C
-        self.P = IKC @ self.P @ IKC.T + K @ self.R @ K.T
+        self.x, self.P = correct(self.x, self.P, self.C, self.R, y)
         return self.x.copy()

@@ -16,6 +16,7 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
+from scipy.linalg.lapack import dposv
 
 from hpe_baselines.wbc.dynamics import RobotDynamics, mujoco_to_pin_q, mujoco_velocity_to_pin
 
@@ -81,7 +82,9 @@ class _SensorQV:
         = 0} over the feet (``weights``: per foot, 0 drops it)."""
         Js = dyn.foot_jacobians(q)
         J = np.vstack([w * Ji for w, Ji in zip(weights, Js)])
-        return np.linalg.lstsq(J[:, :3], -J @ v, rcond=None)[0]
+        Jb = J[:, :3]
+        _, x, info = dposv(Jb.T @ Jb, -(Jb.T @ (J @ v)))  # the normal equations: JbᵀJb = Σ wᵢ² I here (well posed)
+        return x if info == 0 else np.linalg.lstsq(Jb, -J @ v, rcond=None)[0]
 
 
 class SensorState(_SensorQV):
