@@ -8,6 +8,7 @@ import pytest
 from hpe_baselines.estimation import KalmanFilter, build_model, observability_rank
 from hpe_baselines.estimation.experiments import run_estimator, run_tracking
 from hpe_baselines.estimation.feet import IX, IXL, IY, IYL, lipm_walk, make_feet_ekf, measure
+from hpe_baselines.estimation.kalman import correct
 from humanoid_push_envs.core.errors import ConfigError
 
 FIG_6_2 = {"A0": (3, 3, 3), "A1": (3, 4, 4), "A2": (3, 4, 4), "A12": (3, 4, 4)}
@@ -95,6 +96,23 @@ def test_kalman_filter_rejects_bad_measurements():
         kf.step(0.0, [np.nan, 0.0])
     with pytest.raises(ConfigError, match="2 finite values"):
         kf.step(0.0, [0.0])
+
+
+def test_the_measurement_update_is_the_textbook_one_in_joseph_form():
+    """Eqs. (6.16)-(6.17) against K = P Cᵀ (C P Cᵀ + R)⁻¹ by LU, and the posterior covariance symmetric positive
+    definite; a scalar measurement with P = R gives the halfway estimate and halves the variance (closed form)."""
+    rng = np.random.default_rng(0)
+    n, k = 8, 3
+    L = rng.normal(size=(n, n))
+    P, C, R = L @ L.T + 1e-3 * np.eye(n), rng.normal(size=(k, n)), np.diag(rng.uniform(1e-4, 1e-2, k))
+    x, y = rng.normal(size=n), rng.normal(size=k)
+    K = P @ C.T @ np.linalg.inv(C @ P @ C.T + R)
+    x1, P1 = correct(x, P, C, R, y)
+    np.testing.assert_allclose(x1, x + K @ (y - C @ x), rtol=1e-10, atol=1e-12)
+    np.testing.assert_allclose(P1, (np.eye(n) - K @ C) @ P, rtol=1e-8, atol=1e-12)  # = Joseph form at optimal K
+    assert np.allclose(P1, P1.T, rtol=0, atol=1e-12) and np.linalg.eigvalsh(P1).min() > 0
+    x1, P1 = correct(np.zeros(1), np.eye(1) * 0.04, np.eye(1), np.eye(1) * 0.04, np.array([1.0]))
+    np.testing.assert_allclose([x1[0], P1[0, 0]], [0.5, 0.02], rtol=1e-14)
 
 
 def test_feet_ekf_alpha_dependent_noise_bounds_the_drift():

@@ -98,3 +98,26 @@ def test_osqp_reuses_its_pattern_and_warm_starts():
     r2 = solver.solve(p2)
     assert r1.ok and r2.ok and solver._shape == (p1.n, p1.m)
     assert p2.kkt_residual(r2.x, r2.y) <= 1e-6
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_unconstrained_first_returns_daqps_answer_whether_or_not_a_row_binds(seed):
+    """``unconstrained_first``: the Cholesky minimizer when it satisfies every row (no DAQP call,
+    ``iterations=0``), else DAQP; either way the QP's unique solution (H positive definite)."""
+    rng = np.random.default_rng(seed)
+    n = 10
+    M = rng.normal(size=(n, n))
+    H, f = M @ M.T + 0.1 * np.eye(n), rng.normal(size=n)
+    x_free = np.linalg.solve(H, -f)
+    A = np.eye(n)
+    width = 0.5 * np.abs(x_free).max() if seed % 2 else 2.0 * np.abs(x_free).max()  # odd seeds: limits bind
+    p = QPProblem(H, f, A, np.full(n, -width), np.full(n, width))
+    fast, ref = make_solver("daqp", unconstrained_first=True).solve(p), make_solver("daqp").solve(p)
+    assert fast.ok and ref.ok
+    np.testing.assert_allclose(fast.x, ref.x, atol=1e-10)
+    assert p.kkt_residual(fast.x, fast.y) <= 1e-9
+    assert (fast.iterations == 0) == (seed % 2 == 0)
+    # not positive definite: the shortcut steps aside and DAQP reports what it finds
+    Hs = np.diag([1.0] * (n - 1) + [-1.0])
+    r = make_solver("daqp", unconstrained_first=True).solve(QPProblem(Hs, f, A, np.full(n, -1.0), np.full(n, 1.0)))
+    assert r.iterations > 0 or not r.ok
