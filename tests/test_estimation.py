@@ -7,7 +7,7 @@ import pytest
 
 from hpe_baselines.estimation import KalmanFilter, build_model, observability_rank
 from hpe_baselines.estimation.experiments import run_estimator, run_tracking
-from hpe_baselines.estimation.feet import IX, IXL, IY, IYL, lipm_walk, make_feet_ekf, measure
+from hpe_baselines.estimation.feet import IA, IX, IXL, IY, IYL, lipm_walk, make_feet_ekf, measure
 from hpe_baselines.estimation.kalman import correct
 from humanoid_push_envs.core.errors import ConfigError
 
@@ -113,6 +113,17 @@ def test_the_measurement_update_is_the_textbook_one_in_joseph_form():
     assert np.allclose(P1, P1.T, rtol=0, atol=1e-12) and np.linalg.eigvalsh(P1).min() > 0
     x1, P1 = correct(np.zeros(1), np.eye(1) * 0.04, np.eye(1), np.eye(1) * 0.04, np.array([1.0]))
     np.testing.assert_allclose([x1[0], P1[0, 0]], [0.5, 0.02], rtol=1e-14)
+
+
+@pytest.mark.parametrize("alpha", [0.0, 0.3, 1.0])
+def test_feet_ekf_jacobian_is_the_derivative_of_its_process_model(alpha):
+    """F(X) of the EKF (Eqs. 6.37-6.39, Euler) against central differences of f at a random state."""
+    ekf = make_feet_ekf(omega=3.3, dt=0.0025, x0=np.zeros(15))
+    X = np.random.default_rng(1).normal(size=15)
+    X[IA] = alpha
+    E = 1e-6 * np.eye(15)
+    numeric = np.column_stack([(ekf.f(X + e) - ekf.f(X - e)) / 2e-6 for e in E])
+    np.testing.assert_allclose(ekf.F(X), numeric, atol=1e-8)
 
 
 def test_feet_ekf_alpha_dependent_noise_bounds_the_drift():

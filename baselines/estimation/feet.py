@@ -43,17 +43,19 @@ def make_feet_ekf(omega: float, dt: float, x0: np.ndarray, alpha_noise: bool = T
         out[IVY] = vy + dt * (w2 * (y - py) + X[IFY])
         return out
 
+    pairs = ((IVX, (IXL, IXCL, IXR, IXCR)), (IVY, (IYL, IYCL, IYR, IYCR)))
+    F0 = np.eye(N)  # the entries of ∂f/∂X that do not depend on X
+    F0[IX, IVX] = F0[IY, IVY] = dt
+    for (iv, _), ip, fi in zip(pairs, (IX, IY), (IFX, IFY)):
+        F0[iv, ip], F0[iv, fi] = dt * w2, dt
+
     def F(X):
-        J = np.eye(N)
+        J = F0.copy()
         a = X[IA]
-        J[IX, IVX] = J[IY, IVY] = dt
-        for iv, ip, (l, cl, r, cr), fi in ((IVX, IX, (IXL, IXCL, IXR, IXCR), IFX),
-                                           (IVY, IY, (IYL, IYCL, IYR, IYCR), IFY)):
-            J[iv, ip] = dt * w2
+        for iv, (l, cl, r, cr) in pairs:
             J[iv, l] = J[iv, cl] = -dt * w2 * a
             J[iv, r] = J[iv, cr] = -dt * w2 * (1 - a)
             J[iv, IA] = -dt * w2 * ((X[l] + X[cl]) - (X[r] + X[cr]))
-            J[iv, fi] = dt
         return J
 
     base = np.full(N, 1e-8)
