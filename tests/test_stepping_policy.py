@@ -11,6 +11,7 @@ import pytest
 
 from hpe_baselines.stepping.config import SteppingConfig
 from hpe_baselines.stepping.policy import SteppingPolicy
+from hpe_baselines.stepping.support import lowest_corner
 from hpe_baselines.wbc.standing import ankle
 from hpe_baselines.wbc.swing import SwingTrajectory, landing_height
 from humanoid_push_envs.adapter import adapted
@@ -246,6 +247,33 @@ def test_touchdown_early_and_late_advances_the_plan_on_the_real_touchdown(late):
         assert first["touchdown_error"] == pytest.approx(-0.3 * swing, abs=0.01)
     nxt = log[log.index(first)]
     assert nxt["phase"] in ("balance", "shift")
+
+
+@pytest.mark.parametrize("clearance", [None, 0.03])
+def test_a_contact_read_with_the_swing_foot_in_the_air_is_not_its_touchdown(clearance):
+    """The F/T sensor reads a swinging foot's own inertia as load; reported in contact from lift-off on, the foot
+    lands at once (after ``touchdown_after`` of the swing) without the kinematic check, at its clearance height,
+    and with it only once the lowest corner of its sole is within ``touchdown_clearance`` of the ground."""
+    env = _env(26.0, seconds=2.0)
+    pol = SteppingPolicy(env, SteppingConfig(touchdown_clearance=clearance))
+    pol.contact = _ForcedContact(pol, 0.0, late=False)
+    at_touchdown = []
+
+    def hook(p, info):
+        if "touchdown" in p.last:
+            i = ("left", "right").index(p.last["touchdown"])
+            d = p.stand.dyn
+            at_touchdown.append((lowest_corner(d.foot_pos[i], d.foot_rot[i], p.foot_half), p.last["touchdown_error"]))
+
+    _run(env, pol, hook=hook)
+    height, early = at_touchdown[0]
+    swing = pol.cfg.step_time
+    if clearance is None:
+        assert height > 0.03 and early == pytest.approx(-(1 - pol.cfg.touchdown_after) * swing, abs=0.01)
+    else:
+        assert height <= clearance and early > -(1 - pol.cfg.touchdown_after) * swing + 0.02
+    with pytest.raises(ConfigError, match="touchdown_clearance"):
+        SteppingConfig(touchdown_clearance=0.0)
 
 
 def test_swing_retarget_is_smooth_and_lands_on_the_new_footstep():

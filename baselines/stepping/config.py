@@ -97,6 +97,13 @@ class SteppingConfig:
             :func:`hpe_baselines.walking.config.walking_stepping`).
         weights: the force controller's objective weights (keys of Table 7.1 + SWING, POSTURE).
         touchdown_after: fraction of the planned swing before an F/T touchdown counts.
+        touchdown_clearance: an F/T touchdown of the swing foot counts only while the lowest corner of its sole
+            (kinematics) is within this height (m) of its landing height; ``None``: the F/T sensor alone (the
+            thesis). **Decision** (not in the thesis): 0.03. The sensor reads the foot's own inertia as load
+            (−m_foot a): a fast swing decelerating near its apex read 105-150 N, above the detector's contact
+            load, with the sole 12 cm up (traced: 47.8 and 48.1 N·s forward, seed 1: the policy went to double
+            support with a foot in the air and fell 8 and 14 steps later). Every real touchdown traced in 15
+            trials near the maxima had the lowest corner within 0.3 cm of the landing height.
         min_knee_bend: the COM height is lowered below the standing height where a leg in contact (or the swing
             leg at its footstep) would otherwise bend its knee less than this (rad).
         support_scale: the COP region used by the COM tracking and the force controller's COP constraints, as a
@@ -153,6 +160,7 @@ class SteppingConfig:
     hip_yaw_weight: float | None = None
     weights: dict = field(default_factory=lambda: dict(STEP_WEIGHTS))
     touchdown_after: float = 0.5
+    touchdown_clearance: float | None = 0.03
     support_scale: float = 0.8
     support_region: str = "hull"
     corner: float = 1.6
@@ -200,6 +208,8 @@ class SteppingConfig:
         if self.hip_yaw_weight is not None:
             check_range("hip_yaw_weight", self.hip_yaw_weight, 0.0, 1e3)
         check_range("touchdown_after", self.touchdown_after, 0.0, 1.0)
+        if self.touchdown_clearance is not None:
+            check_range("touchdown_clearance", self.touchdown_clearance, 0.0, 0.5, lo_open=True)
         check_range("min_knee_bend", self.min_knee_bend, 0.0, 1.5)
         check_range("support_scale", self.support_scale, 0.1, 1.0)
         check_range("corner", self.corner, 1.0, 2.0)

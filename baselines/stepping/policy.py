@@ -10,10 +10,9 @@ the feet unable to hold the capture point.
                 -> force control on the feet in contact with the swing foot's acceleration row (5.34) and a
                    posture row toward the IK pose (7.2.1) -> torque-mode action
 
-**Status: experimental.** With 0.25 s steps (``SteppingConfig.step_time``) it recovers 40-50 N·s in every
-direction on thesis72 (forward 42.5, backward 50; the ankle strategy: 20-34), lands the swing foot within
-millimetres of the planned footstep and never outputs NaN. See the stepping issue's notes for the measured
-tables and what is still weak.
+With 0.25 s steps (``SteppingConfig.step_time``) it recovers 42-59 N·s in every direction on thesis72 (the ankle
+strategy: 20-34), lands the swing foot within millimetres of the planned footstep and never outputs NaN; the
+README's stepping section has the measured tables and what is still weak.
 
 Phases: ``stand`` (the standing DBFC-VMC ankle policy with the corners of the feet cut from its COP region,
 ``SteppingConfig.corner``; pushes it holds never cause a step; a step is also planned when its contact solve
@@ -55,8 +54,8 @@ import numpy as np
 from hpe_baselines.mpc import PRMPCConfig, lipm_state
 from hpe_baselines.mpc.multi_strategy import MultiStrategyPRMPC
 from hpe_baselines.mpc.plan import MPCPlan
-from hpe_baselines.mpc.support import double_support_strip
 from hpe_baselines.stepping.config import SteppingConfig
+from hpe_baselines.stepping.support import lowest_corner, support_box, support_violation
 from hpe_baselines.stepping.tasks import StepTasks
 from hpe_baselines.wbc.contact_forces import robot_feet
 from hpe_baselines.wbc.standing import StandingBalancePolicy, StandingConfig
@@ -127,26 +126,8 @@ class SteppingPolicy:
 
     # -- decisions --------------------------------------------------------------------------------------
     def _support_violation(self, d, xi: np.ndarray, feet=(0, 1)) -> float:
-        """How far (m) ξ lies outside the base of support of the feet ``feet`` (``SteppingConfig.support_region``),
-        negative inside: the largest signed distance to its edges' lines (the box's, and for the hull of two
-        feet the two angled edges of Eq. 4.29-4.31). Inside, and in sign outside, this is the exact distance to
-        the boundary; outside a corner it is a lower bound."""
-        lo, hi = self._support_box(d, feet)
-        v = float(max((lo - xi).max(), (xi - hi).max()))
-        if self.cfg.support_region == "hull" and len(feet) == 2:
-            b = d.foot_pos[feet[1], :2]
-            strip = double_support_strip(d.foot_pos[feet[0], :2], b, *self.foot_half)
-            if strip is not None:
-                n, h = strip
-                v = max(v, abs(float(n @ (xi - b))) - h)
-        return v
-
-    def _support_box(self, d, feet, scale: float = 1.0) -> tuple[np.ndarray, np.ndarray]:
-        half = scale * self.foot_half
-        if len(feet) == 1:
-            return d.foot_pos[feet[0], :2] - half, d.foot_pos[feet[0], :2] + half
-        a, b = d.foot_pos[feet[0], :2], d.foot_pos[feet[1], :2]
-        return np.minimum(a, b) - half, np.maximum(a, b) + half
+        """ξ's distance (m) outside the feet's base of support (``SteppingConfig.support_region``; negative inside)."""
+        return support_violation(d.foot_pos, xi, feet, self.foot_half, self.cfg.support_region)
 
     def _momentum_velocity(self, d, height: float) -> np.ndarray:
         """κ (L_y, −L_x) / (m z), m/s, world frame, z = ``height`` of the COM above the soles (m): what removing the
@@ -158,7 +139,7 @@ class SteppingPolicy:
     def _replan(self, d, com, com_vel, cop, trigger: str, step: bool = False) -> None:
         """Multi-Strategy PR-MPC from the current state and feet. A step: ``shift``; no step: stay. ``step``: the
         best feasible stepping strategy even where the no-step one costs less (a stalled ankle strategy)."""
-        lo, hi = self._support_box(d, (0, 1))
+        lo, hi = support_box(d.foot_pos, (0, 1), self.foot_half)
         plan = self.mpc.plan(lipm_state(com[:2], com_vel[:2], np.clip(cop, lo, hi)), tuple(d.foot_pos[0, :2]),
                              tuple(d.foot_pos[1, :2]))
         if step and plan.strategy == "NS":
@@ -300,7 +281,7 @@ class SteppingPolicy:
         else:
             p, v, _ = plan.com_at(e)
             ref, xi_plan = plan.cop_at(e + self.cfg.cop_lead), capture_point(p, v, omega)
-        lo, hi = self._support_box(d, feet, self.cfg.support_scale)
+        lo, hi = support_box(d.foot_pos, feet, self.cfg.support_scale * self.foot_half)
         cop = np.clip(ref + (1.0 + self.cfg.xi_gain) * (xi - xi_plan), lo, hi)
         return omega ** 2 * (com[:2] - cop), cop
 
@@ -342,7 +323,7 @@ class SteppingPolicy:
             return (0, 1), None, acc, cop
         assert self.traj is not None
         acc[:2], cop = self._track(d, plan, e, com, com_vel, [1 - i])
-        if e >= t_shift + c.touchdown_after * (t_down - t_shift) and ev.contact[i]:
+        if e >= t_shift + c.touchdown_after * (t_down - t_shift) and ev.contact[i] and self._near_ground(d, i):
             self._touchdown(d, com, com_vel, plan, e, diag)
             acc[:2], cop = self._track(d, self.plan_ if self.phase == "shift" else None, self.t - self.t0,
                                        com, com_vel, [0, 1])
@@ -351,6 +332,13 @@ class SteppingPolicy:
         swing = self.tasks.swing_row(d, i, self.traj, self.t, late)
         diag["swing_target"] = self.tasks.last_swing_target
         return (1 - i,), swing, acc, cop
+
+    def _near_ground(self, d, i: int) -> bool:
+        """Whether foot ``i``'s sole has its lowest corner within ``touchdown_clearance`` of the swing's landing
+        height: the kinematic check an F/T contact of the swing foot needs to count as its touchdown."""
+        c = self.cfg.touchdown_clearance
+        return c is None or self.traj is None or \
+            lowest_corner(d.foot_pos[i], d.foot_rot[i], self.foot_half) - self.traj.end[2] <= c
 
     def _land(self, d, plan: MPCPlan, e: float, diag: dict) -> None:
         """Record an F/T touchdown (early or late) and make the landed foot a stance foot: phase ``balance``."""
@@ -368,7 +356,7 @@ class SteppingPolicy:
     def _touchdown(self, d, com, com_vel, plan: MPCPlan, e: float, diag: dict) -> None:
         """F/T touchdown: record it, replan from the new feet when ξ is outside them (4.3.6)."""
         self._land(d, plan, e, diag)
-        lo, hi = self._support_box(d, (0, 1))
+        lo, hi = support_box(d.foot_pos, (0, 1), self.foot_half)
         xi = capture_point(com[:2], com_vel[:2], lipm_omega(com[2] - d.feet_mid[2]))
         if self._support_violation(d, xi) > self.cfg.trigger_margin or self.cfg.replan_at_touchdown:
             self._replan(d, com, com_vel, np.clip(plan.cop_at(e), lo, hi), "touchdown")

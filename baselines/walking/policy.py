@@ -37,6 +37,7 @@ import numpy as np
 from hpe_baselines.mpc import PRMPC, PRMPCConfig, lipm_state
 from hpe_baselines.mpc.plan import MPCPlan
 from hpe_baselines.stepping.policy import SIDES, SteppingPolicy
+from hpe_baselines.stepping.support import support_box
 from hpe_baselines.walking.config import WalkingConfig, walking_stepping
 from hpe_baselines.wbc.standing import StandingConfig
 from humanoid_push_envs.models.simple import simple_params
@@ -154,7 +155,7 @@ class WalkingPolicy(SteppingPolicy):
     def _start_step(self, d, com, com_vel, swing: int, start: bool = False) -> None:
         """Plan a walking step with foot ``swing`` swinging first, from now (manoeuvre time 0): ``shift``
         (``start``: the first step of a walk, after the longer gait-initiation shift)."""
-        lo, hi = self._support_box(d, (0, 1))
+        lo, hi = support_box(d.foot_pos, (0, 1), self.foot_half)
         cop = np.clip(self.last.get("cop_des", com[:2]), lo, hi)
         plan = self.walk[SIDES[swing], start].plan(lipm_state(com[:2], com_vel[:2], cop), tuple(d.foot_pos[0, :2]),
                                            tuple(d.foot_pos[1, :2]), 0.0, desired_velocity=self._vd)
