@@ -103,7 +103,7 @@ class SteppingConfig:
             (−m_foot a): a fast swing decelerating near its apex read 105-150 N, above the detector's contact
             load, with the sole 12 cm up (traced: 47.8 and 48.1 N·s forward, seed 1: the policy went to double
             support with a foot in the air and fell 8 and 14 steps later). Every real touchdown traced in 15
-            trials near the maxima had the lowest corner within 0.3 cm of the landing height.
+            trials near the maxima had the lowest corner at most 0.2 cm above the landing height.
         min_knee_bend: the COM height is lowered below the standing height where a leg in contact (or the swing
             leg at its footstep) would otherwise bend its knee less than this (rad).
         support_scale: the COP region used by the COM tracking and the force controller's COP constraints, as a
