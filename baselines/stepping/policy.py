@@ -10,7 +10,7 @@ the feet unable to hold the capture point.
                 -> force control on the feet in contact with the swing foot's acceleration row (5.34) and a
                    posture row toward the IK pose (7.2.1) -> torque-mode action
 
-With 0.25 s steps (``SteppingConfig.step_time``) it recovers 42-59 N·s in every direction on thesis72 (the ankle
+With 0.25 s steps (``SteppingConfig.step_time``) it recovers 41-59 N·s in every direction on thesis72 (the ankle
 strategy: 20-34), lands the swing foot within millimetres of the planned footstep and never outputs NaN; the
 README's stepping section has the measured tables and what is still weak.
 
