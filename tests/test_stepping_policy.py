@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from hpe_baselines.stepping.config import SteppingConfig
-from hpe_baselines.stepping.policy import SteppingPolicy
+from hpe_baselines.stepping.policy import SIDES, SteppingPolicy
 from hpe_baselines.stepping.support import lowest_corner
 from hpe_baselines.wbc.standing import ankle
 from hpe_baselines.wbc.swing import SwingTrajectory, landing_height
@@ -261,7 +261,7 @@ def test_a_contact_read_with_the_swing_foot_in_the_air_is_not_its_touchdown(clea
 
     def hook(p, info):
         if "touchdown" in p.last:
-            i = ("left", "right").index(p.last["touchdown"])
+            i = SIDES.index(p.last["touchdown"])
             d = p.stand.dyn
             at_touchdown.append((lowest_corner(d.foot_pos[i], d.foot_rot[i], p.foot_half), p.last["touchdown_error"]))
 
