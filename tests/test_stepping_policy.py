@@ -388,13 +388,14 @@ def test_config_errors_name_the_field():
 
 
 @pytest.mark.slow
-def test_stepping_on_the_feet_ekf_with_sensor_noise():
+def test_stepping_on_its_estimated_state_with_sensor_noise():
     """The stepping policy on its own noisy sensors (the feet EKF of 6.6): a 30 N·s backward push, beyond the
     privileged ankle policy's 23.75 N·s, is recovered with a step; the estimated COM velocity tracks the truth."""
-    from hpe_baselines.stepping.policy import prmpc_dbfc_feet_ekf
+    from hpe_baselines.stepping.policy import prmpc_dbfc_estimated
 
     env = _env(30.0, 180.0, sensor_noise={"joint_pos": 0.001, "imu_gyro": 0.01, "ft_force": 2.0})
-    pol = prmpc_dbfc_feet_ekf(env)
+    pol = prmpc_dbfc_estimated(env)
+    assert pol.stand.source.name == "feet_ekf"  # the decision: 6.6's estimator, whose feet may lift
     errs = []
 
     def hook(p, info):
@@ -405,6 +406,12 @@ def test_stepping_on_the_feet_ekf_with_sensor_noise():
     assert pol.steps >= 1
     rms = np.sqrt(np.mean(np.square(errs[400:])))
     assert rms < 0.1, rms  # m/s, against the push's Δv of 0.42 m/s (measured 0.076)
+
+
+def test_the_standing_estimator_variant_assumes_both_feet_planted():
+    from hpe_baselines.stepping.policy import prmpc_dbfc_standing_estimator
+
+    assert prmpc_dbfc_standing_estimator(_env(0.0)).stand.source.name == "estimated"
 
 
 @pytest.mark.parametrize("yaw", [0.0, 0.7, -2.5])

@@ -49,8 +49,9 @@ def make_feet_ekf(omega: float, dt: float, x0: np.ndarray, alpha_noise: bool = T
     for (iv, _), ip, fi in zip(pairs, (IX, IY), (IFX, IFY)):
         F0[iv, ip], F0[iv, fi] = dt * w2, dt
 
+    J = F0.copy()  # ∂f/∂X, rewritten in place each call (the filter only reads it)
+
     def F(X):
-        J = F0.copy()
         a = X[IA]
         for iv, (l, cl, r, cr) in pairs:
             J[iv, l] = J[iv, cl] = -dt * w2 * a
@@ -64,17 +65,18 @@ def make_feet_ekf(omega: float, dt: float, x0: np.ndarray, alpha_noise: bool = T
     base[IA] = 1e-3
     base[[IFX, IFY]] = 1e-6
 
+    Qm = np.diag(base)  # the process noise, its feet entries rewritten in place each call
+
     def Q(X):
-        q = base.copy()
         a = min(1.0, max(0.0, X[IA]))
         if alpha_noise:
             ql = q_ground + (q_air - q_ground) * foot_noise_weight(a)
             qr = q_ground + (q_air - q_ground) * foot_noise_weight(1 - a)
         else:
             ql = qr = q_const
-        q[[IXL, IYL]] = ql
-        q[[IXR, IYR]] = qr
-        return np.diag(q)
+        Qm[IXL, IXL] = Qm[IYL, IYL] = ql
+        Qm[IXR, IXR] = Qm[IYR, IYR] = qr
+        return Qm
 
     C = np.zeros((9, N))
     for row, (i, j) in enumerate(((IXL, IX), (IXCL, None), (IYL, IY), (IYCL, None), (IXR, IX), (IXCR, None),

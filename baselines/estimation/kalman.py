@@ -62,7 +62,8 @@ class KalmanFilter:
 
 
 class ExtendedKalmanFilter:
-    """EKF with process x⁺ = f(x), Jacobian F(x), state-dependent process noise Q(x), linear measurement C."""
+    """EKF with process x⁺ = f(x), Jacobian F(x), state-dependent process noise Q(x), linear measurement C.
+    F and Q may return a buffer of theirs that the next call rewrites: ``step`` reads them at once."""
 
     def __init__(self, f: Callable, F: Callable, Q: Callable, C: np.ndarray, R: np.ndarray, x0: np.ndarray,
                  P0: np.ndarray):

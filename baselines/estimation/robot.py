@@ -65,6 +65,7 @@ class StateEstimator:
         model = self.robot.model
         self._foot_mass = float(model.inertias[model.frames[self.robot.ankle[0]].parentJoint].mass)
         self._filters: list[KalmanFilter] = []
+        self._ft = np.r_[self.layout["ft_l"], self.layout["ft_r"]]  # the observation indices of both F/T wrenches
 
     # --- measurements -----------------------------------------------------------------------------
     def measure_feet(self, obs: np.ndarray) -> FootMeasurements:
@@ -72,24 +73,21 @@ class StateEstimator:
         L = self.layout
         q = self.robot.q_from_sensors(obs[L["joint_pos"]], obs[L["imu_quat"]])
         k = self.robot.kinematics(q)
-        cops, fz, fx = [], [], []
-        for i, side in enumerate(("ft_l", "ft_r")):
-            w = obs[L[side]].astype(float)
-            R = k["ankle_rot"][i]
-            # Ground reaction on the foot in the foot frame (the sensor reads shin-on-foot; foot mass neglected
-            # except for its weight): f = -f_s + m_f g, n = -n_s about the ankle.
-            g_foot = R.T @ np.array([0.0, 0.0, self._foot_mass * GRAVITY])
-            f, n = -w[:3] + g_foot, -w[3:]
-            h = self.desc.segments.ankle_height
-            if f[2] > 1e-6:
-                p_local = np.array([(-n[1] - h * f[0]) / f[2], (n[0] - h * f[1]) / f[2], -h])
-            else:
-                p_local = np.array([0.0, 0.0, -h])
-            cops.append(k["ankle_pos"][i] + R @ p_local)
-            fw = R @ f
-            fz.append(max(fw[2], 0.0))
-            fx.append(fw[:2])
-        return FootMeasurements(k["com"], k["soles"], np.array(cops)[:, :2], np.array(fz), np.sum(fx, axis=0))
+        R = k["ankle_rot"]  # (2, 3, 3) foot frames, left first
+        w = obs[self._ft].reshape(2, 6).astype(float)  # each ankle's F/T wrench (force, torque), left first
+        # Ground reaction on each foot in its foot frame (the sensor reads shin-on-foot; foot mass neglected
+        # except for its weight, Rᵀ m_f g = m_f g R[2, :]): f = -f_s + m_f g, n = -n_s about the ankle.
+        f, n = self._foot_mass * GRAVITY * R[:, 2, :] - w[:, :3], -w[:, 3:]
+        h = self.desc.segments.ankle_height
+        loaded = f[:, 2] > 1e-6
+        fz_safe = np.where(loaded, f[:, 2], 1.0)
+        p_local = np.empty((2, 3))
+        p_local[:, 0] = np.where(loaded, (-n[:, 1] - h * f[:, 0]) / fz_safe, 0.0)
+        p_local[:, 1] = np.where(loaded, (n[:, 0] - h * f[:, 1]) / fz_safe, 0.0)
+        p_local[:, 2] = -h
+        cops = k["ankle_pos"] + np.einsum("ijk,ik->ij", R, p_local)
+        fw = np.einsum("ijk,ik->ij", R, f)  # the ground reactions in the world frame
+        return FootMeasurements(k["com"], k["soles"], cops[:, :2], np.maximum(fw[:, 2], 0.0), fw[0, :2] + fw[1, :2])
 
     def _measure(self, obs: np.ndarray):
         m = self.measure_feet(obs)

@@ -57,6 +57,7 @@ from hpe_baselines.mpc.plan import MPCPlan
 from hpe_baselines.stepping.config import SteppingConfig
 from hpe_baselines.stepping.support import lowest_corner, support_box, support_violation
 from hpe_baselines.stepping.tasks import StepTasks
+from hpe_baselines.stepping.tracking import track_capture_point
 from hpe_baselines.wbc.contact_forces import robot_feet
 from hpe_baselines.wbc.standing import StandingBalancePolicy, StandingConfig
 from hpe_baselines.wbc.swing import SwingTrajectory, landing_height
@@ -267,23 +268,8 @@ class SteppingPolicy:
         return (tau / s.limits).astype(np.float32), state
 
     def _track(self, d, plan: MPCPlan | None, e: float, com, com_vel, feet: list[int]):
-        """COP_des = COP_plan(t + t_lead) + (1 + k_ξ)(ξ − ξ_plan(t)), clamped to the feet in contact;
-        C̈ = ω² (C − COP). ``t_lead`` = ``cop_lead`` (see :class:`SteppingConfig`).
-
-        The capture-point error then decays at k_ξ ω (ξ̇ = ω (ξ − COP)). Unlike the COM PD of Eq. (5.33), which
-        asks for a COP outside the foot as soon as the state leaves the plan, this is feasible by construction
-        once the COP is clamped. Without a plan (``balance``): ξ_plan = COP_plan = the centre of the feet.
-        """
-        omega = lipm_omega(com[2] - d.feet_mid[2])
-        xi = capture_point(com[:2], com_vel[:2], omega)
-        if plan is None:
-            ref = xi_plan = d.feet_mid[:2] if len(feet) == 2 else d.foot_pos[feet[0], :2]
-        else:
-            p, v, _ = plan.com_at(e)
-            ref, xi_plan = plan.cop_at(e + self.cfg.cop_lead), capture_point(p, v, omega)
-        lo, hi = support_box(d.foot_pos, feet, self.cfg.support_scale * self.foot_half)
-        cop = np.clip(ref + (1.0 + self.cfg.xi_gain) * (xi - xi_plan), lo, hi)
-        return omega ** 2 * (com[:2] - cop), cop
+        """(C̈_des, COP_des): the plan's capture point tracked with a clamped COP (:func:`track_capture_point`)."""
+        return track_capture_point(d, plan, e, com, com_vel, feet, self.foot_half, self.cfg)
 
     def _com_ref(self, com: np.ndarray, diag: dict) -> tuple[np.ndarray, np.ndarray]:
         """The planned COM now, (3,) m and m/s: the plan's horizontal COM (the measured one without a plan) at the
@@ -391,14 +377,19 @@ def prmpc_dbfc_touchdown_posture(env) -> SteppingPolicy:
 
 
 def prmpc_dbfc_estimated(env) -> SteppingPolicy:
-    """The same on the ch. 6 state estimator instead of the privileged state."""
-    return SteppingPolicy(env, SteppingConfig(standing=StandingConfig(state="estimated")))
-
-
-def prmpc_dbfc_feet_ekf(env) -> SteppingPolicy:
-    """The same on the walking issue's feet-extension EKF (6.6; :class:`~hpe_baselines.wbc.state.FeetEKFState`),
-    whose base velocity comes from the loaded feet, instead of the standing estimator's (both feet planted)."""
+    """The same on the robot's sensors through the feet-extension EKF (6.6;
+    :class:`~hpe_baselines.wbc.state.FeetEKFState`). **Decision:** the stepping policy's estimated state is 6.6's
+    estimator, not the standing one: a step lifts a foot, which the standing estimator's model (both feet fixed,
+    the base velocity from both) does not describe, and 6.6 is the thesis's extension for moving feet (the foot
+    positions are states, their process noise set by the load share α). Measured: above the standing estimator
+    in every direction (README)."""
     return SteppingPolicy(env, SteppingConfig(standing=StandingConfig(state="feet_ekf")))
+
+
+def prmpc_dbfc_standing_estimator(env) -> SteppingPolicy:
+    """The same on the standing estimator (ch. 6, :class:`~hpe_baselines.wbc.state.SensorState`: both feet assumed
+    planted for the base velocity), the estimated variant before the twelfth session."""
+    return SteppingPolicy(env, SteppingConfig(standing=StandingConfig(state="estimated")))
 
 
 def prmpc_dbfc_full_feet(env) -> SteppingPolicy:

@@ -250,3 +250,8 @@ def hip(env) -> StandingBalancePolicy:
 def ankle_estimated(env) -> StandingBalancePolicy:
     """Ankle strategy with the COM state from the robot's sensors (StateEstimator, F_{12|2})."""
     return StandingBalancePolicy(env, StandingConfig(strategy="ankle", state="estimated"))
+
+
+def ankle_feet_ekf(env) -> StandingBalancePolicy:
+    """Ankle strategy on the feet-extension EKF (6.6): the stepping policy's estimated state, standing still."""
+    return StandingBalancePolicy(env, StandingConfig(strategy="ankle", state="feet_ekf"))

@@ -81,7 +81,8 @@ class _SensorQV:
         """Base linear velocity from feet that do not slip: weighted least squares of J_b,lin v_lin = −(J v)|_{v_lin
         = 0} over the feet (``weights``: per foot, 0 drops it)."""
         Js = dyn.foot_jacobians(q)
-        J = np.vstack([w * Ji for w, Ji in zip(weights, Js)])
+        rows = [w * Ji for w, Ji in zip(weights, Js) if w != 0.0]  # a dropped foot's rows would be zeros
+        J = rows[0] if len(rows) == 1 else np.vstack(rows)
         Jb = J[:, :3]
         _, x, info = dposv(Jb.T @ Jb, -(Jb.T @ (J @ v)))  # the normal equations: JbᵀJb = Σ wᵢ² I here (well posed)
         return x if info == 0 else np.linalg.lstsq(Jb, -J @ v, rcond=None)[0]
