@@ -92,19 +92,21 @@ def test_the_swing_foot_lands_at_the_height_of_a_foot_on_the_ground():
 def test_a_stalled_ankle_strategy_steps_before_the_capture_point_leaves_the_box():
     """37 N·s at 60°, on the plain COM velocity (``momentum_in_plan=False``, the policy the trigger was found on):
     ξ stops 1 cm behind the toe of the loaded foot, inside the box the unloaded foot carries forward, while the
-    ankle strategy's contact solve misses its wrench. Without the stall trigger no step is planned until ξ leaves
-    the support (after 1.3 s), and on the box support the robot falls; with it the step starts within 0.15 s of
-    the push's end and the robot comes to rest. The default (the momentum-adjusted velocity) does not stall here:
-    its capture point leaves the hull at 1.36 s and two steps recover the push."""
+    ankle strategy's contact solve misses its wrench. Without the triggers inside the support (stall and edge) no
+    step is planned until ξ leaves the support (after 1.3 s), and on the box support the robot falls; with the
+    stall trigger the step starts within 0.15 s of the push's end and the robot comes to rest. With the edge
+    trigger too (the default) that one fires first, as early. The momentum-adjusted velocity without the edge
+    trigger does not stall here: its capture point leaves the hull at 1.36 s and two steps recover the push."""
     plain = {"momentum_in_plan": False}
-    for cfg in (SteppingConfig(stall_residual=None, support_region="box", **plain),
-                SteppingConfig(stall_residual=None, **plain)):
+    for cfg in (SteppingConfig(stall_residual=None, edge_time=None, support_region="box", **plain),
+                SteppingConfig(stall_residual=None, edge_time=None, **plain)):
         env = _env(37.0, 60.0, seconds=4.0)
         log, fell, _ = _run(env, SteppingPolicy(env, cfg))
         starts = [r["time"] for r in log if r["phase"] == "shift"]
         assert not starts or starts[0] > 1.3, starts
         assert fell or cfg.support_region == "hull"
-    for cfg, trigger in ((SteppingConfig(**plain), "stall"), (SteppingConfig(), "capture_point")):
+    for cfg, trigger in ((SteppingConfig(edge_time=None, **plain), "stall"), (SteppingConfig(**plain), "edge"),
+                         (SteppingConfig(), "edge"), (SteppingConfig(edge_time=None), "capture_point")):
         env = _env(37.0, 60.0, seconds=4.0)
         pol = SteppingPolicy(env, cfg)
         triggers: list = []
@@ -112,8 +114,44 @@ def test_a_stalled_ankle_strategy_steps_before_the_capture_point_leaves_the_box(
         start = next(r["time"] for r in log if r["phase"] == "shift")
         first = next(t for t in triggers if t is not None)
         assert not fell and first == trigger and pol.steps >= 1, (first, pol.steps)
-        assert start < (1.25 if trigger == "stall" else 1.4), start
+        assert start < (1.4 if trigger == "capture_point" else 1.25), start
         assert float(np.hypot(*info["com_vel"][:2])) < 0.1, info["com_vel"]
+
+
+@pytest.mark.parametrize("direction", [90.0, 270.0])
+def test_a_capture_point_held_at_the_edge_of_the_support_steps(direction):
+    """35 N·s sideways with at most one step: the ankle strategy holds ξ just inside the loaded foot's outer edge
+    while the unloaded foot slides inward. Without the edge trigger (``edge_time=None``) the step waits until ξ
+    crosses the edge (~1.7 s), the feet by then close together, and the robot falls; with it (the default,
+    0.1 s) the step starts 0.1 s after ξ reached the edge band, and one step brings the robot to rest."""
+    one = {"strategies": ("NS", "LS1", "RS1")}
+    env = _env(35.0, direction)
+    log, fell, _ = _run(env, SteppingPolicy(env, SteppingConfig(edge_time=None, **one)))
+    assert fell and next(r["time"] for r in log if r["phase"] == "shift") > 1.6
+    env = _env(35.0, direction)
+    pol = SteppingPolicy(env, SteppingConfig(**one))
+    log, fell, info = _run(env, pol)
+    start = next(r["time"] for r in log if r["phase"] == "shift")
+    assert not fell and pol.steps == 1 and pol.trigger == "edge" and start < 1.3, (pol.trigger, start)
+    assert float(np.hypot(*info["com_vel"][:2])) < 0.1, info["com_vel"]
+
+
+def test_the_edge_trigger_counts_consecutive_ticks_in_the_band():
+    """``_stalled`` on a scripted violation sequence (m): "edge" after ``edge_time`` of consecutive standing ticks
+    within ``stall_depth`` inside the edge, not before, not after a tick deeper inside, never beyond the
+    trigger margin (that is the capture-point trigger's) and never with ``edge_time=None``."""
+    env = _env(0.0)
+    pol = SteppingPolicy(env)
+    n = round(pol.cfg.edge_time / pol.dt)
+    assert [pol._stalled(-0.01) for _ in range(n)][-2:] == [None, "edge"]
+    pol.reset()
+    out = [pol._stalled(v) for v in [-0.01] * (n - 1) + [-0.03] + [-0.005] * (n - 1)]
+    assert set(out) == {None}  # the deeper tick restarted the count
+    assert pol._stalled(-0.005) == "edge" and pol._stalled(0.01) is None
+    off = SteppingPolicy(env, SteppingConfig(edge_time=None))
+    assert not off.edge_on and {off._stalled(-0.01) for _ in range(2 * n)} == {None}
+    with pytest.raises(ConfigError, match="edge_time"):
+        SteppingConfig(edge_time=0.0)
 
 
 def test_the_trigger_tests_the_capture_point_against_the_hull_of_the_feet():

@@ -59,6 +59,15 @@ class SteppingConfig:
             32.5 N·s, 90°), but the steps it starts fail there while the ankle strategy alone holds them: with
             it the hydraulic maxima at 90°, 135°, 225° and 270° fell 4-7 N·s below the ankle policy's on the same
             adapter (README's stepping section).
+        edge_time: also plan a step (the best feasible stepping strategy, as for a stall) when ξ has stayed inside
+            the support but within ``stall_depth`` (m) of its edge for ``edge_time`` (s) of standing ticks in a row;
+            ``None``: off; on under ``stall_actuations``. **Decision** (not in the thesis): 0.1 s, the push's
+            duration (the first value tried). Traced (270°, 34.06 N·s, seed 2, at most one step): a saturated
+            ankle strategy held ξ 0.2-2.5 cm inside the loaded foot's outer edge for 0.63 s while the unloaded foot
+            slid 16 cm inward and turned 27°; when ξ crossed the edge the feet stood 8.5 cm apart and the step
+            fell (the ankle policy alone fell on the same push). The stall trigger's depth leaves this band to
+            the capture-point trigger, which did not fire. Measured: the one-step row at 270° rose from 33.75 to
+            39.38 N·s (below the ankle policy's 34.38 before), the other maxima of both rows within 0.94 N·s.
         xi_gain: k_ξ of the plan's capture-point tracking.
         cop_lead: the COM tracking reads the plan's COP this far ahead of now (s). A plan re-optimized on every
             tick starts from the current COP (the model's COP state), so read at "now" it gives that COP back
@@ -139,6 +148,7 @@ class SteppingConfig:
     stall_time: float = 0.05
     stall_depth: float = 0.02
     stall_actuations: tuple[str, ...] = ("torque",)
+    edge_time: float | None = 0.1
     xi_gain: float = 1.5
     cop_lead: float = 0.0
     momentum_damping: float = 2.0
@@ -191,6 +201,8 @@ class SteppingConfig:
             check_range("stall_residual", self.stall_residual, 0.0, 1e5, lo_open=True)
         check_range("stall_time", self.stall_time, 0.0, 1.0)
         check_range("stall_depth", self.stall_depth, 0.0, 0.5)
+        if self.edge_time is not None:
+            check_range("edge_time", self.edge_time, 0.0, 5.0, lo_open=True)
         modes = action_modes()
         for name in ("stall_actuations", "momentum_actuations"):
             setattr(self, name, tuple(getattr(self, name)))

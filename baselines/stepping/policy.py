@@ -2,21 +2,20 @@
 the feet unable to hold the capture point.
 
     observation -> state (privileged | estimator)            (the standing policy's, ch. 6)
-                -> trigger: capture point beyond the support, or the ankle strategy stalled inside it
-                   -> Multi-Strategy PR-MPC (4.4): NS / L / R, 1-2 steps
+                -> trigger: capture point beyond the support, held at its edge, or the ankle strategy stalled
+                   inside it -> Multi-Strategy PR-MPC (4.4): NS / L / R, 1-2 steps
                 -> contact phase from the F/T sensors (lift-off, touchdown; early and late)
                 -> COM: the plan's capture point tracked with a clamped COP; swing foot: a quintic to the
                    footstep (re-targeted when a replan moves it)
                 -> force control on the feet in contact with the swing foot's acceleration row (5.34) and a
                    posture row toward the IK pose (7.2.1) -> torque-mode action
 
-With 0.25 s steps (``SteppingConfig.step_time``) it recovers 41-59 N·s in every direction on thesis72 (the ankle
-strategy: 20-34), lands the swing foot within millimetres of the planned footstep and never outputs NaN; the
-README's stepping section has the measured tables and what is still weak.
+The README's stepping section has the measured tables (thesis72: 41-59 N·s with 0.25 s steps, the ankle
+strategy 20-34) and what is still weak.
 
 Phases: ``stand`` (the standing DBFC-VMC ankle policy with the corners of the feet cut from its COP region,
-``SteppingConfig.corner``; pushes it holds never cause a step; a step is also planned when its contact solve
-has missed its wrench for ``stall_time`` with ξ still inside the support box, ``SteppingConfig.stall_residual``),
+``SteppingConfig.corner``; a step is also planned when its contact solve has missed its wrench for ``stall_time``
+with ξ still inside the support, ``stall_residual``, or ξ has stayed at the support's edge for ``edge_time``),
 ``shift`` (double support, the COP moves onto the stance foot), ``swing`` (single support, until the F/T
 touchdown) and ``balance`` (double support on the new feet, capture-point regulation to their centre; a
 new trigger plans again). Replanning at touchdown (4.3.6) by default; ``replan="every_tick"`` re-optimizes
@@ -25,23 +24,12 @@ re-optimized on every tick of the double-support weight shift, before the foot l
 the push is still acting (its end is not observable), and a footstep fixed at the trigger was measured to be
 too short for every push above ~25 N·s; from lift-off to touchdown the footstep is fixed.
 
-**Force controller (decision).** Once a step is planned the torques come from the weighted-objective inverse
-dynamics of 7.3 (:class:`~hpe_baselines.wbc.weighted_id.WeightedInverseDynamics`: one QP over q̈, τ and the
-stance wrenches, with the stance contact, friction, COP and torque limits as constraints) rather than from
-DBFC's fixed-wrench pseudo-inverse (5.6.5). DBFC distributes the COM wrench first and cannot trade the torso,
-COM and swing tasks against each other on one foot; measured, the DBFC version pitched the torso or slid the
-stance foot after every step and recovered nothing beyond the ankle strategy, while this QP stands on one foot
-with the swing foot on its trajectory to the millimetre. Same tasks as 5.6.5: the COM (5.33's role), the
-torso (5.25), the swing foot (5.34), a joint posture (5.24's role, toward the IK reference of 7.2.1).
+**Force controller (decision):** the weighted-objective inverse dynamics of 7.3 rather than DBFC's pseudo-inverse
+(:mod:`hpe_baselines.stepping.tasks` says why and what was measured).
 
-**Angular momentum (8.1's missing piece, an option).** A push high on the torso gives the body centroidal
-angular momentum L that PR-MPC's point mass does not see. Two uses, each switchable: the force controller
-damps it, Ḣ_des = −K_H L (``momentum_damping``, on by default); and the policy can read the momentum-adjusted
-COM velocity ẋ + κ L_y / (m z), ẏ − κ L_x / (m z) in place of the plain one, for the trigger, PR-MPC's start
-and the plan's tracking alike (stopping the body's rotation with ground moments hands that momentum to the
-COM: with ground force m g at the COP p and moment τ about the COM, m z ẍ = m g (x − p) − τ_y and L̇_y = τ_y, so
-d/dt (ẋ + L_y/(m z)) = ω² (x − p) whatever τ is; ``momentum_in_plan``, on by default;
-``prmpc_dbfc_damping_only`` without it). See the README for the measured rows.
+**Angular momentum (8.1's missing piece, an option):** the force controller damps the centroidal angular momentum
+(``momentum_damping``), and the policy reads the momentum-adjusted COM velocity (``momentum_in_plan``;
+:mod:`hpe_baselines.stepping.momentum`). See the README for the measured rows.
 """
 
 from __future__ import annotations
@@ -55,6 +43,7 @@ from hpe_baselines.mpc import PRMPCConfig, lipm_state
 from hpe_baselines.mpc.multi_strategy import MultiStrategyPRMPC
 from hpe_baselines.mpc.plan import MPCPlan
 from hpe_baselines.stepping.config import SteppingConfig
+from hpe_baselines.stepping.momentum import momentum_velocity
 from hpe_baselines.stepping.support import lowest_corner, support_box, support_violation
 from hpe_baselines.stepping.tasks import StepTasks
 from hpe_baselines.stepping.tracking import track_capture_point
@@ -88,6 +77,8 @@ class SteppingPolicy:
         actuation = getattr(u, "actuation", u.action_mode)
         #: the stall trigger is on under this env's actuation (``SteppingConfig.stall_actuations``)
         self.stall_on = self.cfg.stall_residual is not None and actuation in self.cfg.stall_actuations
+        #: and the edge trigger (``SteppingConfig.edge_time``), under the same actuations
+        self.edge_on = self.cfg.edge_time is not None and actuation in self.cfg.stall_actuations
         #: the momentum-adjusted COM velocity is read under it (``momentum_in_plan``, ``momentum_actuations``)
         self.momentum_on = self.cfg.momentum_in_plan and actuation in self.cfg.momentum_actuations
         p = simple_params(u.desc.params)
@@ -120,22 +111,16 @@ class SteppingPolicy:
         self.last: dict = {}
         self._started = False
         self._t_touch = 0.0
-        self._stall_ticks = 0
-        #: what started the latest plan: ``"capture_point"`` (ξ left the support box), ``"liftoff"``, ``"stall"``
-        #: (the ankle strategy's contact solve stalled) or ``"touchdown"`` (ξ outside the new feet); None before
+        self._stall_ticks = self._edge_ticks = 0
+        #: what started the latest plan: ``"capture_point"`` (ξ left the support), ``"liftoff"``, ``"stall"`` (the
+        #: ankle strategy's contact solve stalled), ``"edge"`` (ξ held at the support's edge) or ``"touchdown"``
+        #: (ξ outside the new feet); None before
         self.trigger: str | None = None
 
     # -- decisions --------------------------------------------------------------------------------------
     def _support_violation(self, d, xi: np.ndarray, feet=(0, 1)) -> float:
         """ξ's distance (m) outside the feet's base of support (``SteppingConfig.support_region``; negative inside)."""
         return support_violation(d.foot_pos, xi, feet, self.foot_half, self.cfg.support_region)
-
-    def _momentum_velocity(self, d, height: float) -> np.ndarray:
-        """κ (L_y, −L_x) / (m z), m/s, world frame, z = ``height`` of the COM above the soles (m): what removing the
-        centroidal angular momentum L (N·m·s, about the COM) with ground moments adds to the COM velocity (module
-        doc; κ = ``momentum_gain``)."""
-        L = d.h[3:]
-        return (self.cfg.momentum_gain / (d.mass * max(height, 0.05))) * np.array([L[1], -L[0]])
 
     def _replan(self, d, com, com_vel, cop, trigger: str, step: bool = False) -> None:
         """Multi-Strategy PR-MPC from the current state and feet. A step: ``shift``; no step: stay. ``step``: the
@@ -177,18 +162,23 @@ class SteppingPolicy:
             if self.traj is not None:
                 self.traj = self.traj.retarget(self.t, np.array([*new.footsteps[0], self.traj.end[2]]))
 
-    def _stalled(self, violation: float) -> bool:
-        """Count this standing tick and say whether the contact solve (5.11) has missed the wrench its COM and
+    def _stalled(self, violation: float) -> str | None:
+        """Count this standing tick; ``"stall"`` when the contact solve (5.11) has missed the wrench its COM and
         torso tasks ask for by more than ``stall_residual`` (‖K F − u‖∞, N or N·m) on every tick of the last
         ``stall_time`` while ξ is more than ``stall_depth`` inside the support (``violation``: ξ's distance
-        outside it, m): the ankle strategy is failing where the capture-point trigger does not see it."""
-        c = self.cfg
-        if not self.stall_on or c.stall_residual is None:
-            return False
-        last = self.last
-        missed = last.get("contact_solve") == "least_squares" and last.get("residual", 0.0) > c.stall_residual
-        self._stall_ticks = self._stall_ticks + 1 if missed else 0
-        return self._stall_ticks * self.dt >= c.stall_time - 1e-9 and violation < -c.stall_depth
+        outside it, m), ``"edge"`` when ξ has stayed inside it but within ``stall_depth`` of its edge for
+        ``edge_time``: the ankle strategy is failing where the capture-point trigger does not see it. Else None."""
+        c, last = self.cfg, self.last
+        if self.edge_on and c.edge_time is not None:
+            self._edge_ticks = self._edge_ticks + 1 if violation > -c.stall_depth else 0
+        if self.stall_on and c.stall_residual is not None:
+            missed = last.get("contact_solve") == "least_squares" and last.get("residual", 0.0) > c.stall_residual
+            self._stall_ticks = self._stall_ticks + 1 if missed else 0
+        if self.edge_on and c.edge_time is not None and self._edge_ticks * self.dt >= c.edge_time - 1e-9 \
+                and violation <= c.trigger_margin:
+            return "edge"
+        stalled = self.stall_on and self._stall_ticks * self.dt >= c.stall_time - 1e-9 and violation < -c.stall_depth
+        return "stall" if stalled else None
 
     def _controller(self, strategy: str):
         """The PR-MPC that re-optimizes the plan of ``strategy``."""
@@ -210,11 +200,12 @@ class SteppingPolicy:
         lifted = self.cfg.liftoff_trigger and not all(ev.contact)  # a foot stood on left the ground (F/T)
         violation = self._support_violation(d, xi)
         beyond = violation > self.cfg.trigger_margin
-        stalled = self.phase == "stand" and self._stalled(violation)
+        stalled = self._stalled(violation) if self.phase == "stand" else None
         if self.phase in ("stand", "balance") and (lifted or beyond or stalled):
             cop = s.last.get("cop_des", com[:2]) if self.phase == "stand" else self.last.get("cop_des", com[:2])
-            trigger = "capture_point" if beyond else "liftoff" if lifted else "stall"
-            self._replan(d, com, com_vel, cop, trigger, step=trigger == "stall")
+            trigger = "capture_point" if beyond else "liftoff" if lifted else stalled
+            assert trigger is not None
+            self._replan(d, com, com_vel, cop, trigger, step=trigger in ("stall", "edge"))
         elif self.phase == "shift" or (self.phase == "swing" and self.cfg.replan == "every_tick"):
             self._reoptimize(d, com, com_vel)
 
@@ -239,7 +230,7 @@ class SteppingPolicy:
             com[:2], com_vel[:2] = st.com, st.com_vel
         height = com[2] - d.feet_mid[2]
         if self.momentum_on:  # one effective velocity for the trigger, the plan and its tracking
-            com_vel[:2] += self._momentum_velocity(d, height)
+            com_vel[:2] += momentum_velocity(d.h[3:], d.mass, height, self.cfg.momentum_gain)
         ev = self.contact.update(obs)
         t_state = time.perf_counter()
         xi = capture_point(com[:2], com_vel[:2], lipm_omega(height))

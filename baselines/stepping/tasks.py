@@ -14,6 +14,15 @@ Per tick, given the desired COM acceleration and the feet in contact:
   ``hip_yaw_weight`` the hip-yaw joints instead toward home at that weight (the free pelvis is otherwise the
   force controller's yaw reaction wheel).
 
+**Decision.** Once a step is planned the torques come from the weighted-objective inverse
+dynamics of 7.3 (:class:`~hpe_baselines.wbc.weighted_id.WeightedInverseDynamics`: one QP over q̈, τ and the
+stance wrenches, with the stance contact, friction, COP and torque limits as constraints) rather than from
+DBFC's fixed-wrench pseudo-inverse (5.6.5). DBFC distributes the COM wrench first and cannot trade the torso,
+COM and swing tasks against each other on one foot; measured, the DBFC version pitched the torso or slid the
+stance foot after every step and recovered nothing beyond the ankle strategy, while this QP stands on one foot
+with the swing foot on its trajectory to the millimetre. Same tasks as 5.6.5: the COM (5.33's role), the
+torso (5.25), the swing foot (5.34), a joint posture (5.24's role, toward the IK reference of 7.2.1).
+
 Output: τ (N·m) within the torque limits; never NaN (a failed QP returns its last good solution, flagged in
 ``diag["wid_ok"]``, and the joint posture PD alone before any success).
 """

@@ -20,12 +20,12 @@ def walking_stepping(standing: StandingConfig | None = None) -> SteppingConfig:
     better). The legs' posture reference stays at their touchdown angles (``leg_posture="touchdown"``): the IK
     posture of the stepping policy costs ~200 µs a tick, and the walker's tick, re-planned every tick, has no
     room for it under 1 ms. The feet's COP regions keep their corners (``corner=2``), a stalled ankle
-    strategy plans no step (``stall_residual=None``), the capture point is tested against the feet's
+    strategy plans no step (``stall_residual=None``, ``edge_time=None``), the capture point is tested against the feet's
     bounding box (``support_region="box"``) and read from the plain COM velocity (``momentum_in_plan=False``), and
     an F/T touchdown needs no kinematic check (``touchdown_clearance=None``): the walking tables were measured so,
     before the stepping policy gained them."""
     return SteppingConfig(standing=standing or StandingConfig(), replan="every_tick", cop_lead=0.005,
-                          hip_yaw_weight=10.0, leg_posture="touchdown", corner=2.0, stall_residual=None,
+                          hip_yaw_weight=10.0, leg_posture="touchdown", corner=2.0, stall_residual=None, edge_time=None,
                           support_region="box", momentum_in_plan=False, touchdown_clearance=None)
 
 
