@@ -123,7 +123,8 @@ def test_a_capture_point_held_at_the_edge_of_the_support_steps(direction):
     """35 N·s sideways with at most one step: the ankle strategy holds ξ just inside the loaded foot's outer edge
     while the unloaded foot slides inward. Without the edge trigger (``edge_time=None``) the step waits until ξ
     crosses the edge (~1.7 s), the feet by then close together, and the robot falls; with it (the default,
-    0.1 s) the step starts 0.1 s after ξ reached the edge band, and one step brings the robot to rest."""
+    0.1 s) the step starts 0.1 s after ξ reached the edge band, the foot nearest ξ swinging, and one step brings
+    the robot to rest."""
     one = {"strategies": ("NS", "LS1", "RS1")}
     env = _env(35.0, direction)
     log, fell, _ = _run(env, SteppingPolicy(env, SteppingConfig(edge_time=None, **one)))
@@ -131,8 +132,9 @@ def test_a_capture_point_held_at_the_edge_of_the_support_steps(direction):
     env = _env(35.0, direction)
     pol = SteppingPolicy(env, SteppingConfig(**one))
     log, fell, info = _run(env, pol)
-    start = next(r["time"] for r in log if r["phase"] == "shift")
+    start, strategy = next((r["time"], r["strategy"]) for r in log if r["phase"] == "shift")
     assert not fell and pol.steps == 1 and pol.trigger == "edge" and start < 1.3, (pol.trigger, start)
+    assert strategy == ("LS1" if direction == 90.0 else "RS1")  # the loaded foot, nearest ξ, steps out
     assert float(np.hypot(*info["com_vel"][:2])) < 0.1, info["com_vel"]
 
 

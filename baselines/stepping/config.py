@@ -59,15 +59,17 @@ class SteppingConfig:
             32.5 N·s, 90°), but the steps it starts fail there while the ankle strategy alone holds them: with
             it the hydraulic maxima at 90°, 135°, 225° and 270° fell 4-7 N·s below the ankle policy's on the same
             adapter (README's stepping section).
-        edge_time: also plan a step (the best feasible stepping strategy, as for a stall) when ξ has stayed inside
-            the support but within ``stall_depth`` (m) of its edge for ``edge_time`` (s) of standing ticks in a row;
-            ``None``: off; on under ``stall_actuations``. **Decision** (not in the thesis): 0.1 s, the push's
-            duration (the first value tried). Traced (270°, 34.06 N·s, seed 2, at most one step): a saturated
-            ankle strategy held ξ 0.2-2.5 cm inside the loaded foot's outer edge for 0.63 s while the unloaded foot
-            slid 16 cm inward and turned 27°; when ξ crossed the edge the feet stood 8.5 cm apart and the step
-            fell (the ankle policy alone fell on the same push). The stall trigger's depth leaves this band to
-            the capture-point trigger, which did not fire. Measured: the one-step row at 270° rose from 33.75 to
-            39.38 N·s (below the ankle policy's 34.38 before), the other maxima of both rows within 0.94 N·s.
+        edge_time: also plan a step when ξ has stayed inside the support but within ``stall_depth`` (m) of its
+            edge for ``edge_time`` (s) of standing ticks in a row: the best feasible strategy that swings the foot
+            nearest ξ first; ``None``: off; on under ``stall_actuations``. **Decision** (not in the thesis): 0.1
+            s, the push's duration (the first value tried). Traced (270°, 34.06 N·s, seed 2, at most one step):
+            a saturated ankle strategy held ξ 0.2-2.5 cm inside the loaded foot's outer edge for 0.63 s while the
+            unloaded foot slid 16 cm inward and turned 27°; when ξ crossed the edge the feet stood 8.5 cm apart
+            and the step fell (the ankle policy alone fell on the same push). The stall trigger's depth leaves this
+            band to the capture-point trigger, which did not fire. The foot: the best stepping plan there (as for
+            a stall) swung the inner, unloaded foot first and fell where the capture-point trigger, 28 ms later,
+            stepped out with the loaded one (no momentum handling, 40 N·s at 90°, seed 1; that row lost 7.5 N·s
+            sideways); PR-MPC itself, left to choose, kept the no-step strategy at the edge.
         xi_gain: k_ξ of the plan's capture-point tracking.
         cop_lead: the COM tracking reads the plan's COP this far ahead of now (s). A plan re-optimized on every
             tick starts from the current COP (the model's COP state), so read at "now" it gives that COP back

@@ -122,14 +122,18 @@ class SteppingPolicy:
         """ξ's distance (m) outside the feet's base of support (``SteppingConfig.support_region``; negative inside)."""
         return support_violation(d.foot_pos, xi, feet, self.foot_half, self.cfg.support_region)
 
-    def _replan(self, d, com, com_vel, cop, trigger: str, step: bool = False) -> None:
+    def _replan(self, d, com, com_vel, cop, trigger: str, step: bool = False, first: str | None = None) -> None:
         """Multi-Strategy PR-MPC from the current state and feet. A step: ``shift``; no step: stay. ``step``: the
-        best feasible stepping strategy even where the no-step one costs less (a stalled ankle strategy)."""
+        best feasible stepping strategy even where the no-step one costs less (a stalled ankle strategy);
+        ``first``: the best feasible one that swings that foot first (``"left"``/``"right"``; the edge trigger)."""
         lo, hi = support_box(d.foot_pos, (0, 1), self.foot_half)
         plan = self.mpc.plan(lipm_state(com[:2], com_vel[:2], np.clip(cop, lo, hi)), tuple(d.foot_pos[0, :2]),
                              tuple(d.foot_pos[1, :2]))
-        if step and plan.strategy == "NS":
-            steps = [p for name, p in self.mpc.last_plans.items() if name != "NS" and p.ok and len(p.footsteps)]
+        if (step and plan.strategy == "NS") or first is not None:
+            steps = [p for name, p in self.mpc.last_plans.items() if name != "NS" and p.ok and len(p.footsteps)
+                     and first in (None, p.footstep_feet[0])]
+            if first is not None and not steps:
+                return
             plan = min(steps, key=lambda p: p.cost) if steps else plan
         if plan.strategy != "NS" and len(plan.footsteps):
             self.trigger = trigger
@@ -139,9 +143,8 @@ class SteppingPolicy:
                 self.tasks.start(d)
 
     def _reoptimize(self, d, com, com_vel) -> None:
-        """The chosen strategy again, from now (the manoeuvre time kept): every tick of the weight shift, while
-        the footstep is not yet committed, and with ``replan="every_tick"`` every tick of the swing too (the
-        swing foot re-targeted)."""
+        """The chosen strategy again, from now (the manoeuvre time kept): every tick of the weight shift, and with
+        ``replan="every_tick"`` every tick of the swing too (the swing foot re-targeted)."""
         plan = self.plan_
         assert plan is not None and self.swing_foot is not None
         mpc = self._controller(plan.strategy)
@@ -205,7 +208,9 @@ class SteppingPolicy:
             cop = s.last.get("cop_des", com[:2]) if self.phase == "stand" else self.last.get("cop_des", com[:2])
             trigger = "capture_point" if beyond else "liftoff" if lifted else stalled
             assert trigger is not None
-            self._replan(d, com, com_vel, cop, trigger, step=trigger in ("stall", "edge"))
+            near = SIDES[int(np.argmin(np.linalg.norm(d.foot_pos[:, :2] - xi, axis=1)))]  # ξ at its edge: it steps
+            first = near if trigger == "edge" else None
+            self._replan(d, com, com_vel, cop, trigger, step=trigger == "stall", first=first)
         elif self.phase == "shift" or (self.phase == "swing" and self.cfg.replan == "every_tick"):
             self._reoptimize(d, com, com_vel)
 
