@@ -208,8 +208,8 @@ class SteppingPolicy:
             cop = s.last.get("cop_des", com[:2]) if self.phase == "stand" else self.last.get("cop_des", com[:2])
             trigger = "capture_point" if beyond else "liftoff" if lifted else stalled
             assert trigger is not None
-            near = SIDES[int(np.argmin(np.linalg.norm(d.foot_pos[:, :2] - xi, axis=1)))]  # ξ at its edge: it steps
-            first = near if trigger == "edge" else None
+            # ξ held at one foot's edge: that foot steps first
+            first = SIDES[int(np.argmin(np.linalg.norm(d.foot_pos[:, :2] - xi, axis=1)))] if trigger == "edge" else None
             self._replan(d, com, com_vel, cop, trigger, step=trigger == "stall", first=first)
         elif self.phase == "shift" or (self.phase == "swing" and self.cfg.replan == "every_tick"):
             self._reoptimize(d, com, com_vel)
