@@ -273,3 +273,43 @@ def test_foothold_log_counts_steps_not_bounces_or_scuffs():
     assert [round(f[2], 3) for f in log.footholds] == [0.0, 0.15, 0.31, 0.45]
     s = gait_statistics(log.footholds, 0.0, 0.0)
     assert s["alternating"] and s["step_length"] == pytest.approx(0.45 / 3)
+
+
+@pytest.mark.parametrize("period", [1, 4])
+def test_the_walking_plan_is_re_optimized_every_replan_period_ticks(period):
+    """``SteppingConfig.replan_period``: between re-optimizations the plan object stays the same; it changes only
+    on ticks whose manoeuvre tick count is a multiple of the period, or when a new step's plan starts (count 0)."""
+    import dataclasses
+
+    from hpe_baselines.walking.config import walking_stepping
+
+    env = gym.make("HumanoidPush/Walk-v0", model="thesis72", push={"enabled": False}, command_speed_range=(0.4, 0.4))
+    pol = WalkingPolicy(env, WalkingConfig(stepping=dataclasses.replace(walking_stepping(), replan_period=period)))
+    obs, _ = env.reset(seed=0)
+    prev, counts = None, {"kept": 0, "reoptimized": 0}
+    for _ in range(int(2.0 / 0.0025)):
+        a, _ = pol.predict(obs)
+        obs, _, term, _, _ = env.step(a)
+        assert not term
+        if pol.plan_ is not None and prev is not None and pol.phase in ("shift", "swing"):
+            k = round((pol.t - pol.dt - pol.t0) / pol.dt)  # this tick's count within its manoeuvre
+            if pol.plan_ is prev:
+                counts["kept"] += 1
+            elif k > 0:
+                assert k % period == 0, (k, period)
+                counts["reoptimized"] += 1
+        prev = pol.plan_
+    assert pol.walk_steps >= 3
+    assert counts["reoptimized"] > 0
+    if period == 1:
+        assert counts["kept"] <= 0.02 * counts["reoptimized"]  # a failed re-optimization keeps the plan
+    else:
+        assert counts["kept"] >= 2 * counts["reoptimized"]  # three of every four ticks keep it
+
+
+def test_replan_period_errors():
+    from hpe_baselines.stepping.config import SteppingConfig
+
+    for bad in (0, 101, 2.0, True):
+        with pytest.raises(ConfigError, match=r"replan_period=.* must be an int in \[1, 100\]"):
+            SteppingConfig(replan_period=bad)

@@ -34,6 +34,9 @@ class SteppingConfig:
         mpc: other PRMPCConfig overrides (shift_time, weights, ...).
         replan: ``"touchdown"`` (4.3.6) or ``"every_tick"`` (the chosen strategy re-optimized every swing tick,
             the swing foot re-targeted).
+        replan_period: re-optimize the chosen strategy (weight shift; swing with ``"every_tick"``) on every
+            ``replan_period``-th control tick of its manoeuvre (counted from the plan's start; 1: every tick), the
+            plan of the last re-optimization tracked in between.
         replan_at_touchdown: plan again at every touchdown even when the capture point is inside the new
             support (otherwise only when it is outside).
         liftoff_trigger: also plan when the F/T sensors report a foot off the ground while standing (the robot
@@ -143,6 +146,7 @@ class SteppingConfig:
     step_time: float = 0.25
     mpc: dict = field(default_factory=dict)
     replan: str = "touchdown"
+    replan_period: int = 1
     replan_at_touchdown: bool = False
     liftoff_trigger: bool = False
     trigger_margin: float = 0.0
@@ -189,6 +193,9 @@ class SteppingConfig:
         if bad:
             raise ConfigError(f"mpc has unknown keys {sorted(bad)}; allowed {sorted(fields)}")
         check_choice("replan", self.replan, ("touchdown", "every_tick"))
+        if not isinstance(self.replan_period, int) or isinstance(self.replan_period, bool) \
+                or not 1 <= self.replan_period <= 100:
+            raise ConfigError(f"replan_period={self.replan_period!r} must be an int in [1, 100] (control ticks)")
         check_choice("support_region", self.support_region, ("hull", "box"))
         check_choice("leg_posture", self.leg_posture, ("touchdown", "ik"))
         check_range("step_time", self.step_time, 0.05, 2.0)

@@ -211,7 +211,8 @@ class SteppingPolicy:
             # ξ held at one foot's edge: that foot steps first
             first = SIDES[int(np.argmin(np.linalg.norm(d.foot_pos[:, :2] - xi, axis=1)))] if trigger == "edge" else None
             self._replan(d, com, com_vel, cop, trigger, step=trigger == "stall", first=first)
-        elif self.phase == "shift" or (self.phase == "swing" and self.cfg.replan == "every_tick"):
+        elif (self.phase == "shift" or (self.phase == "swing" and self.cfg.replan == "every_tick")) \
+                and round((self.t - self.t0) / self.dt) % self.cfg.replan_period == 0:
             self._reoptimize(d, com, com_vel)
 
     # -- one tick -------------------------------------------------------------------------------------
