@@ -5,8 +5,9 @@
 thesis72 Walk-v0 at 0.4 m/s, no pushes. A warm-up walk of ``--warmup`` seconds first (its ticks build the walking
 PR-MPC's phase QPs on first use, 4.3.4; their cost is reported as the warm-up's p99), then ``--ticks`` ticks
 measured: state (Pinocchio update + F/T contact; with the estimator, the feet EKF), plan (the walking PR-MPC's
-re-optimization, every tick), force (COM tracking, swing row, weighted-objective ID), the whole ``predict`` and
-the env step. One process, one core; median and p99 in µs.
+re-optimization, every ``replan_period``-th tick), force (COM tracking, swing row, weighted-objective ID), the
+whole ``predict`` (also split into the ticks with a new plan, re-optimized or a new step's, and the others)
+and the env step. One process, one core; median and p99 in µs.
 """
 
 from __future__ import annotations
@@ -23,6 +24,17 @@ from hpe_baselines.walking import policy as walking
 PARTS = {"state": "state", "plan": "plan", "force": "force"}
 
 
+class NewPlan:
+    """Probe: whether this tick's predict re-optimized or replaced the walking plan (a new ``plan_`` object)."""
+
+    def __init__(self):
+        self.last = None
+
+    def __call__(self, pol) -> bool:
+        new, self.last = pol.plan_ is not self.last, pol.plan_
+        return new
+
+
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--ticks", type=int, default=4000)
@@ -32,14 +44,19 @@ def main() -> None:
     warm = round(args.warmup / 0.0025)
     env = gym.make("HumanoidPush/Walk-v0", model="thesis72", push={"enabled": False},
                    command_speed_range=(0.4, 0.4), episode_length_s=(warm + args.ticks) * 0.0025 + 1.0)
-    times = run(getattr(walking, args.policy), args.ticks, PARTS, env=env, warmup=warm)
+    times = run(getattr(walking, args.policy), args.ticks, PARTS, env=env, warmup=warm, probe=NewPlan())
     labels = {"predict": "predict (whole tick)", "env step": "env step (same run)",
               "warm-up": "warm-up ticks (phase QPs built)"}
     print(f"| {args.policy} | part | median (µs) | p99 (µs) |")
     print("|---|---|---|---|")
-    for key in (*PARTS.values(), "predict", "env step", "warm-up"):
+    reopt = times["probe"]
+    times["re-optimizing"], times["other"] = times["predict"][reopt], times["predict"][~reopt]
+    labels["re-optimizing"] = f"predict, ticks with a new plan ({reopt.mean():.0%} of them)"
+    labels["other"] = "predict, the other ticks"
+    for key in (*PARTS.values(), "predict", "re-optimizing", "other", "env step", "warm-up"):
         ts = times[key]
-        print(f"| | {labels.get(key, key)} | {np.median(ts) * 1e6:.0f} | {np.percentile(ts, 99) * 1e6:.0f} |")
+        if len(ts):
+            print(f"| | {labels.get(key, key)} | {np.median(ts) * 1e6:.0f} | {np.percentile(ts, 99) * 1e6:.0f} |")
 
 
 if __name__ == "__main__":

@@ -32,22 +32,25 @@ def _env(impulse: float = 15.0, seconds: float = 60.0):
 
 
 def run(make_policy, ticks: int, parts: dict[str, str] | None = None, impulse: float = 15.0,
-        seconds: float = 60.0, env=None, warmup: int = 0) -> dict[str, np.ndarray]:
+        seconds: float = 60.0, env=None, warmup: int = 0, probe=None) -> dict[str, np.ndarray]:
     """Drive ``warmup`` + ``ticks`` control ticks (resetting with the same seed after a fall or the episode end);
     times of predict, env step and each ``last["timing"]`` part (s) over the last ``ticks``, and of the warm-up
     ticks' predict under ``"warm-up"``. ``env``: a made env (default: thesis72 Stand-v0 with one forward push of
-    ``impulse`` N·s at 0.5 s, ``seconds`` long)."""
+    ``impulse`` N·s at 0.5 s, ``seconds`` long). ``probe(policy) -> bool``, called after each predict: its
+    values over the measured ticks under ``"probe"``."""
     parts = STANDING_PARTS if parts is None else parts
     env = _env(impulse, seconds) if env is None else env
     pol = make_policy(env)
     obs, _ = env.reset(seed=0)
-    rows, total, step, warm = [], [], [], []
+    rows, total, step, warm, probed = [], [], [], [], []
     for k in range(warmup + ticks):
         if k == warmup:
-            warm, rows, total, step = total, [], [], []
+            warm, rows, total, step, probed = total, [], [], [], []
         t0 = time.perf_counter()
         a, _ = pol.predict(obs)
         t1 = time.perf_counter()
+        if probe is not None:
+            probed.append(probe(pol))
         obs, _, term, trunc, _ = env.step(a)
         step.append(time.perf_counter() - t1)
         total.append(t1 - t0)
@@ -59,6 +62,8 @@ def run(make_policy, ticks: int, parts: dict[str, str] | None = None, impulse: f
     out = {"predict": np.array(total), "env step": np.array(step)}
     if warmup:
         out["warm-up"] = np.array(warm)
+    if probe is not None:
+        out["probe"] = np.array(probed, dtype=bool)
     if rows:
         r = np.array(rows)
         out.update({label: r[:, i] for i, label in enumerate(parts.values())})
