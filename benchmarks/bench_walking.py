@@ -1,6 +1,7 @@
 """Cost per control tick of the PR-MPC walking policy, by stage, beside an env step of the same run.
 
     python benchmarks/bench_walking.py [--ticks 4000] [--policy prmpc_walk|prmpc_walk_estimated]
+                                       [--replan-periods 1 4]
 
 thesis72 Walk-v0 at 0.4 m/s, no pushes. A warm-up walk of ``--warmup`` seconds first (its ticks build the walking
 PR-MPC's phase QPs on first use, 4.3.4; their cost is reported as the warm-up's p99), then ``--ticks`` ticks
@@ -13,6 +14,7 @@ and the env step. One process, one core; median and p99 in µs.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 
 import gymnasium as gym
 import numpy as np
@@ -20,6 +22,7 @@ from bench_wbc import run
 
 import humanoid_push_envs  # noqa: F401
 from hpe_baselines.walking import policy as walking
+from hpe_baselines.walking.policy import WalkingPolicy
 
 PARTS = {"state": "state", "plan": "plan", "force": "force"}
 
@@ -35,28 +38,43 @@ class NewPlan:
         return new
 
 
+def with_period(name: str, period: int | None):
+    """The walking factory ``name`` with its ``SteppingConfig.replan_period`` set to ``period`` (None: as is)."""
+    def make(env) -> WalkingPolicy:
+        pol = getattr(walking, name)(env)
+        if period is None:
+            return pol
+        step = dataclasses.replace(pol.wcfg.stepping, replan_period=period)
+        return WalkingPolicy(env, dataclasses.replace(pol.wcfg, stepping=step))
+    return make
+
+
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--ticks", type=int, default=4000)
     ap.add_argument("--warmup", type=float, default=2.0)
     ap.add_argument("--policy", default="prmpc_walk", choices=("prmpc_walk", "prmpc_walk_estimated"))
+    ap.add_argument("--replan-periods", type=int, nargs="+", default=None,
+                    help="time the policy with each of these replan_period values, one after another in this run")
     args = ap.parse_args()
     warm = round(args.warmup / 0.0025)
-    env = gym.make("HumanoidPush/Walk-v0", model="thesis72", push={"enabled": False},
-                   command_speed_range=(0.4, 0.4), episode_length_s=(warm + args.ticks) * 0.0025 + 1.0)
-    times = run(getattr(walking, args.policy), args.ticks, PARTS, env=env, warmup=warm, probe=NewPlan())
     labels = {"predict": "predict (whole tick)", "env step": "env step (same run)",
-              "warm-up": "warm-up ticks (phase QPs built)"}
-    print(f"| {args.policy} | part | median (µs) | p99 (µs) |")
+              "warm-up": "warm-up ticks (phase QPs built)", "other": "predict, the other ticks"}
+    print("| policy | part | median (µs) | p99 (µs) |")
     print("|---|---|---|---|")
-    reopt = times["probe"]
-    times["re-optimizing"], times["other"] = times["predict"][reopt], times["predict"][~reopt]
-    labels["re-optimizing"] = f"predict, ticks with a new plan ({reopt.mean():.0%} of them)"
-    labels["other"] = "predict, the other ticks"
-    for key in (*PARTS.values(), "predict", "re-optimizing", "other", "env step", "warm-up"):
-        ts = times[key]
-        if len(ts):
-            print(f"| | {labels.get(key, key)} | {np.median(ts) * 1e6:.0f} | {np.percentile(ts, 99) * 1e6:.0f} |")
+    for period in args.replan_periods or [None]:
+        env = gym.make("HumanoidPush/Walk-v0", model="thesis72", push={"enabled": False},
+                       command_speed_range=(0.4, 0.4), episode_length_s=(warm + args.ticks) * 0.0025 + 1.0)
+        times = run(with_period(args.policy, period), args.ticks, PARTS, env=env, warmup=warm, probe=NewPlan())
+        reopt = times["probe"]
+        times["re-optimizing"], times["other"] = times["predict"][reopt], times["predict"][~reopt]
+        labels["re-optimizing"] = f"predict, ticks with a new plan ({reopt.mean():.0%} of them)"
+        name = args.policy if period is None else f"{args.policy}, replan_period={period}"
+        for key in (*PARTS.values(), "predict", "re-optimizing", "other", "env step", "warm-up"):
+            ts = times[key]
+            if len(ts):
+                print(f"| {name} | {labels.get(key, key)} | {np.median(ts) * 1e6:.0f} | "
+                      f"{np.percentile(ts, 99) * 1e6:.0f} |")
 
 
 if __name__ == "__main__":
