@@ -49,10 +49,10 @@ def run(make_policy, ticks: int, parts: dict[str, str] | None = None, impulse: f
         t0 = time.perf_counter()
         a, _ = pol.predict(obs)
         t1 = time.perf_counter()
-        if probe is not None:
-            probed.append(probe(pol))
         obs, _, term, trunc, _ = env.step(a)
         step.append(time.perf_counter() - t1)
+        if probe is not None:  # outside both timed spans
+            probed.append(probe(pol))
         total.append(t1 - t0)
         if hasattr(pol, "last"):
             rows.append([pol.last["timing"][k] for k in parts])

@@ -2,13 +2,16 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import gymnasium as gym
 import numpy as np
 import pytest
 
 from hpe_baselines.estimation.feet import IVX, IVY
 from hpe_baselines.mpc import PRMPC, PRMPCConfig, lipm_state
-from hpe_baselines.walking.config import WalkingConfig
+from hpe_baselines.stepping.config import SteppingConfig
+from hpe_baselines.walking.config import WalkingConfig, walking_stepping
 from hpe_baselines.walking.policy import WalkingPolicy, prmpc_walk
 from humanoid_push_envs.core.errors import ConfigError
 from humanoid_push_envs.evaluation.walking import gait_statistics, run_walk
@@ -279,10 +282,6 @@ def test_foothold_log_counts_steps_not_bounces_or_scuffs():
 def test_the_walking_plan_is_re_optimized_every_replan_period_ticks(period):
     """``SteppingConfig.replan_period``: between re-optimizations the plan object stays the same; it changes only
     on ticks whose manoeuvre tick count is a multiple of the period, or when a new step's plan starts (count 0)."""
-    import dataclasses
-
-    from hpe_baselines.walking.config import walking_stepping
-
     env = gym.make("HumanoidPush/Walk-v0", model="thesis72", push={"enabled": False}, command_speed_range=(0.4, 0.4))
     pol = WalkingPolicy(env, WalkingConfig(stepping=dataclasses.replace(walking_stepping(), replan_period=period)))
     obs, _ = env.reset(seed=0)
@@ -308,8 +307,6 @@ def test_the_walking_plan_is_re_optimized_every_replan_period_ticks(period):
 
 
 def test_replan_period_errors():
-    from hpe_baselines.stepping.config import SteppingConfig
-
     for bad in (0, 101, 2.0, True):
         with pytest.raises(ConfigError, match=r"replan_period=.* must be an int in \[1, 100\]"):
             SteppingConfig(replan_period=bad)
