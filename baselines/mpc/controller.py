@@ -30,7 +30,9 @@ from humanoid_push_envs.models.simple import SimpleModelParams, simple_params
 
 def lipm_state(com, com_vel, cop) -> np.ndarray:
     """Per-axis LIPM states [[x, ẋ, x_c], [y, ẏ, y_c]] from 2-vectors (m, m/s, m)."""
-    return np.column_stack([np.asarray(com, float)[:2], np.asarray(com_vel, float)[:2], np.asarray(cop, float)[:2]])
+    X = np.empty((2, 3))
+    X[:, 0], X[:, 1], X[:, 2] = com[:2], com_vel[:2], cop[:2]
+    return X
 
 
 class PRMPC:
@@ -102,7 +104,7 @@ class PRMPC:
     @staticmethod
     def _desired(v) -> np.ndarray:
         v = np.asarray(v, dtype=float)
-        if v.shape != (2,) or not np.isfinite(v).all() or np.abs(v).max() > 5.0:
+        if v.shape != (2,) or not (abs(v[0]) <= 5.0 and abs(v[1]) <= 5.0):  # NaN fails the comparison too
             raise ConfigError(f"desired_velocity={v.tolist()!r} must be a finite (vx, vy) within ±5 m/s")
         return v
 
@@ -187,10 +189,12 @@ class PRMPC:
         pred, N, nu, K = pq.pred, self.cfg.horizon_steps, self.pred.nu, pq.tl.K
         out = pq.readout(z, theta)  # (2, 4, N)
         acc0 = X @ pred.accel_X + pred.accel_w * theta[pq.lay.w[0].start::N][:2]
-        first = np.stack([X[:, pred.ic], X[:, pred.iv], X[:, pred.iz], acc0], axis=1)  # (2, 4)
-        knots = np.concatenate([first[:, :, None], out], axis=2).transpose(1, 2, 0)  # (4, N + 1, 2)
-        rates = np.column_stack([z[0:N * nu:nu], z[pq.nza:pq.nza + N * nu:nu]])
-        steps = np.column_stack([z[N * nu:pq.nza], z[pq.nza + N * nu:]]) if K else np.zeros((0, 2))
+        knots = np.empty((2, 4, N + 1))
+        knots[:, :3, 0], knots[:, 3, 0], knots[:, :, 1:] = X[:, [pred.ic, pred.iv, pred.iz]], acc0, out
+        knots = knots.transpose(1, 2, 0)  # (4, N + 1, 2)
+        rates, steps = np.empty((N, 2)), np.empty((K, 2))
+        rates[:, 0], rates[:, 1] = z[0:N * nu:nu], z[pq.nza:pq.nza + N * nu:nu]
+        steps[:, 0], steps[:, 1] = z[N * nu:pq.nza], z[pq.nza + N * nu:]
         other = {"left": "right", "right": "left"}
         feet = tuple(swing if i % 2 == 0 else other[swing] for i in range(K))
         return MPCPlan(elapsed + pq.pred.knot_times, knots[0], knots[1], knots[3], knots[2], rates,

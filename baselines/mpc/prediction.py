@@ -10,6 +10,7 @@ unless ``b_err`` says otherwise; α of Eq. (4.41) scales it. Discretization is e
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -40,10 +41,12 @@ class Prediction:
     accel_w: float
     first_dt: float
 
-    @property
+    @functools.cached_property
     def knot_times(self) -> np.ndarray:
-        """Times of knots 0..N from now (s)."""
-        return np.concatenate([[0.0], self.first_dt + self.dt * np.arange(self.N)])
+        """Times of knots 0..N from now (s); read-only (computed once)."""
+        t = np.concatenate([[0.0], self.first_dt + self.dt * np.arange(self.N)])
+        t.flags.writeable = False
+        return t
 
     @property
     def n(self) -> int:

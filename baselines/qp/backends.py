@@ -20,6 +20,7 @@ from humanoid_push_envs.core.errors import ConfigError
 _DAQP_STATUS = {1: QPStatus.SOLVED, 2: QPStatus.SOLVED, -1: QPStatus.PRIMAL_INFEASIBLE,
                 -2: QPStatus.NUMERICAL_ERROR, -3: QPStatus.DUAL_INFEASIBLE, -4: QPStatus.MAX_ITER,
                 -5: QPStatus.DUAL_INFEASIBLE, -6: QPStatus.NUMERICAL_ERROR}
+_INF = 1e30  # DAQP's infinity: bounds beyond it are clipped to it
 
 #: OSQP settings used unless overridden (OSQP 1.x names: polishing, warm_starting). ADMM reaches 1e-6
 #: quickly; the exact answer then comes from an active-set refinement (:func:`refine_active_set`), because
@@ -88,7 +89,7 @@ class DaqpSolver:
     """
 
     name = "daqp"
-    _HARD, _EQUALITY, _SOFT = 0, 5, 8  # DAQP constraint sense codes
+    _HARD, _EQUALITY, _SOFT = np.int32(0), np.int32(5), np.int32(8)  # DAQP constraint sense codes (int32 arrays)
 
     def __init__(self, soft_inequalities: bool = False, soft_penalty: float = 1e-8, unconstrained_first: bool = False,
                  **settings):
@@ -112,19 +113,21 @@ class DaqpSolver:
                 if (Ax <= p.u + 1e-12).all() and (Ax >= p.l - 1e-12).all():
                     return QPResult(x=x, y=np.zeros(m), status=QPStatus.SOLVED, objective=p.objective(x), iterations=0,
                                     solve_time=time.perf_counter() - t0, backend=self.name, problem=p)
-        A = p.A if m else np.zeros((1, p.n))
-        u = np.clip(p.u, -1e30, 1e30) if m else np.array([1e30])  # DAQP's infinity
-        lo = np.clip(p.l, -1e30, 1e30) if m else np.array([-1e30])
-        eq = p.l == p.u
-        sense = np.where(eq, self._EQUALITY, self._inequality_sense).astype(np.int32) if m else np.zeros(1, np.int32)
-        kwargs = dict(self.settings)
+        if m:
+            A = p.A
+            u = np.minimum(np.maximum(p.u, -_INF), _INF)  # DAQP's infinity
+            lo = np.minimum(np.maximum(p.l, -_INF), _INF)
+            sense = np.where(p.l == p.u, self._EQUALITY, self._inequality_sense)
+        else:
+            A, u, lo, sense = np.zeros((1, p.n)), np.array([_INF]), np.array([-_INF]), np.zeros(1, np.int32)
+        kwargs = self.settings
         if self._lam is not None and self._lam.shape[0] == A.shape[0]:
-            kwargs["dual_start"] = self._lam
+            kwargs = {**kwargs, "dual_start": self._lam}
         t0 = time.perf_counter()
         x, fval, flag, info = self._daqp.solve(np.ascontiguousarray(p.H), p.f, np.ascontiguousarray(A), u, lo, sense,
                                                **kwargs)
         elapsed = time.perf_counter() - t0
-        status = _DAQP_STATUS.get(int(flag), QPStatus.NUMERICAL_ERROR)
+        status = _DAQP_STATUS.get(flag, QPStatus.NUMERICAL_ERROR)
         lam = info["lam"][:m] if m else np.zeros(0)
         if status is not QPStatus.SOLVED or not np.isfinite(x).all():
             status = status if status is not QPStatus.SOLVED else QPStatus.NUMERICAL_ERROR

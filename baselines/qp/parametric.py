@@ -71,7 +71,7 @@ class ParametricQP:
 
     def solve(self, f: np.ndarray, l: np.ndarray, u: np.ndarray) -> QPResult:
         f = np.asarray(f, dtype=float)
-        if f.shape != (self.n,) or not np.all(np.isfinite(f)):
+        if f.shape != (self.n,) or not np.isfinite(f).all():
             raise ConfigError(f"QP f must be {self.n} finite values")
         if np.isnan(l).any() or np.isnan(u).any():  # ±inf allowed (no bound)
             raise ConfigError("QP bounds l, u contain NaN")
@@ -89,7 +89,7 @@ class ParametricQP:
         elapsed = time.perf_counter() - t0
         status = _DAQP_STATUS.get(int(exitflag), QPStatus.NUMERICAL_ERROR)
         x = np.asarray(x, dtype=float)
-        if status is not QPStatus.SOLVED or not np.all(np.isfinite(x)):
+        if status is not QPStatus.SOLVED or not np.isfinite(x).all():
             return self._failed(f, l, u, status if status is not QPStatus.SOLVED else QPStatus.NUMERICAL_ERROR,
                                 elapsed)
         p = QPProblem.trusted(self.H, f, self.A, l, u)

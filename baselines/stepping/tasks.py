@@ -30,6 +30,7 @@ Output: τ (N·m) within the torque limits; never NaN (a failed QP returns its l
 from __future__ import annotations
 
 import dataclasses
+import math
 
 import numpy as np
 import pinocchio as pin
@@ -81,17 +82,19 @@ class StepTasks:
         """Highest COM z (m, world) that keeps every hip within ``leg_reach`` of its ankle, for the sole
         centres ``soles`` (2 × 3: left, right; NaN rows are skipped) with the hips moved horizontally by
         ``hip_shift`` (m) — the LIPM's constant height would straighten the back leg of a long step."""
-        best = np.inf
-        shift = np.zeros(2) if hip_shift is None else hip_shift
+        best = math.inf
+        sx, sy = (0.0, 0.0) if hip_shift is None else (float(hip_shift[0]), float(hip_shift[1]))
+        oMi, r2 = d.data.oMi, self.leg_reach ** 2
         for i in range(2):
-            if np.isnan(soles[i, 0]):
+            px, py, pz = soles[i].tolist()
+            if math.isnan(px):
                 continue
-            hip = d.data.oMi[self._hips[i]].translation
-            ankle_height = d.data.oMi[self._ankles[i]].translation[2] - d.foot_pos[i, 2]
-            dxy = float(np.hypot(*(hip[:2] + shift - soles[i, :2])))
-            reach = np.sqrt(max(self.leg_reach ** 2 - dxy ** 2, 0.0))
-            best = min(best, soles[i, 2] + ankle_height + reach - (hip[2] - d.com[2]))
-        return float(best)
+            hx, hy, hz = oMi[self._hips[i]].translation.tolist()
+            ankle_height = float(oMi[self._ankles[i]].translation[2] - d.foot_pos[i, 2])
+            dxy = float(np.hypot(hx + sx - px, hy + sy - py))
+            reach = math.sqrt(max(r2 - dxy ** 2, 0.0))
+            best = min(best, pz + ankle_height + reach - (hz - float(d.com[2])))
+        return best
 
     def reset(self) -> None:
         #: a fixed heading (rad, world yaw) for the torso and the swing foot (the walker's walking direction);
@@ -161,9 +164,9 @@ class StepTasks:
         tau = res.tau
         if not res.ok and self.wid._last is None:  # nothing solved yet: the joint PD toward the reference
             tau = 0.1 * self.limits / 0.15 * (self.q_ref - q) - 0.01 * self.limits / 0.15 * qd
-        if not np.all(np.isfinite(tau)):
+        if not np.isfinite(tau).all():
             tau = np.zeros_like(tau)
             diag["nan_fallback"] = True
         diag.update(com_acc_des=acc, cop_des=cop, contacts=tuple(contacts), contact_forces=res.F, wid_ok=res.ok,
                     wid_status=res.status, wrench_solved=res.wrench)
-        return np.clip(tau, -self.limits, self.limits)
+        return np.minimum(np.maximum(tau, -self.limits), self.limits)  # np.clip's result, fewer calls

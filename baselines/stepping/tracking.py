@@ -32,5 +32,5 @@ def track_capture_point(d, plan: MPCPlan | None, e: float, com: np.ndarray, com_
         p, v, _ = plan.com_at(e)
         ref, xi_plan = plan.cop_at(e + cfg.cop_lead), capture_point(p, v, omega)
     lo, hi = support_box(d.foot_pos, feet, cfg.support_scale * foot_half)
-    cop = np.clip(ref + (1.0 + cfg.xi_gain) * (xi - xi_plan), lo, hi)
+    cop = np.minimum(np.maximum(ref + (1.0 + cfg.xi_gain) * (xi - xi_plan), lo), hi)  # np.clip, fewer calls
     return omega ** 2 * (com[:2] - cop), cop

@@ -124,7 +124,7 @@ class WalkingPolicy(SteppingPolicy):
             speed = 0.0
         a = self.wcfg.max_acceleration
         if a is not None:  # the desired speed ramps toward the command (4.6.3)
-            speed = self._speed + float(np.clip(speed - self._speed, -a * self.dt, a * self.dt))
+            speed = self._speed + min(max(speed - self._speed, -a * self.dt), a * self.dt)
         h = self._heading(d) if self.tasks.heading is None else self.tasks.heading
         self._speed = speed
         self._vd = speed * np.array([math.cos(h), math.sin(h)])

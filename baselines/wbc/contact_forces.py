@@ -13,6 +13,7 @@ result leaves the foot or the cone, the same constrained least squares is used.
 from __future__ import annotations
 
 import enum
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -104,16 +105,18 @@ class ContactForceSolver:
             cut = [[0, 0, -c.corner, sy / ly, -sx / lx, 0] for sx in (1, -1) for sy in (1, -1)]
             self._local = np.vstack([np.array(cut, dtype=float), self._local])
         k = self._local.shape[0]
+        self._Rt = np.eye(6)
         self._c = np.tile(np.concatenate([np.zeros(k - 1), [-c.min_normal_force]]), 2)
         self._W = {n: np.diag(np.tile(c.weights, n)) for n in (1, 2)}
 
     @staticmethod
     def matrix(foot_pos: np.ndarray, com: np.ndarray) -> np.ndarray:
         """K of Eq. (5.2) for feet at ``foot_pos`` (n × 3): rows ΣF and Σ(P − C) × F + M."""
-        n = len(foot_pos)
+        r = np.asarray(foot_pos, float) - com  # (n, 3): P − C of each foot
+        n = len(r)
         K = _K_IDENTITY[n].copy()
-        for i, p in enumerate(foot_pos):
-            K[3:, 6 * i:6 * i + 3] = skew(np.asarray(p) - com)
+        for i in range(n):
+            K[3:, 6 * i:6 * i + 3] = skew(r[i])
         return K
 
     def inequalities(self, foot_rot: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -122,12 +125,15 @@ class ContactForceSolver:
         against the tilt of a foot), in each foot's *yaw* frame (the contact is flat on the ground)."""
         n, k = len(foot_rot), self._local.shape[0]
         B = np.zeros((k * n, 6 * n))
-        for i, R in enumerate(foot_rot):  # local wrench = blockdiag(Rzᵀ, Rzᵀ) world wrench
-            h = np.hypot(R[0, 0], R[1, 0])
-            cz, sz = (R[0, 0] / h, R[1, 0] / h) if h > 1e-12 else (1.0, 0.0)
-            RzT = np.array([[cz, sz, 0.0], [-sz, cz, 0.0], [0.0, 0.0, 1.0]])
-            B[k * i:k * i + k, 6 * i:6 * i + 3] = self._local[:, :3] @ RzT
-            B[k * i:k * i + k, 6 * i + 3:6 * i + 6] = self._local[:, 3:] @ RzT
+        Rt = self._Rt  # blockdiag(Rzᵀ, Rzᵀ): local wrench = Rt · world wrench
+        for i, R in enumerate(foot_rot):
+            c, s = float(R[0, 0]), float(R[1, 0])
+            h = math.hypot(c, s)
+            cz, sz = (c / h, s / h) if h > 1e-12 else (1.0, 0.0)
+            Rt[0, 0] = Rt[1, 1] = Rt[3, 3] = Rt[4, 4] = cz
+            Rt[0, 1] = Rt[3, 4] = sz
+            Rt[1, 0] = Rt[4, 3] = -sz
+            np.matmul(self._local, Rt, out=B[k * i:k * i + k, 6 * i:6 * i + 6])
         return B, self._c[:k * n]
 
     def solve(self, u: np.ndarray, foot_pos: np.ndarray, foot_rot: np.ndarray, com: np.ndarray) -> ContactForces:

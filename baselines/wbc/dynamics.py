@@ -56,8 +56,8 @@ def mujoco_velocity_to_pin(qpos: np.ndarray, qvel: np.ndarray) -> np.ndarray:
     """MuJoCo qvel (free joint: linear in the world, angular in the body) -> Pinocchio v (both in the body)."""
     w, x, y, z = qpos[3:7]
     R = pin.Quaternion(w, x, y, z).normalized().toRotationMatrix()
-    v = np.asarray(qvel, dtype=float).copy()
-    v[:3] = R.T @ qvel[:3]
+    v = np.array(qvel, dtype=float)
+    v[:3] = R.T @ v[:3]
     return v
 
 
@@ -84,7 +84,7 @@ class RobotDynamics:
         self.torso = self.model.getFrameId("torso")
         self.hands = [self.model.getFrameId(f"{s}_forearm") for s in SIDES]
         self._zero = np.zeros(self.nv)
-        self._lower = np.tril_indices(self.nv, -1)  # Pinocchio fills M's upper triangle only
+        self._lower = np.tri(self.nv, k=-1, dtype=bool)  # Pinocchio fills M's upper triangle only
 
     def update_mujoco(self, qpos: np.ndarray, qvel: np.ndarray) -> RobotDynamics:
         return self.update(mujoco_to_pin_q(qpos), mujoco_velocity_to_pin(qpos, qvel))
@@ -95,7 +95,7 @@ class RobotDynamics:
         # one pass for M, nle, the joint Jacobians, COM, its velocity and Jacobian, Ag and h
         pin.computeAllTerms(m, d, self.q, self.v)
         self.M = d.M.copy()
-        self.M[self._lower] = self.M.T[self._lower]
+        np.copyto(self.M, self.M.T, where=self._lower)
         self.N = d.nle + self.damping * self.v
         self.com, self.com_vel = d.com[0].copy(), d.vcom[0].copy()
         self.J_com, self.Ag, self.h = d.Jcom.copy(), d.Ag.copy(), np.array(d.hg.vector)
@@ -105,13 +105,13 @@ class RobotDynamics:
         pin.centerOfMass(m, d, pin.KinematicLevel.ACCELERATION, False)
         self.com_drift = d.acom[0].copy()  # J̇_com v
         self.J_feet, self.Jdv_feet = [], []
-        for f in self.sole:
+        self.foot_pos, self.foot_rot = np.empty((2, 3)), np.empty((2, 3, 3))
+        for i, f in enumerate(self.sole):
             self.J_feet.append(pin.getFrameJacobian(m, d, f, LWA))
-            a = pin.getFrameClassicalAcceleration(m, d, f, LWA)
-            self.Jdv_feet.append(np.concatenate([a.linear, a.angular]))
-        self.foot_pos = np.array([d.oMf[f].translation for f in self.sole])
+            self.Jdv_feet.append(pin.getFrameClassicalAcceleration(m, d, f, LWA).vector)  # (linear, angular)
+            X = d.oMf[f]
+            self.foot_pos[i], self.foot_rot[i] = X.translation, X.rotation
         self.feet_mid = 0.5 * (self.foot_pos[0] + self.foot_pos[1])
-        self.foot_rot = np.array([d.oMf[f].rotation for f in self.sole])
         return self
 
     def foot_jacobians(self, q: np.ndarray) -> list[np.ndarray]:
@@ -126,8 +126,7 @@ class RobotDynamics:
 
     def frame_drift(self, frame: int) -> np.ndarray:
         """Classical J̇v of a frame origin (linear, angular), world-aligned."""
-        a = pin.getFrameClassicalAcceleration(self.model, self.data, frame, LWA)
-        return np.concatenate([a.linear, a.angular])
+        return pin.getFrameClassicalAcceleration(self.model, self.data, frame, LWA).vector
 
     def frame_pose(self, frame: int) -> pin.SE3:
         return self.data.oMf[frame]

@@ -13,7 +13,7 @@ SI units, world frame; ``at(t)`` clamps t to [t0, t0 + T].
 
 from __future__ import annotations
 
-import dataclasses
+import copy
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -80,14 +80,18 @@ class SwingTrajectory:
         smoothstep g, Σ_i g(u_i) Δ_i = Σ_i Δ_i − Σ_k r^k Σ_i Δ_i a_k / r_i^k (k = 3, 4, 5; a = 10, −15, 6):
         one polynomial in r, evaluated in O(1) from the last retarget on. A retarget within ``_LATE`` of the
         swing's duration before touchdown, or after it, changes nothing but ``end``."""
-        end = np.asarray(end, float)
+        end = np.asarray(end, float).reshape(3)
         delta = end - self.end
         rb = (self.t0 + self.duration - float(t)) / self.duration
         late = rb <= _LATE
-        return dataclasses.replace(
-            self, end=end, _blend=(*self._blend, (float(t), delta)), _blend_sum=self._blend_sum + delta,
-            _blend_active=self._blend_active + (0.0 if late else delta),
-            _blend_coef=self._blend_coef if late else self._blend_coef + (_SMOOTH / rb ** _POWERS)[:, None] * delta)
+        new = copy.copy(self)  # the same validated swing with new blend fields (a per-tick call: no re-validation)
+        for name, value in (("end", end), ("_blend", (*self._blend, (float(t), delta))),
+                            ("_blend_sum", self._blend_sum + delta),
+                            ("_blend_active", self._blend_active + (0.0 if late else delta)),
+                            ("_blend_coef", self._blend_coef if late else
+                             self._blend_coef + (_SMOOTH / rb ** _POWERS)[:, None] * delta)):
+            object.__setattr__(new, name, value)
+        return new
 
     def _blends(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Σ of the retargets' blends at t: position, velocity, acceleration offsets (m, m/s, m/s²)."""
@@ -112,7 +116,7 @@ class SwingTrajectory:
     def at(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Position (m), velocity (m/s), acceleration (m/s²) of the sole centre at time t."""
         T = self.duration
-        s = float(np.clip((t - self.t0) / T, 0.0, 1.0))
+        s = min(max(float((t - self.t0) / T), 0.0), 1.0)
         f, df, ddf = _smoothstep(s)
         d = self.end - self.start - self._blend_sum
         bp, bv, ba = self._blends(t)

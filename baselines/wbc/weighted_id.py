@@ -37,6 +37,7 @@ from hpe_baselines.wbc.dynamics import RobotDynamics
 from humanoid_push_envs.core.constants import GRAVITY
 from humanoid_push_envs.core.errors import ConfigError
 
+_CONTACT_SETS = {(0, 1), (1, 0), (0,), (1,)}  # valid ``contacts``: one or both feet, each once
 TABLE_7_1 = {"DYN": 1.0, "CON": 1.0, "COM": (0.0, 0.0, 1e-2), "ANG": 1e-4, "HIP": 1e-2, "TOR": 1e-4, "COP": 1e-2}
 STEPPING_ROWS = {"SWING": 1.0, "POSTURE": 1e-3}
 
@@ -84,6 +85,13 @@ class WeightedInverseDynamics:
         self._eye_j = np.eye(dyn.nj)
         #: On an infeasible QP, solve again without the torque limits before falling back to the last solution.
         self.relax_torque_limits = True
+        self._regs: dict[int, np.ndarray] = {}
+
+    def _reg(self, n: int) -> np.ndarray:
+        """1e-9 · I (n × n): keeps H positive definite where no row weighs a direction."""
+        if n not in self._regs:
+            self._regs[n] = 1e-9 * np.eye(n)
+        return self._regs[n]
 
     def solve(self, com_acc_des: np.ndarray, hdot_des: np.ndarray, cop_des: np.ndarray | None,
               torso_acc_des: np.ndarray, contacts: Sequence[int] = (0, 1),
@@ -103,7 +111,7 @@ class WeightedInverseDynamics:
         d, w = self.dyn, self.cfg.weights
         nv, nj = d.nv, d.nj
         contacts = list(contacts)
-        if not contacts or any(i not in (0, 1) for i in contacts) or len(set(contacts)) != len(contacts):
+        if tuple(contacts) not in _CONTACT_SETS:
             raise ConfigError(f"contacts={contacts!r}: one or both of 0 (left), 1 (right)")
         if swing is not None and swing[0] in contacts:
             raise ConfigError(f"swing foot {swing[0]} is also in contacts={contacts!r}")
@@ -115,7 +123,8 @@ class WeightedInverseDynamics:
         iq, iF = slice(0, nv), slice(nv + nt, n)
         J = np.vstack([d.J_feet[i] for i in contacts]) if len(contacts) == 2 else d.J_feet[contacts[0]]
         Jdv = np.concatenate([d.Jdv_feet[i] for i in contacts]) if len(contacts) == 2 else d.Jdv_feet[contacts[0]]
-        feet = d.foot_pos[contacts]
+        both = len(contacts) == 2
+        feet = d.foot_pos if both and contacts[0] == 0 else d.foot_pos[contacts]
         K = ContactForceSolver.matrix(feet, d.com)
         T = np.zeros((nj, n))  # τ = T y + t0
         if hard:
@@ -133,7 +142,9 @@ class WeightedInverseDynamics:
             b[r], W[r], k = rhs, weight, k + m
             return r
 
-        A[row(3, w["COM"], d.mass * np.asarray(com_acc_des, float) + [0.0, 0.0, d.mass * GRAVITY]), iF] = K[:3]
+        com_rhs = d.mass * np.asarray(com_acc_des, float)
+        com_rhs[2] += d.mass * GRAVITY
+        A[row(3, w["COM"], com_rhs), iF] = K[:3]
         A[row(3, w["ANG"], hdot_des), iF] = K[3:]
         A[row(3, w["HIP"], np.asarray(torso_acc_des, float) - d.frame_drift(d.torso)[3:]), iq] = \
             d.frame_jacobian(d.torso)[3:]
@@ -153,7 +164,7 @@ class WeightedInverseDynamics:
         if not hard:
             A[row(nv, w["DYN"], -d.N)] = np.hstack([d.M, -d.S, -J.T])
             A[row(nF, w["CON"], -Jdv), iq] = J
-        B, c = self._contacts.inequalities(d.foot_rot[contacts])
+        B, c = self._contacts.inequalities(d.foot_rot if both and contacts[0] == 0 else d.foot_rot[contacts])
         nc = len(c)
         n_relax = nj  # rows the relaxed fallback drops: the torque limits, then the joint-range rows
         n_range = nj if joint_limits is not None else 0
@@ -177,7 +188,7 @@ class WeightedInverseDynamics:
             hi[r], hi[e] = lo[r], lo[e]
         W2 = W * W
         H = 2 * A.T @ (W2[:, None] * A)
-        H.flat[::n + 1] += 1e-9
+        H += self._reg(n)
         f = -2 * A.T @ (W2 * b)
         res = self._solver.solve(QPProblem.trusted(H, f, C, lo, hi))
         relaxed = False
@@ -192,7 +203,8 @@ class WeightedInverseDynamics:
         if res.ok:
             y = res.x
             F = np.zeros((2, 6))
-            F[contacts] = y[iF].reshape(len(contacts), 6)
+            for j, i in enumerate(contacts):
+                F[i] = y[iF.start + 6 * j:iF.start + 6 * j + 6]
             out = WeightedIDResult(T @ y + t0, y[iq], F, res.status.value, True, relaxed, K @ y[iF])
             self._last = out
             return out
