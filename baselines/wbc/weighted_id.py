@@ -123,8 +123,10 @@ class WeightedInverseDynamics:
         iq, iF = slice(0, nv), slice(nv + nt, n)
         J = np.vstack([d.J_feet[i] for i in contacts]) if len(contacts) == 2 else d.J_feet[contacts[0]]
         Jdv = np.concatenate([d.Jdv_feet[i] for i in contacts]) if len(contacts) == 2 else d.Jdv_feet[contacts[0]]
-        both = len(contacts) == 2
-        feet = d.foot_pos if both and contacts[0] == 0 else d.foot_pos[contacts]
+        # the contact feet's rows of the per-foot arrays: all of them, or a one-foot slice (cheaper than indexing)
+        sel = slice(None) if contacts == [0, 1] else slice(contacts[0], contacts[0] + 1) if len(contacts) == 1 \
+            else contacts
+        feet = d.foot_pos[sel]
         K = ContactForceSolver.matrix(feet, d.com)
         T = np.zeros((nj, n))  # τ = T y + t0
         if hard:
@@ -164,7 +166,7 @@ class WeightedInverseDynamics:
         if not hard:
             A[row(nv, w["DYN"], -d.N)] = np.hstack([d.M, -d.S, -J.T])
             A[row(nF, w["CON"], -Jdv), iq] = J
-        B, c = self._contacts.inequalities(d.foot_rot if both and contacts[0] == 0 else d.foot_rot[contacts])
+        B, c = self._contacts.inequalities(d.foot_rot[sel])
         nc = len(c)
         n_relax = nj  # rows the relaxed fallback drops: the torque limits, then the joint-range rows
         n_range = nj if joint_limits is not None else 0
