@@ -209,3 +209,32 @@ def test_contact_cop_corner_cut(standing, corner):
     assert x + y == pytest.approx(corner, abs=1e-3)  # on the cut (or the corner), not inside it
     with pytest.raises(ConfigError, match="corner"):
         ContactForceConfig(corner=2.5)
+
+
+def test_contact_matrices_against_their_closed_forms():
+    """K of Eq. (5.2) = [I … ; [P_i − C]× I …] and the wrench inequalities of a foot turned by yaw ψ (and tilted,
+    which only the yaw enters) = the sole-frame rows times blockdiag(R_z(ψ)ᵀ, R_z(ψ)ᵀ), per foot."""
+    rng = np.random.default_rng(3)
+    cs = ContactForceSolver(ContactForceConfig())
+    local, _ = cs.inequalities(np.eye(3)[None])  # an unturned foot: the sole-frame rows themselves
+    k = local.shape[0]
+    feet, com = rng.normal(size=(2, 3)), rng.normal(size=3)
+    yaws = rng.uniform(-np.pi, np.pi, 2)
+    rots = []
+    for psi in yaws:
+        tilt = np.array([[1, 0, 0], [0, np.cos(0.1), -np.sin(0.1)], [0, np.sin(0.1), np.cos(0.1)]])
+        rots.append(np.array([[np.cos(psi), -np.sin(psi), 0], [np.sin(psi), np.cos(psi), 0], [0, 0, 1]]) @ tilt)
+    B, c = cs.inequalities(np.array(rots))
+    K = ContactForceSolver.matrix(feet, com)
+    for i, psi in enumerate(yaws):
+        RzT = np.array([[np.cos(psi), np.sin(psi), 0], [-np.sin(psi), np.cos(psi), 0], [0, 0, 1]])
+        block = np.zeros((6, 6))
+        block[:3, :3] = block[3:, 3:] = RzT
+        np.testing.assert_allclose(B[k * i:k * i + k, 6 * i:6 * i + 6], local @ block, atol=1e-12)
+        np.testing.assert_array_equal(B[k * i:k * i + k, 6 * (1 - i):6 * (1 - i) + 6], 0.0)
+        r = feet[i] - com
+        np.testing.assert_array_equal(K[:3, 6 * i:6 * i + 6], np.eye(3, 6))
+        np.testing.assert_allclose(K[3:, 6 * i:6 * i + 3] @ np.array([1.0, 2.0, 3.0]), np.cross(r, [1.0, 2.0, 3.0]),
+                                   atol=1e-12)
+        np.testing.assert_array_equal(K[3:, 6 * i + 3:6 * i + 6], np.eye(3))
+    assert c.shape == (2 * k,)
