@@ -108,7 +108,8 @@ class RobotDynamics:
         self.foot_pos, self.foot_rot = np.empty((2, 3)), np.empty((2, 3, 3))
         for i, f in enumerate(self.sole):
             self.J_feet.append(pin.getFrameJacobian(m, d, f, LWA))
-            self.Jdv_feet.append(pin.getFrameClassicalAcceleration(m, d, f, LWA).vector)  # (linear, angular)
+            acc = pin.getFrameClassicalAcceleration(m, d, f, LWA)
+            self.Jdv_feet.append(np.array(acc.vector))  # (linear, angular); copied while ``acc`` lives (a view)
             X = d.oMf[f]
             self.foot_pos[i], self.foot_rot[i] = X.translation, X.rotation
         self.feet_mid = 0.5 * (self.foot_pos[0] + self.foot_pos[1])
@@ -126,10 +127,12 @@ class RobotDynamics:
 
     def frame_drift(self, frame: int) -> np.ndarray:
         """Classical J̇v of a frame origin (linear, angular), world-aligned."""
-        return pin.getFrameClassicalAcceleration(self.model, self.data, frame, LWA).vector
+        acc = pin.getFrameClassicalAcceleration(self.model, self.data, frame, LWA)
+        return np.array(acc.vector)  # Motion.vector is a view into ``acc``: copied while it lives
 
     def frame_pose(self, frame: int) -> pin.SE3:
         return self.data.oMf[frame]
 
     def frame_velocity(self, frame: int) -> np.ndarray:
-        return np.array(pin.getFrameVelocity(self.model, self.data, frame, LWA).vector)
+        vel = pin.getFrameVelocity(self.model, self.data, frame, LWA)
+        return np.array(vel.vector)  # copied while ``vel`` lives: Motion.vector is a view into it
