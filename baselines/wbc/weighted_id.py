@@ -85,13 +85,6 @@ class WeightedInverseDynamics:
         self._eye_j = np.eye(dyn.nj)
         #: On an infeasible QP, solve again without the torque limits before falling back to the last solution.
         self.relax_torque_limits = True
-        self._regs: dict[int, np.ndarray] = {}
-
-    def _reg(self, n: int) -> np.ndarray:
-        """1e-9 · I (n × n): keeps H positive definite where no row weighs a direction."""
-        if n not in self._regs:
-            self._regs[n] = 1e-9 * np.eye(n)
-        return self._regs[n]
 
     def solve(self, com_acc_des: np.ndarray, hdot_des: np.ndarray, cop_des: np.ndarray | None,
               torso_acc_des: np.ndarray, contacts: Sequence[int] = (0, 1),
@@ -190,7 +183,7 @@ class WeightedInverseDynamics:
             hi[r], hi[e] = lo[r], lo[e]
         W2 = W * W
         H = 2 * A.T @ (W2[:, None] * A)
-        H += self._reg(n)
+        np.einsum("ii->i", H)[:] += 1e-9  # on H's diagonal (a writable view): keeps H positive definite
         f = -2 * A.T @ (W2 * b)
         res = self._solver.solve(QPProblem.trusted(H, f, C, lo, hi))
         relaxed = False
