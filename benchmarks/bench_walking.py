@@ -1,6 +1,6 @@
 """Cost per control tick of the PR-MPC walking policy, by stage, beside an env step of the same run.
 
-    python benchmarks/bench_walking.py [--ticks 4000] [--policy prmpc_walk|prmpc_walk_estimated]
+    python benchmarks/bench_walking.py [--ticks 4000] [--policy prmpc_walk [prmpc_walk_fixed_timing ...]]
                                        [--replan-periods 1 4]
 
 thesis72 Walk-v0 at 0.4 m/s, no pushes. A warm-up walk of ``--warmup`` seconds first (its ticks build the walking
@@ -8,13 +8,15 @@ PR-MPC's phase QPs on first use, 4.3.4; their cost is reported as the warm-up's 
 measured: state (Pinocchio update + F/T contact; with the estimator, the feet EKF), plan (the walking PR-MPC's
 re-optimization, every ``replan_period``-th tick), force (COM tracking, swing row, weighted-objective ID), the
 whole ``predict`` (also split into the ticks with a new plan, re-optimized or a new step's, and the others)
-and the env step. One process, one core; median and p99 in µs.
+and the env step. Several ``--policy`` names (or ``--replan-periods``) are timed one after another in the same
+run. One process, one core; median and p99 in µs.
 """
 
 from __future__ import annotations
 
 import argparse
 import dataclasses
+import itertools
 
 import gymnasium as gym
 import numpy as np
@@ -53,7 +55,9 @@ def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--ticks", type=int, default=4000)
     ap.add_argument("--warmup", type=float, default=2.0)
-    ap.add_argument("--policy", default="prmpc_walk", choices=("prmpc_walk", "prmpc_walk_estimated"))
+    ap.add_argument("--policy", nargs="+", default=["prmpc_walk"],
+                    choices=("prmpc_walk", "prmpc_walk_estimated", "prmpc_walk_fixed_timing"),
+                    help="time each of these walking factories, one after another in this run")
     ap.add_argument("--replan-periods", type=int, nargs="+", default=None,
                     help="time the policy with each of these replan_period values, one after another in this run")
     args = ap.parse_args()
@@ -62,14 +66,14 @@ def main() -> None:
               "warm-up": "warm-up ticks (phase QPs built)", "other": "predict, the other ticks"}
     print("| policy | part | median (µs) | p99 (µs) |")
     print("|---|---|---|---|")
-    for period in args.replan_periods or [None]:
+    for policy, period in itertools.product(args.policy, args.replan_periods or [None]):
         env = gym.make("HumanoidPush/Walk-v0", model="thesis72", push={"enabled": False},
                        command_speed_range=(0.4, 0.4), episode_length_s=(warm + args.ticks) * 0.0025 + 1.0)
-        times = run(with_period(args.policy, period), args.ticks, PARTS, env=env, warmup=warm, probe=NewPlan())
+        times = run(with_period(policy, period), args.ticks, PARTS, env=env, warmup=warm, probe=NewPlan())
         reopt = times["probe"]
         times["re-optimizing"], times["other"] = times["predict"][reopt], times["predict"][~reopt]
         labels["re-optimizing"] = f"predict, ticks with a new plan ({reopt.mean():.0%} of them)"
-        name = args.policy if period is None else f"{args.policy}, replan_period={period}"
+        name = policy if period is None else f"{policy}, replan_period={period}"
         for key in (*PARTS.values(), "predict", "re-optimizing", "other", "env step", "warm-up"):
             ts = times[key]
             if len(ts):

@@ -310,3 +310,29 @@ def test_replan_period_errors():
     for bad in (0, 101, 2.0, True):
         with pytest.raises(ConfigError, match=r"replan_period=.* must be an int in \[1, 100\]"):
             SteppingConfig(replan_period=bad)
+
+
+@pytest.mark.slow
+def test_a_push_toward_the_staying_foot_takes_a_quick_step():
+    """Pushed left at mid double support before the right foot's swing (32 N·s, beyond the fixed-timing walker
+    on this seed), the left foot's catching step lifts at the right foot's touchdown instead of after a 0.1 s
+    double support, and the walk goes on; unpushed, no step is quick (the plans cost about the same)."""
+    pols: list = []
+    keep = lambda env, info, pol: pols.append(pol) if len(pols) == n else None
+    n = 0
+    r = run_walk(POLICY, "thesis72", 0.4, seed=1, duration=4.0, window=1.0, observer=keep)
+    assert not r.fell and pols[0].quick_steps == 0
+    push = {"impulse_range": (32, 32), "direction_deg": 90, "max_pushes": 1, "first_time": 3.0,
+            "gait_phase": "double:0.5"}
+    n = 1
+    r = run_walk(POLICY, "thesis72", 0.4, seed=1, duration=6.5, window=1.0, push=push, observer=keep)
+    assert not r.fell and len(r.pushes) == 1, r.reason
+    assert pols[1].quick_steps >= 1
+    fixed = "hpe_baselines.walking.policy:prmpc_walk_fixed_timing"
+    assert run_walk(fixed, "thesis72", 0.4, seed=1, duration=6.5, window=1.0, push=push).fell
+
+
+def test_quick_step_ratio_errors():
+    for bad in (-0.1, 1.5):
+        with pytest.raises(ConfigError, match="quick_step_ratio"):
+            WalkingConfig(quick_step_ratio=bad)

@@ -50,7 +50,10 @@ class WalkingConfig:
         w_com, w_vel, w_input, w_step: the walking PR-MPC's weights w1-w4 (Eq. 4.17: COM position toward the
             final feet, COM velocity toward v_des, COP rate, footstep against its reference; with the
             capture-point objective w_com weighs the capture point and w_vel is unused).
-        max_stance_width: PR-MPC's footstep reach (m).
+        max_stance_width: PR-MPC's footstep reach (m): |Δx| and |Δy| of a footstep from its stance foot.
+            **Decision:** 0.6, not Table 4.1's 0.5: pushed sideways toward the foot that stays, the catching
+            step of the quick step below lands at the reach limit with the capture point at its outer edge
+            (measured; the README's walking decisions have the rows). Unpushed walks never reach it.
         objective: the walking PR-MPC's objective: ``"com"`` (Eq. 4.17 with Ċ_des = v_des; default) or
             ``"capture_point"`` (Eqs. 4.37-4.40, the thesis's forward walking). **Decision:** Eq. 4.40's goal is
             constant within each support phase (the stance foot + v_des/ω), so it asks the capture point to
@@ -61,6 +64,14 @@ class WalkingConfig:
         start_shift_time: the double support before the first step of a walk (s; a multiple of PR-MPC's dt):
             gait initiation needs time to move the COM toward the stance foot (the COP goes to the swing foot
             first), which the 0.1 s shift between walking steps does not give.
+        switch_ratio: in each walking double support the step is also planned with the other foot swinging,
+            taken when its plan costs less than this times the current one's (0: off; Multi-Strategy PR-MPC,
+            4.4, within the walk).
+        quick_step_ratio: in each walking double support the step is also planned with the rest of the double
+            support skipped (lift-off now, the touchdown that much sooner), taken when its plan costs less than
+            this times the current one's (0: off, the thesis's fixed timing of 4.3.1). Unpushed the two cost
+            about the same (ratios 0.92-1.0 measured over 2 s of walking), and after a push toward the foot that
+            stays the quick one ~0.3 of the other.
     """
 
     stepping: SteppingConfig = field(default_factory=walking_stepping)
@@ -75,10 +86,11 @@ class WalkingConfig:
     w_vel: float = 1.0
     w_input: float = 1e-3
     w_step: float = 1e-2
-    max_stance_width: float = 0.5
+    max_stance_width: float = 0.6
     objective: str = "com"
     start_shift_time: float = 0.3
     switch_ratio: float = 0.0
+    quick_step_ratio: float = 0.5
 
     def __post_init__(self) -> None:
         if not isinstance(self.stepping, SteppingConfig):
@@ -108,5 +120,6 @@ class WalkingConfig:
             raise ConfigError(f"start_shift_time={self.start_shift_time!r} s must be a multiple of 0.05 s "
                               "(PR-MPC's dt)")
         check_range("switch_ratio", self.switch_ratio, 0.0, 1.0)
+        check_range("quick_step_ratio", self.quick_step_ratio, 0.0, 1.0)
         check_choice("objective", self.objective, ("com", "capture_point"))
         check_choice("stepping.replan", self.stepping.replan, ("touchdown", "every_tick"))

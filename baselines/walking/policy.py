@@ -7,6 +7,8 @@ velocity on the stepping policy's force controller.
     single support (``swing``): the first planned footstep tracked by the swing foot, re-optimized and
         re-targeted every tick (``stepping.replan="every_tick"``: 4.6.3's footsteps moved after a push)
     F/T touchdown -> the next step starts at once, the other foot swinging (the manoeuvre clock restarts)
+    quick step: in each double support the same step with the rest of the double support skipped is planned too,
+        and taken (lift-off now) when it costs less than ``quick_step_ratio`` (0.5) times the current plan
 
 A walk starts from standing when the command is non-zero (the stance foot is the one nearer the capture point;
 a ``start_shift_time`` gait-initiation shift) and stops when it is zero again: at the next touchdown the walker
@@ -25,6 +27,10 @@ re-optimized on every tick, not only "just after each touchdown" as in 5.6.5 (``
 the option): both walk (0.392 m/s for a 0.4 m/s command, thesis72, seeds 0 and 1), but a 30 N·s push to the
 right at mid left single support falls when the footstep is fixed at lift-off and is recovered when it is
 re-targeted (measured). The walk's direction is its heading at the start, held by the torso and the swing feet.
+The quick step leaves 4.3.1's fixed timing where a push makes it pay: pushed toward the foot that stays, the
+capture point runs away from the new stance foot through the whole weight shift before the catching step, which
+then met its reach (0.5 m, Table 4.1) with the capture point beyond the foot; with the quick step and a 0.6 m reach
+the sideways double-support maxima rose from 25 to 35 N·s (README).
 """
 
 from __future__ import annotations
@@ -86,6 +92,7 @@ class WalkingPolicy(SteppingPolicy):
         self._vd = np.zeros(2)
         self._speed = 0.0
         self.foot_switches = 0
+        self.quick_steps = 0
 
     # -- the command --------------------------------------------------------------------------------
     def command(self, obs: np.ndarray) -> float:
@@ -136,6 +143,10 @@ class WalkingPolicy(SteppingPolicy):
         if self.phase == "shift" and self.wcfg.switch_ratio > 0 and self.plan_ is not None \
                 and self.plan_.strategy in WALK_STRATEGIES.values():
             self._maybe_switch_foot(d, com, com_vel)
+        if self.phase == "shift" and self.wcfg.quick_step_ratio > 0 and self.plan_ is not None \
+                and self.plan_.strategy in WALK_STRATEGIES.values() \
+                and round((self.t - self.t0) / self.dt) % self.cfg.replan_period == 0:
+            self._maybe_quick_step(d, com, com_vel)
 
     def _maybe_switch_foot(self, d, com, com_vel) -> None:
         """Multi-Strategy PR-MPC (4.4) within the walk: before lift-off, plan the step with the other foot too
@@ -151,6 +162,28 @@ class WalkingPolicy(SteppingPolicy):
             alt.strategy = WALK_STRATEGIES[other]
             self.plan_, self.swing_foot = alt, 1 - i
             self.foot_switches += 1
+
+    def _maybe_quick_step(self, d, com, com_vel) -> None:
+        """Multi-Strategy PR-MPC over the step timing (a decision beyond 4.3.1's fixed timing): before lift-off, plan
+        the same step with the rest of the double support skipped (the foot lifts now and lands that much sooner)
+        and take it when it costs less than ``quick_step_ratio`` times the current plan. Pushed toward the foot
+        that stays, the capture point runs away from the stance foot through every tick of the weight shift, and
+        the catching step, one step later, meets its reach; unpushed the two plans cost about the same."""
+        plan = self.plan_
+        assert plan is not None
+        ds = self.wcfg.double_support_time
+        if self.t - self.t0 >= ds - 1e-9:
+            return
+        mpc = self._controller(plan.strategy)
+        kept = mpc.last_plan  # the current plan stays the fallback of the next solve unless the quick one is taken
+        alt = mpc.plan(lipm_state(com[:2], com_vel[:2], self.last.get("cop_des", com[:2])),
+                       tuple(d.foot_pos[0, :2]), tuple(d.foot_pos[1, :2]), ds, desired_velocity=self._vd)
+        if alt.ok and len(alt.footsteps) == len(plan.footsteps) and alt.cost < self.wcfg.quick_step_ratio * plan.cost:
+            alt.strategy = plan.strategy
+            self.plan_, self.t0 = alt, self.t - ds  # manoeuvre time ds: the phase machine lifts the foot this tick
+            self.quick_steps += 1
+        else:
+            mpc.last_plan = kept
 
     def _start_step(self, d, com, com_vel, swing: int, start: bool = False) -> None:
         """Plan a walking step with foot ``swing`` swinging first, from now (manoeuvre time 0): ``shift``
@@ -226,6 +259,12 @@ def prmpc_walk_switch_feet(env) -> WalkingPolicy:
     """The walker with the within-walk foot choice (``switch_ratio=0.5``, Multi-Strategy PR-MPC in each double
     support)."""
     return WalkingPolicy(env, WalkingConfig(switch_ratio=0.5))
+
+
+def prmpc_walk_fixed_timing(env) -> WalkingPolicy:
+    """The walker before the quick step: the thesis's fixed step timing (4.3.1, ``quick_step_ratio=0``) and
+    Table 4.1's 0.5 m footstep reach (``max_stance_width=0.5``)."""
+    return WalkingPolicy(env, WalkingConfig(quick_step_ratio=0.0, max_stance_width=0.5))
 
 
 def prmpc_walk_free_pelvis(env) -> WalkingPolicy:
