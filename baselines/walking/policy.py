@@ -148,17 +148,24 @@ class WalkingPolicy(SteppingPolicy):
                 and round((self.t - self.t0) / self.dt) % self.cfg.replan_period == 0:
             self._maybe_quick_step(d, com, com_vel)
 
+    def _alternative(self, mpc, d, com, com_vel, elapsed: float, ratio: float) -> MPCPlan | None:
+        """``mpc``'s plan of this step from manoeuvre time ``elapsed`` (s), when it solved, has as many footsteps as
+        the current plan and costs less than ``ratio`` times it; else None."""
+        plan = self.plan_
+        assert plan is not None
+        alt = mpc.plan(lipm_state(com[:2], com_vel[:2], self.last.get("cop_des", com[:2])), tuple(d.foot_pos[0, :2]),
+                       tuple(d.foot_pos[1, :2]), elapsed, desired_velocity=self._vd)
+        return alt if alt.ok and len(alt.footsteps) == len(plan.footsteps) and alt.cost < ratio * plan.cost else None
+
     def _maybe_switch_foot(self, d, com, com_vel) -> None:
         """Multi-Strategy PR-MPC (4.4) within the walk: before lift-off, plan the step with the other foot too
         (the same manoeuvre time) and swing that one instead when its plan costs less than ``switch_ratio`` times
         the current one's — after a push toward the side of the foot due to stay, it is the foot to move."""
-        plan, i = self.plan_, self.swing_foot
-        assert plan is not None and i is not None
+        i = self.swing_foot
+        assert i is not None
         other = SIDES[1 - i]
-        cop = self.last.get("cop_des", com[:2])
-        alt = self.walk[other, False].plan(lipm_state(com[:2], com_vel[:2], cop), tuple(d.foot_pos[0, :2]),
-                                           tuple(d.foot_pos[1, :2]), self.t - self.t0, desired_velocity=self._vd)
-        if alt.ok and len(alt.footsteps) == len(plan.footsteps) and alt.cost < self.wcfg.switch_ratio * plan.cost:
+        alt = self._alternative(self.walk[other, False], d, com, com_vel, self.t - self.t0, self.wcfg.switch_ratio)
+        if alt is not None:
             alt.strategy = WALK_STRATEGIES[other]
             self.plan_, self.swing_foot = alt, 1 - i
             self.foot_switches += 1
@@ -176,9 +183,8 @@ class WalkingPolicy(SteppingPolicy):
             return
         mpc = self._controller(plan.strategy)
         kept = mpc.last_plan  # the current plan stays the fallback of the next solve unless the quick one is taken
-        alt = mpc.plan(lipm_state(com[:2], com_vel[:2], self.last.get("cop_des", com[:2])),
-                       tuple(d.foot_pos[0, :2]), tuple(d.foot_pos[1, :2]), ds, desired_velocity=self._vd)
-        if alt.ok and len(alt.footsteps) == len(plan.footsteps) and alt.cost < self.wcfg.quick_step_ratio * plan.cost:
+        alt = self._alternative(mpc, d, com, com_vel, ds, self.wcfg.quick_step_ratio)
+        if alt is not None:
             alt.strategy = plan.strategy
             self.plan_, self.t0 = alt, self.t - ds  # manoeuvre time ds: the phase machine lifts the foot this tick
             self.quick_steps += 1
