@@ -60,6 +60,9 @@ def check_period(period) -> int:
     return int(period)
 
 
+RESIDUAL_SPACES = ("torque", "task")
+
+
 @dataclass
 class ResidualSpec:
     base_policy: str  # "module:attribute"
@@ -67,9 +70,16 @@ class ResidualSpec:
     clip: float = 1.0
     base_in_obs: bool = True
     period: int = 1  # env steps per agent step (hpe_agents.residual)
+    space: str = "torque"  # or "task": an offset to the base's C̈_des, Ḣ_des (hpe_baselines.wbc.task_residual)
+    task_scale: list | None = None  # space "task": SI units per unit residual (5,); None: the seam's default
+    penalty: float = 0.0  # training reward − penalty · mean(residual²) per env step (hpe_agents.residual)
 
     def __post_init__(self) -> None:
         self.period = check_period(self.period)
+        check_choice("residual.space", self.space, RESIDUAL_SPACES)
+        check_range("residual.penalty", self.penalty, 0.0, 100.0)
+        if self.task_scale is not None and self.space != "task":
+            raise ConfigError("residual.task_scale is for residual.space: task")
 
 
 @dataclass

@@ -12,6 +12,7 @@ from pathlib import Path
 import numpy as np
 
 from hpe_agents.config import algorithm, load_config
+from hpe_agents.residual import task_scales, task_seam
 from humanoid_push_envs.core.errors import ConfigError
 from humanoid_push_envs.core.policy import as_policy, reset_policy
 from humanoid_push_envs.evaluation.policies import policy_factory
@@ -60,29 +61,47 @@ class SB3Policy:
 
 class ResidualPolicy:
     """base + scale · clip(agent residual) on the base env's observation (see hpe_agents.residual); the agent's
-    residual is recomputed every ``period`` calls (from the episode's first) and held in between, as in training."""
+    residual is recomputed every ``period`` calls (from the episode's first) and held in between, as in training.
+    With ``space="task"`` the residual goes to the base's task-space seam and the base's action is returned; the
+    agent then observes the base's previous action (zeros at the episode's start), as in training."""
 
-    def __init__(self, base, agent: SB3Policy, scale: float, clip: float, base_in_obs: bool, period: int = 1):
+    def __init__(self, base, agent: SB3Policy, scale: float, clip: float, base_in_obs: bool, period: int = 1,
+                 space: str = "torque", task_scale=None, action_shape: tuple = ()):
         self.base, self.agent, self.scale, self.clip, self.base_in_obs = as_policy(base), agent, scale, clip, \
             base_in_obs
-        self.period = period
-        self._tick, self._residual = 0, None
+        self.period, self.action_shape = period, action_shape  # the env's action shape (space "task")
+        self.task = task_seam(self.base, space, task_scale)
+        self.task_scale = task_scales(task_scale) if self.task is not None else None
+        self._tick, self._residual, self._last = 0, None, None
 
     def reset(self) -> None:
         reset_policy(self.base)
-        self._tick, self._residual = 0, None
+        self._tick, self._residual, self._last = 0, None, None
+        if self.task is not None:
+            self.task.clear()
+
+    def _agent(self, obs: np.ndarray, b: np.ndarray | None, deterministic: bool) -> np.ndarray:
+        agent_obs = np.concatenate([obs, b]).astype(np.float32) if self.base_in_obs else obs
+        r, _ = self.agent.predict(agent_obs, deterministic=deterministic)
+        return np.clip(np.asarray(r, np.float64), -self.clip, self.clip)  # as the wrapper: float64, then clipped
 
     def predict(self, observation, state=None, episode_start=None, deterministic=True):
         obs = np.asarray(observation, dtype=np.float32)
         if episode_start is not None and np.any(episode_start):
-            self._tick = 0
+            self._tick, self._last = 0, None
+        acts = self._tick % self.period == 0  # the episode's first tick included (reset and episode_start)
+        self._tick += 1
+        if self.task is not None:
+            if acts:
+                last = self._last if self._last is not None else np.zeros(self.action_shape)
+                self.task.set(self.task_scale * self._agent(obs, last, deterministic))
+            b, _ = self.base.predict(obs, episode_start=episode_start)
+            self._last = np.asarray(b, dtype=np.float64)
+            return b, state
         b, _ = self.base.predict(obs, episode_start=episode_start)
         b = np.asarray(b, dtype=np.float64)
-        if self._tick % self.period == 0:  # the episode's first tick included (reset and episode_start)
-            agent_obs = np.concatenate([obs, b]).astype(np.float32) if self.base_in_obs else obs
-            r, _ = self.agent.predict(agent_obs, deterministic=deterministic)
-            self._residual = self.scale * np.clip(r, -self.clip, self.clip)
-        self._tick += 1
+        if acts:
+            self._residual = self.scale * self._agent(obs, b, deterministic)
         return b + self._residual, state
 
 
@@ -108,7 +127,8 @@ def load_run(path: str | Path):
 
     def factory(env):
         r = cfg.residual
-        return ResidualPolicy(policy_factory(r.base_policy)(env), agent, r.scale, r.clip, r.base_in_obs, r.period)
+        return ResidualPolicy(policy_factory(r.base_policy)(env), agent, r.scale, r.clip, r.base_in_obs, r.period,
+                              r.space, r.task_scale, env.action_space.shape)
 
     return factory
 

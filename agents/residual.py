@@ -12,6 +12,12 @@ by the evaluation's policy rules. The env still clips the sum to its action boun
 
     gym.make("HumanoidPush/Residual-v0", env_id="HumanoidPush/Stand-v0",
              base_policy="hpe_baselines.policies:pd_hold", residual_scale=0.2, action_mode="pd")
+
+``space="task"``: the residual is not added to the action but to the base's desired centroidal motion
+(:mod:`hpe_baselines.wbc.task_residual`: C̈_des,xy and Ḣ_des, SI units), ``task_scale · clip(residual)``, for any
+base with a ``task_residual`` (the DBFC policies); the applied action is the base's. The base then has to act
+after the residual is known, so it runs once per env step inside :meth:`step`, and the observed base action
+(``base_in_obs``) is the one applied at the previous env step (zeros after a reset).
 """
 
 from __future__ import annotations
@@ -19,8 +25,9 @@ from __future__ import annotations
 import gymnasium as gym
 import numpy as np
 
-from hpe_agents.config import check_period
-from humanoid_push_envs.core.errors import ConfigError, PolicyError, check_range
+from hpe_agents.config import RESIDUAL_SPACES, check_period
+from hpe_baselines.wbc.task_residual import DEFAULT_SCALE, LIMITS, NAMES
+from humanoid_push_envs.core.errors import ConfigError, PolicyError, check_choice, check_range
 from humanoid_push_envs.core.policy import as_policy, reset_policy
 from humanoid_push_envs.envs.actions import validate_action
 from humanoid_push_envs.evaluation.policies import policy_factory
@@ -36,33 +43,44 @@ class ResidualActionWrapper(gym.Wrapper):
         clip: the residual is clipped to ±clip before scaling.
         base_in_obs: append the base action to the observation.
         period: env steps per agent step (the residual is held over them; the base acts at every one).
+        space: ``"torque"`` (added to the action) or ``"task"`` (added to the base's C̈_des and Ḣ_des).
+        task_scale: with ``space="task"``, SI units per unit residual, (5,); None: ``task_residual.DEFAULT_SCALE``.
+        penalty: w ≥ 0; every env step's reward loses w · mean(r²) of the clipped residual r (training only; the
+            usual residual-RL regularizer: a residual that buys nothing decays to zero instead of drifting, so the
+            combined policy stays the base where the base suffices). ``info["residual_penalty"]``: the agent step's.
     """
 
     def __init__(self, env: gym.Env, base_policy, scale: float = 0.2, clip: float = 1.0, base_in_obs: bool = True,
-                 period: int = 1):
+                 period: int = 1, space: str = "torque", task_scale=None, penalty: float = 0.0):
         super().__init__(env)
+        self.penalty = check_range("residual_penalty", penalty, 0.0, 100.0)
         self.period = check_period(period)
+        self.space = check_choice("residual_space", space, RESIDUAL_SPACES)
         self.base = as_policy(policy_factory(base_policy)(env))
+        self.task = task_seam(self.base, space, task_scale)
+        self.task_scale = task_scales(task_scale) if self.task is not None else None
         self.scale = check_range("residual_scale", scale, 0.0, 10.0)
         self.clip = check_range("residual_clip", clip, 0.0, 10.0, lo_open=True)
         if not isinstance(base_in_obs, bool):
             raise ConfigError(f"base_in_obs must be True or False, got {base_in_obs!r}")
         self.base_in_obs = base_in_obs
-        space = env.action_space
-        if not isinstance(space, gym.spaces.Box):
+        acts = env.action_space
+        if not isinstance(acts, gym.spaces.Box):
             raise ConfigError("residual RL needs a Box action space")
-        self.action_space = gym.spaces.Box(-1.0, 1.0, space.shape, np.float32)
+        shape = acts.shape if self.task is None else (self.task.size,)
+        self.action_space = gym.spaces.Box(-1.0, 1.0, shape, np.float32)
         if base_in_obs:
             o = env.observation_space
             if not isinstance(o, gym.spaces.Box):
                 raise ConfigError("residual RL with base_in_obs needs a Box observation space")
-            self.observation_space = gym.spaces.Box(np.concatenate([o.low, space.low]).astype(np.float32),
-                                                    np.concatenate([o.high, space.high]).astype(np.float32),
+            self.observation_space = gym.spaces.Box(np.concatenate([o.low, acts.low]).astype(np.float32),
+                                                    np.concatenate([o.high, acts.high]).astype(np.float32),
                                                     dtype=np.float32)
-        self._base_action = np.zeros(space.shape)
+        self._base_action = np.zeros(acts.shape)
+        self._raw_obs = None
         inner = env.get_wrapper_attr("obs_layout")
         #: The observation's groups: the wrapped env's, then ``base_action`` when it is observed.
-        self.obs_layout = inner.extended("base_action", space.shape[0]) if base_in_obs else inner
+        self.obs_layout = inner.extended("base_action", acts.shape[0]) if base_in_obs else inner
         self._state = None
         self._first = True
 
@@ -77,7 +95,10 @@ class ResidualActionWrapper(gym.Wrapper):
         return a
 
     def _obs(self, obs):
-        self._base_action = self._base(obs)
+        if self.task is None:
+            self._base_action = self._base(obs)
+        else:  # the base acts in step(), once the residual is known; observed: its last applied action
+            self._raw_obs = obs
         if self.base_in_obs:
             return np.concatenate([obs, self._base_action]).astype(np.float32)
         return obs
@@ -85,6 +106,9 @@ class ResidualActionWrapper(gym.Wrapper):
     def reset(self, **kwargs):
         self._state, self._first = None, True
         reset_policy(self.base)
+        if self.task is not None:
+            self.task.clear()
+            self._base_action = np.zeros_like(self._base_action)
         obs, info = self.env.reset(**kwargs)
         return self._obs(obs), info
 
@@ -94,30 +118,64 @@ class ResidualActionWrapper(gym.Wrapper):
         return r
 
     def combine(self, residual) -> np.ndarray:
-        """base + scale · clip(residual, ±clip), for the current base action."""
+        """base + scale · clip(residual, ±clip), for the current base action (torque space)."""
+        if self.task is not None:
+            raise ConfigError("combine() is the torque-space rule; with space='task' the base applies the residual")
         return self._base_action + self.scale * self._residual(residual)
 
     def step(self, residual):
         r = self._residual(residual)
+        if self.task is not None:
+            self.task.set(self.task_scale * r)
+        cost = self.penalty * float(r @ r) / r.size  # per env step: w · mean(r²) of the clipped residual
         total = 0.0
         for k in range(1, self.period + 1):
-            base = self._base_action.copy()
-            applied = base + self.scale * r
+            if self.task is None:
+                base = self._base_action.copy()
+                applied = base + self.scale * r
+            else:
+                base = applied = self._base_action = self._base(self._raw_obs)
             obs, reward, terminated, truncated, info = self.env.step(applied)
-            total += float(reward)
+            total += float(reward) - cost
             obs = self._obs(obs)
             if terminated or truncated:
                 break
         info["base_action"], info["residual_action"], info["applied_action"] = base, r, applied
-        info["env_steps"] = k
+        info["env_steps"], info["residual_penalty"] = k, k * cost
         return obs, total, terminated, truncated, info
+
+
+def task_seam(base, space: str, task_scale=None):
+    """The base's :class:`~hpe_baselines.wbc.task_residual.TaskResidual` for ``space="task"`` (None for torque
+    space), or a ConfigError saying which bases have one."""
+    if space == "torque":
+        if task_scale is not None:
+            raise ConfigError("residual task_scale is for space='task'; torque-space residuals use residual_scale")
+        return None
+    seam = getattr(base, "task_residual", None)
+    if seam is None or not callable(getattr(seam, "set", None)):
+        raise ConfigError(f"residual space 'task' needs a base policy with a task_residual (the DBFC policies: "
+                          f"hpe_baselines.wbc.standing:ankle, stepping.policy:prmpc_dbfc, ...); "
+                          f"{type(base).__name__} has none")
+    return seam
+
+
+def task_scales(task_scale=None) -> np.ndarray:
+    """Task-space residual scales (5,) in SI units per unit residual, checked (> 0, within the seam's limits)."""
+    v = np.asarray(DEFAULT_SCALE if task_scale is None else task_scale, dtype=float)
+    if v.shape != (len(NAMES),):
+        raise ConfigError(f"residual task_scale must be {len(NAMES)} numbers {NAMES}, got {task_scale!r}")
+    for name, lim, x in zip(NAMES, LIMITS, v):
+        check_range(f"residual task_scale[{name}]", float(x), 0.0, lim, lo_open=True)
+    return v
 
 
 def make_residual_env(env_id: str = "HumanoidPush/Stand-v0", base_policy: str = "hpe_baselines.policies:pd_hold",
                       residual_scale: float = 0.2, residual_clip: float = 1.0, base_in_obs: bool = True,
-                      residual_period: int = 1, **env_kwargs) -> ResidualActionWrapper:
+                      residual_period: int = 1, residual_space: str = "torque", task_scale=None,
+                      residual_penalty: float = 0.0, **env_kwargs) -> ResidualActionWrapper:
     """Factory behind ``HumanoidPush/Residual-v0``: ``gym.make(env_id, **env_kwargs)`` wrapped for residual RL."""
     if not env_id.startswith("HumanoidPush/") or env_id == "HumanoidPush/Residual-v0":
         raise ConfigError(f"env_id={env_id!r} must be a HumanoidPush env other than Residual-v0")
     return ResidualActionWrapper(gym.make(env_id, **env_kwargs), base_policy, residual_scale, residual_clip,
-                                 base_in_obs, residual_period)
+                                 base_in_obs, residual_period, residual_space, task_scale, residual_penalty)

@@ -101,3 +101,22 @@ def test_the_residual_period_is_checked():
     with pytest.raises(ConfigError, match="residual period"):
         gym.make("HumanoidPush/Residual-v0", env_id="HumanoidPush/Stand-v0",
                  base_policy="hpe_baselines.policies:pd_hold", residual_period=0)
+
+
+def test_the_residual_penalty_charges_w_mean_r2_per_env_step():
+    """reward = Σ env rewards − k · w · mean(clip(r)²); the env's physics are untouched by it."""
+    plain = ResidualActionWrapper(_lipm(), StateBase(), scale=0.5, clip=0.6, period=3)
+    charged = ResidualActionWrapper(_lipm(), StateBase(), scale=0.5, clip=0.6, period=3, penalty=0.4)
+    plain.reset(seed=4)
+    charged.reset(seed=4)
+    r32 = np.float32([0.3, -0.8])  # clipped to (0.3, -0.6): mean r² = 0.225
+    for _ in range(3):
+        o1, rew1, *_ = plain.step(r32)
+        o2, rew2, *_, info = charged.step(r32)
+        np.testing.assert_array_equal(o1, o2)
+        assert rew1 - rew2 == pytest.approx(3 * 0.4 * 0.225, abs=1e-6)
+        assert info["residual_penalty"] == pytest.approx(3 * 0.4 * 0.225, abs=1e-6)
+    with pytest.raises(ConfigError, match=r"residual_penalty"):
+        ResidualActionWrapper(_lipm(), StateBase(), penalty=-1.0)
+    with pytest.raises(ConfigError, match=r"residual.penalty"):
+        ResidualSpec(base_policy="hpe_baselines.policies:pd_hold", penalty=1e3)

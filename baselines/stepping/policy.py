@@ -73,6 +73,7 @@ class SteppingPolicy:
         contact = standing.contact or robot_feet(u.desc.params)
         self.stand = StandingBalancePolicy(env, dataclasses.replace(
             standing, contact=dataclasses.replace(contact, corner=self.cfg.corner)))
+        self.task_residual = self.stand.task_residual  # a caller's offset to C̈_des, Ḣ_des (wbc.task_residual)
         self.dt = u.control_dt
         actuation = getattr(u, "actuation", u.action_mode)
         #: the stall trigger is on under this env's actuation (``SteppingConfig.stall_actuations``)
@@ -245,8 +246,8 @@ class SteppingPolicy:
         diag: dict = {"contact": ev.contact, "capture_point": xi}
         if self.phase == "stand":
             acc, cop = s.com_feedback(com, com_vel, d.feet_mid[:2], height)
-            tau = s.force_control(d, acc, -s.cfg.momentum_damping * d.h[3:], (0, 1), None, diag,
-                                  s._joint_task(st.q[7:], st.v[6:]))
+            tau = s.force_control(d, *s.task_residual.apply(acc, -s.cfg.momentum_damping * d.h[3:]), (0, 1), None,
+                                  diag, s._joint_task(st.q[7:], st.v[6:]))
             diag.pop("_t_qp")
             tau = s.with_joint_bias(tau, st.q[7:], st.v[6:], diag)
             diag.update(com_acc_des=acc, cop_des=cop)

@@ -50,6 +50,7 @@ class StepTasks:
     def __init__(self, stand, cfg):
         self.cfg = cfg
         self.dyn, self.limits = stand.dyn, stand.limits
+        self.task_residual = stand.task_residual  # the caller's offset to C̈_des and Ḣ_des (wbc.task_residual)
         self.home = stand.home
         c = stand.cfg.contact
         self.wid = WeightedInverseDynamics(stand.dyn, stand.limits, WeightedIDConfig(
@@ -159,7 +160,8 @@ class StepTasks:
             diag["ik_posture"] = q_ik
         self._swing_ik = None
         posture = c.posture_kp * (self.q_ref - q) + c.posture_kd * (self.v_ref - qd)
-        res = self.wid.solve(acc, -c.momentum_damping * d.h[3:], None, torso_acc, contacts, swing, posture,
+        acc, hdot = self.task_residual.apply(acc, -c.momentum_damping * d.h[3:])
+        res = self.wid.solve(acc, hdot, None, torso_acc, contacts, swing, posture,
                              self.posture_weights, (self.q_min, self.q_max, c.limit_horizon))
         tau = res.tau
         if not res.ok and self.wid._last is None:  # nothing solved yet: the joint PD toward the reference

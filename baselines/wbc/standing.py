@@ -32,6 +32,7 @@ from hpe_baselines.wbc.dbfc import DBFC, CopIntegral, task_com_wrench, torso_pos
 from hpe_baselines.wbc.dynamics import ModelMismatch, RobotDynamics
 from hpe_baselines.wbc.hip import HipStrategy
 from hpe_baselines.wbc.state import FeetEKFState, PrivilegedState, SensorState
+from hpe_baselines.wbc.task_residual import TaskResidual
 from hpe_baselines.wbc.weighted_id import WeightedIDConfig, WeightedInverseDynamics
 from humanoid_push_envs.core.capture import capture_point, lipm_omega
 from humanoid_push_envs.core.constants import GRAVITY
@@ -109,6 +110,8 @@ class StandingBalancePolicy:
         sources = {"privileged": PrivilegedState, "estimated": SensorState, "feet_ekf": FeetEKFState}
         self.source = sources[cfg.state](env)
         self.cop_integral = CopIntegral(cfg.cop_ki, cfg.cop_t0)
+        #: An offset to C̈_des and Ḣ_des set by a caller (a task-space RL residual); zero unless set.
+        self.task_residual = TaskResidual()
         self.last: dict = {}
         self._height: float | None = None
         self._started = False
@@ -163,12 +166,14 @@ class StandingBalancePolicy:
         hdot = -self.cfg.momentum_damping * d.h[3:]
         diag = {"com": com, "com_vel": com_vel, "com_acc_des": acc, "cop_des": cop_des}
         if self.cfg.strategy == "ankle":
+            acc, hdot = self.task_residual.apply(acc, hdot)
             tau = self.force_control(d, acc, hdot, (0, 1), None, diag, self._joint_task(st.q[7:], st.v[6:]))
             t_qp = diag.pop("_t_qp")
         else:
             hip, wid = self.hip, self.wid
             assert hip is not None and wid is not None  # built for strategy="hip"
             acc, hdot, cop_des, torso_acc = hip.objectives(d, com, com_vel, feet_center, self._height)
+            acc, hdot = self.task_residual.apply(acc, hdot)
             res = wid.solve(acc, hdot, cop_des, torso_acc)
             t_qp = time.perf_counter()
             tau = res.tau
