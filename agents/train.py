@@ -146,8 +146,12 @@ def _train(cfg: TrainConfig, out: Path, venv, eval_env, resume: bool, extra_time
         raise
     wall = time.perf_counter() - t0
     _save(model, venv, out)
+    # A residual agent with period k runs k env steps per agent step (fewer only at an episode's end: ≈)
+    period = cfg.residual.period if cfg.residual is not None else 1
+    rate = (model.num_timesteps - start) / wall
     metrics = {"timesteps": int(model.num_timesteps), "steps_this_run": int(model.num_timesteps - start),
-               "wall_time_s": wall, "env_steps_per_s": (model.num_timesteps - start) / wall, "n_envs": cfg.n_envs}
+               "wall_time_s": wall, "agent_steps_per_s": rate, "period": period, "env_steps_per_s": rate * period,
+               "n_envs": cfg.n_envs}
     prev = json.loads((out / "metrics.json").read_text()) if resume and (out / "metrics.json").exists() else {}
     metrics["runs"] = prev.get("runs", []) + [dict(metrics)]
     (out / "metrics.json").write_text(json.dumps(metrics, indent=2))

@@ -23,7 +23,7 @@ from hpe_agents.train import make_vec_env, train
 from humanoid_push_envs.core.config_files import find_config
 
 CONFIGS = ["ppo_lipm", "ppo_stand_pd", "ppo_stand_scratch", "ppo_residual_ankle", "sac_residual_ankle",
-           "ppo_residual_stepping", "ppo_residual_ankle_50hz", "ppo_residual_stepping_50hz"]
+           "ppo_residual_stepping", "ppo_residual_ankle_50hz", "ppo_residual_stepping_50hz", "ppo_residual_ankle_task"]
 
 
 def vec_rate(cfg, steps: int) -> float:
@@ -53,7 +53,7 @@ def main() -> None:
         with tempfile.TemporaryDirectory() as d:
             m = train(cfg, Path(d) / "run", progress_bar=False)
         k = cfg.residual.period if cfg.residual is not None else 1
-        rate, own = m["env_steps_per_s"] * k, own * k
+        rate, own = m["env_steps_per_s"], own * k  # train() counts k env steps per agent step already
         print(f"| {Path(c).stem} ({cfg.algo}) | {cfg.vec_env} x {cfg.n_envs} | {bare:,.0f} | {_rate(own, k)} | "
               f"{_rate(rate, k)} | {rate / bare:.2f} |")
 

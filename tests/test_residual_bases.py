@@ -97,7 +97,9 @@ def test_tiny_residual_run_saves_loads_and_evaluates_deterministically(tmp_path,
                        "eval": {"freq": 128, "n_episodes": 1}, "checkpoint_freq": 128,
                        "curriculum": {"impulse_start": [10.0, 20.0], "impulse_end": [15.0, 30.0], "every": 64}})
     assert cfg.algo == algo
-    train(cfg, tmp_path / "run", progress_bar=False)
+    m = train(cfg, tmp_path / "run", progress_bar=False)
+    assert m["period"] == cfg.residual.period  # an agent step of a 50 Hz residual is 8 env steps
+    assert m["env_steps_per_s"] == pytest.approx(m["agent_steps_per_s"] * cfg.residual.period)
     sc = PushScenario(env_kwargs={"model": "thesis72"}, settle_time=0.3)
     kw = dict(impulses=[10.0], directions=[0.0], seeds=[0], bisect=False, workers=1)
     a, b = evaluate(str(tmp_path / "run"), sc, **kw), evaluate(str(tmp_path / "run"), sc, **kw)

@@ -113,7 +113,9 @@ def main(argv: list[str] | None = None) -> int:
         print(f"hpe-agents: interrupted; the model and normalization so far are saved in {where}: continue with "
               f"hpe-agents resume {where} --timesteps N", file=sys.stderr)
         return 130
-    print(f"{m['steps_this_run']} steps in {m['wall_time_s']:.1f} s: {m['env_steps_per_s']:.0f} env steps/s "
+    per = f" ({m['agent_steps_per_s']:.0f} agent steps/s, {m['period']} env steps each)" if m.get("period", 1) > 1 \
+        else ""
+    print(f"{m['steps_this_run']} steps in {m['wall_time_s']:.1f} s: {m['env_steps_per_s']:.0f} env steps/s{per} "
           f"with {m['n_envs']} envs")
     return 0
 
