@@ -9,7 +9,6 @@ import gymnasium as gym
 import numpy as np
 import pytest
 
-from hpe_baselines.wbc.standing import ankle
 from hpe_baselines.wbc.task_residual import TaskResidual
 from humanoid_push_envs.core.errors import ConfigError
 from humanoid_push_envs.evaluation.policies import policy_factory
@@ -28,16 +27,18 @@ def _stand(**kw):
     return gym.make("HumanoidPush/Stand-v0", model="thesis72", **kw)
 
 
-def test_the_offset_moves_the_requested_wrench_by_m_dc_and_dh():
+@pytest.mark.parametrize("name", [ANKLE, STEPPING])
+def test_the_offset_moves_the_requested_wrench_by_m_dc_and_dh(name):
+    """Standing (the stepping policy's stand phase too): the same state twice, with and without the offset."""
     env = _stand(push={"enabled": False})
     obs, _ = env.reset(seed=0)
-    pol = ankle(env)
+    pol = policy_factory(name)(env)
     pol.predict(obs)
     base = pol.last["wrench_des"].copy()
     offset = np.array([1.5, -0.7, 12.0, -25.0, 4.0])
     pol.task_residual.set(offset)
     pol.predict(obs)  # the same state: only the offset differs
-    m = pol.dyn.mass
+    m = (pol.dyn if name == ANKLE else pol.stand.dyn).mass
     np.testing.assert_allclose(pol.last["wrench_des"] - base, [m * 1.5, m * -0.7, 0.0, 12.0, -25.0, 4.0],
                                rtol=0, atol=1e-9)
     pol.reset()  # the caller's input survives the policy's reset; clear() drops it
