@@ -13,6 +13,7 @@ from hpe_agents.config import ResidualSpec
 from hpe_agents.policy import ResidualPolicy
 from hpe_agents.residual import ResidualActionWrapper
 from humanoid_push_envs.core.errors import ConfigError
+from tests.helpers.residuals import wrapper_and_deployed
 
 LIPM = {"id": "HumanoidPush/LIPM-v0", "action_mode": "target", "push": {"enabled": False}}
 
@@ -73,25 +74,11 @@ def test_the_deployed_residual_policy_applies_the_training_wrappers_actions():
     """ResidualPolicy (what hpe-agents evaluate runs) recomputes the residual every period ticks, as the wrapper."""
     period, agent = 3, FakeAgent()
     env = ResidualActionWrapper(_lipm(), StateBase(), scale=0.5, clip=0.6, base_in_obs=True, period=period)
-    obs, _ = env.reset(seed=2)
-    applied = []
-    for _ in range(5):
-        r, _ = agent.predict(obs)
-        obs, *_, info = env.step(r)
-        applied.append(info["applied_action"])  # the last env step's action of each period
     plain = _lipm()
     pol = ResidualPolicy(StateBase(), agent, scale=0.5, clip=0.6, base_in_obs=True, period=period)
-    p_obs, _ = plain.reset(seed=2)
-    pol.reset()
-    last = []
-    for t in range(5 * period):
-        a, _ = pol.predict(p_obs, episode_start=np.array([t == 0]))
-        p_obs, *_ = plain.step(a)
-        if t % period == period - 1:
-            last.append(a)
-    # (the deployed policy scales the agent's float32 residual, the wrapper its float64 copy)
-    np.testing.assert_allclose(np.array(last), np.array(applied), rtol=0, atol=1e-6)
-    np.testing.assert_allclose(p_obs, obs[:-2], rtol=0, atol=1e-6)
+    applied, obs, last, p_obs = wrapper_and_deployed(env, pol, plain, agent, 2, 5, period)
+    np.testing.assert_array_equal(last, applied)  # both clip the residual in float64
+    np.testing.assert_array_equal(p_obs, obs[:-2])
 
 
 def test_the_residual_period_is_checked():

@@ -12,6 +12,7 @@ import pytest
 from hpe_baselines.wbc.task_residual import TaskResidual
 from humanoid_push_envs.core.errors import ConfigError
 from humanoid_push_envs.evaluation.policies import policy_factory
+from tests.helpers.residuals import wrapper_and_deployed
 
 pytest.importorskip("stable_baselines3")
 
@@ -110,23 +111,11 @@ def test_the_deployed_task_residual_policy_applies_the_training_wrappers_actions
                                 task_scale=[1.0, 1.0, 30.0, 30.0, 5.0])
     obs, _ = env.reset(seed=3)
     assert obs.shape == env.observation_space.shape and not np.any(obs[-21:])  # no base action yet
-    applied = []
-    for _ in range(6):
-        r, _ = agent.predict(obs)
-        obs, *_, info = env.step(r)
-        applied.append(info["applied_action"])
     plain = _stand(push=push)
     pol = ResidualPolicy(policy_factory(ANKLE)(plain), agent, 0.0, 0.9, True, period, "task",
                          [1.0, 1.0, 30.0, 30.0, 5.0], plain.action_space.shape)
-    p_obs, _ = plain.reset(seed=3)
-    pol.reset()
-    last = []
-    for t in range(6 * period):
-        a, _ = pol.predict(p_obs, episode_start=np.array([t == 0]))
-        p_obs, *_ = plain.step(a)
-        if t % period == period - 1:
-            last.append(a)
-    np.testing.assert_array_equal(np.array(last, np.float64), np.array(applied))
+    applied, obs, last, p_obs = wrapper_and_deployed(env, pol, plain, agent, 3, 6, period)
+    np.testing.assert_array_equal(last, applied)
     np.testing.assert_array_equal(p_obs, obs[:-21])
     np.testing.assert_array_equal(pol.task.value, env.task.value)
     assert abs(env.task.value[2] - 0.8 * 30.0) < 1e-6  # a residual of 0.8 · 30 N·m about x was applied
