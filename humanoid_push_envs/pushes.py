@@ -40,6 +40,25 @@ def _pair(name: str, value, lo: float, hi: float | None) -> tuple[float, float]:
     return a, b
 
 
+def _factors(name: str, value) -> tuple[float, ...]:
+    try:
+        v = tuple(value)
+    except TypeError:
+        raise ConfigError(f"{name}={value!r} must be a list of positive factors (one per direction)") from None
+    if not 1 <= len(v) <= 360:
+        raise ConfigError(f"{name} must have 1 to 360 factors, got {len(v)}")
+    return tuple(check_range(f"{name}[{i}]", x, 0.0, 100.0, lo_open=True) for i, x in enumerate(v))
+
+
+def direction_factor(factors: tuple[float, ...], direction_deg: float) -> float:
+    """The factor at ``direction_deg`` of k factors at 0°, 360°/k, ... (linear, periodic; ``push.direction_scale``)."""
+    k = len(factors)
+    u = (direction_deg % 360.0) * k / 360.0
+    i = int(u) % k  # (% again: a direction just below 360° can round u up to k)
+    f = u - int(u)
+    return factors[i] + f * (factors[(i + 1) % k] - factors[i])
+
+
 @dataclass(frozen=True)
 class PushConfig:
     """The ``push`` group of an env's configuration.
@@ -56,6 +75,11 @@ class PushConfig:
         first_time: start time of the first push (settle time after reset), s.
         interval_range: (low, high) of the gap between the end of a push and the start of the next, s.
         max_pushes: stop after this many pushes (``None``: no limit).
+        direction_scale: direction-dependent impulses: k positive factors at k evenly spaced directions (0°,
+            360°/k, ...; relative to the heading, as ``direction_deg``), interpolated linearly and periodically;
+            each push's impulse drawn from ``impulse_range`` is multiplied by the factor at its direction, so the
+            range can be given relative to, e.g., a policy's per-direction maxima (pushes that are equally hard in
+            every direction). ``None`` (default): 1 in every direction.
         gait_phase: phase-locked pushes: ``(support, fraction)`` or ``"support:fraction"`` — each push, once its
             time has come (``first_time``, then the interval), waits for the env's gait clock
             (:mod:`humanoid_push_envs.gait`, from the F/T sensors) to be in ``support`` (``"left"`` / ``"right"``:
@@ -73,6 +97,7 @@ class PushConfig:
     first_time: float = 1.0
     interval_range: tuple[float, float] = (2.0, 3.0)
     max_pushes: int | None = None
+    direction_scale: tuple[float, ...] | None = None
     gait_phase: tuple[str, float] | None = None
 
     def __post_init__(self) -> None:
@@ -93,6 +118,8 @@ class PushConfig:
         if self.max_pushes is not None and (isinstance(self.max_pushes, bool) or not isinstance(
                 self.max_pushes, (int, float)) or int(self.max_pushes) != self.max_pushes or self.max_pushes < 0):
             raise ConfigError(f"push.max_pushes={self.max_pushes!r} must be a non-negative integer or None")
+        if self.direction_scale is not None:
+            object.__setattr__(self, "direction_scale", _factors("push.direction_scale", self.direction_scale))
 
     @classmethod
     def from_value(cls, value: PushConfig | dict | None) -> PushConfig:
@@ -207,6 +234,8 @@ class PushScheduler:
         self._start = max(self.next_start, t)  # later than planned only when a gait-phase gate held it back
         self._impulse = float(rng.uniform(*c.impulse_range))
         self._direction = float(rng.uniform(0.0, 360.0)) if c.direction_deg is None else float(c.direction_deg)
+        if c.direction_scale is not None:
+            self._impulse *= direction_factor(c.direction_scale, self._direction)
         ang = heading + math.radians(self._direction)
         self._dir_world = np.array([math.cos(ang), math.sin(ang), 0.0])
         self.applied = 0.0

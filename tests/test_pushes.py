@@ -9,7 +9,7 @@ import pytest
 
 from humanoid_push_envs.core.errors import ConfigError
 from humanoid_push_envs.envs import StandEnv
-from humanoid_push_envs.pushes import PushConfig, PushScheduler, pulse_impulse
+from humanoid_push_envs.pushes import PushConfig, PushScheduler, direction_factor, pulse_impulse
 
 
 @pytest.mark.parametrize("shape", ["rect", "half_sine"])
@@ -136,3 +136,39 @@ def test_unknown_push_field_and_body():
         PushConfig.from_value({"strength": 3})
     with pytest.raises(ConfigError, match="push.body='tail' is not a body"):
         StandEnv(push={"body": "tail"})
+
+
+def test_direction_scale_multiplies_the_impulse_by_the_interpolated_factor():
+    """Factors at 0°, 90°, 180°, 270°: linear between neighbours, periodic past 270°; the impulse's draw and the
+    direction's come from the generator in the same order as without the scale."""
+    factors = (1.0, 2.0, 3.0, 4.0)
+    assert direction_factor(factors, 0.0) == 1.0
+    assert direction_factor(factors, 45.0) == pytest.approx(1.5, abs=1e-12)
+    assert direction_factor(factors, 180.0) == pytest.approx(3.0, abs=1e-12)
+    assert direction_factor(factors, 315.0) == pytest.approx(2.5, abs=1e-12)  # halfway from 4 (270°) back to 1
+    assert direction_factor(factors, -45.0) == pytest.approx(2.5, abs=1e-12)
+    assert direction_factor(factors, 360.0 - 1e-13) == pytest.approx(1.0, abs=1e-9)
+    assert direction_factor((2.5,), 123.0) == 2.5
+    for direction in (None, 135.0):
+        plain = PushScheduler(PushConfig(impulse_range=(5.0, 15.0), direction_deg=direction, first_time=0.0), 80.0)
+        scaled = PushScheduler(PushConfig(impulse_range=(5.0, 15.0), direction_deg=direction, first_time=0.0,
+                                          direction_scale=list(factors)), 80.0)
+        records = []
+        for sched in (plain, scaled):
+            sched.reset()
+            rng, t = np.random.default_rng(3), 0.0
+            done = None
+            while done is None:
+                _, done = sched.force(t, 0.001, lambda: 0.0, rng)
+                t += 0.001
+            records.append(done)
+        a, b = records
+        assert b.direction_deg == a.direction_deg
+        assert b.impulse == pytest.approx(a.impulse * direction_factor(factors, a.direction_deg), rel=1e-9)
+
+
+@pytest.mark.parametrize("bad, match", [([], "1 to 360"), ([1.0, 0.0], r"direction_scale\[1\]"),
+                                        ([1.0, float("nan")], r"direction_scale\[1\]"), (3.0, "list of positive")])
+def test_direction_scale_refuses_bad_factors_by_name(bad, match):
+    with pytest.raises(ConfigError, match=match):
+        PushConfig(direction_scale=bad)
