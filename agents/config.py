@@ -73,11 +73,13 @@ class ResidualSpec:
     space: str = "torque"  # or "task": an offset to the base's C̈_des, Ḣ_des (hpe_baselines.wbc.task_residual)
     task_scale: list | None = None  # space "task": SI units per unit residual (5,); None: the seam's default
     penalty: float = 0.0  # training reward − penalty · mean(residual²) per env step (hpe_agents.residual)
+    rate_penalty: float = 0.0  # training reward − rate_penalty · mean(Δresidual²) per agent step
 
     def __post_init__(self) -> None:
         self.period = check_period(self.period)
         check_choice("residual.space", self.space, RESIDUAL_SPACES)
         check_range("residual.penalty", self.penalty, 0.0, 100.0)
+        check_range("residual.rate_penalty", self.rate_penalty, 0.0, 100.0)
         if self.task_scale is not None and self.space != "task":
             raise ConfigError("residual.task_scale is for residual.space: task")
 

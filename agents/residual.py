@@ -47,13 +47,19 @@ class ResidualActionWrapper(gym.Wrapper):
         task_scale: with ``space="task"``, SI units per unit residual, (5,); None: ``task_residual.DEFAULT_SCALE``.
         penalty: w ≥ 0; every env step's reward loses w · mean(r²) of the clipped residual r (training only; the
             usual residual-RL regularizer: a residual that buys nothing decays to zero instead of drifting, so the
-            combined policy stays the base where the base suffices). ``info["residual_penalty"]``: the agent step's.
+            combined policy stays the base where the base suffices).
+        rate_penalty: w ≥ 0; every agent step's reward loses w · mean((r - r_prev)²), r_prev the previous agent
+            step's clipped residual (zero after a reset): the legged-RL action-rate term, against a residual that
+            chatters from one agent step to the next (training only). ``info["residual_penalty"]``: the agent
+            step's two penalties together.
     """
 
     def __init__(self, env: gym.Env, base_policy, scale: float = 0.2, clip: float = 1.0, base_in_obs: bool = True,
-                 period: int = 1, space: str = "torque", task_scale=None, penalty: float = 0.0):
+                 period: int = 1, space: str = "torque", task_scale=None, penalty: float = 0.0,
+                 rate_penalty: float = 0.0):
         super().__init__(env)
         self.penalty = check_range("residual_penalty", penalty, 0.0, 100.0)
+        self.rate_penalty = check_range("residual_rate_penalty", rate_penalty, 0.0, 100.0)
         self.period = check_period(period)
         self.space = check_choice("residual_space", space, RESIDUAL_SPACES)
         self.base = as_policy(policy_factory(base_policy)(env))
@@ -69,6 +75,7 @@ class ResidualActionWrapper(gym.Wrapper):
             raise ConfigError("residual RL needs a Box action space")
         shape = acts.shape if self.task is None else (self.task.size,)
         self.action_space = gym.spaces.Box(-1.0, 1.0, shape, np.float32)
+        self._last_residual = np.zeros(shape)
         if base_in_obs:
             o = env.observation_space
             if not isinstance(o, gym.spaces.Box):
@@ -105,6 +112,7 @@ class ResidualActionWrapper(gym.Wrapper):
 
     def reset(self, **kwargs):
         self._state, self._first = None, True
+        self._last_residual = np.zeros_like(self._last_residual)
         reset_policy(self.base)
         if self.task is not None:
             self.task.clear()
@@ -128,7 +136,10 @@ class ResidualActionWrapper(gym.Wrapper):
         if self.task is not None:
             self.task.set(self.task_scale * r)
         cost = self.penalty * float(r @ r) / r.size  # per env step: w · mean(r²) of the clipped residual
-        total = 0.0
+        dr = r - self._last_residual
+        self._last_residual = r
+        rate_cost = self.rate_penalty * float(dr @ dr) / r.size  # per agent step
+        total = -rate_cost
         for k in range(1, self.period + 1):
             if self.task is None:
                 base = self._base_action.copy()
@@ -141,7 +152,7 @@ class ResidualActionWrapper(gym.Wrapper):
             if terminated or truncated:
                 break
         info["base_action"], info["residual_action"], info["applied_action"] = base, r, applied
-        info["env_steps"], info["residual_penalty"] = k, k * cost
+        info["env_steps"], info["residual_penalty"] = k, k * cost + rate_cost
         return obs, total, terminated, truncated, info
 
 
@@ -173,9 +184,11 @@ def task_scales(task_scale=None) -> np.ndarray:
 def make_residual_env(env_id: str = "HumanoidPush/Stand-v0", base_policy: str = "hpe_baselines.policies:pd_hold",
                       residual_scale: float = 0.2, residual_clip: float = 1.0, base_in_obs: bool = True,
                       residual_period: int = 1, residual_space: str = "torque", task_scale=None,
-                      residual_penalty: float = 0.0, **env_kwargs) -> ResidualActionWrapper:
+                      residual_penalty: float = 0.0, residual_rate_penalty: float = 0.0,
+                      **env_kwargs) -> ResidualActionWrapper:
     """Factory behind ``HumanoidPush/Residual-v0``: ``gym.make(env_id, **env_kwargs)`` wrapped for residual RL."""
     if not env_id.startswith("HumanoidPush/") or env_id == "HumanoidPush/Residual-v0":
         raise ConfigError(f"env_id={env_id!r} must be a HumanoidPush env other than Residual-v0")
     return ResidualActionWrapper(gym.make(env_id, **env_kwargs), base_policy, residual_scale, residual_clip,
-                                 base_in_obs, residual_period, residual_space, task_scale, residual_penalty)
+                                 base_in_obs, residual_period, residual_space, task_scale, residual_penalty,
+                                 residual_rate_penalty)

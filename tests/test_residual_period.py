@@ -107,3 +107,25 @@ def test_the_residual_penalty_charges_w_mean_r2_per_env_step():
         ResidualActionWrapper(_lipm(), StateBase(), penalty=-1.0)
     with pytest.raises(ConfigError, match=r"residual.penalty"):
         ResidualSpec(base_policy="hpe_baselines.policies:pd_hold", penalty=1e3)
+
+
+def test_the_rate_penalty_charges_w_mean_dr2_per_agent_step_from_zero_after_reset():
+    """reward = Σ env rewards − w · mean((clip(r) − clip(r_prev))²), r_prev = 0 after a reset; physics untouched."""
+    plain = ResidualActionWrapper(_lipm(), StateBase(), scale=0.5, clip=0.6, period=3)
+    charged = ResidualActionWrapper(_lipm(), StateBase(), scale=0.5, clip=0.6, period=3, rate_penalty=2.0)
+    residuals = [np.float32([0.3, -0.8]), np.float32([0.3, -0.8]), np.float32([-0.1, 0.2])]
+    # clipped: (0.3, -0.6), the same, (-0.1, 0.2): changes from zero, none, (-0.4, 0.8)
+    expected = [2.0 * (0.09 + 0.36) / 2, 0.0, 2.0 * (0.16 + 0.64) / 2]
+    for episode in range(2):  # the second episode starts again from a zero residual
+        plain.reset(seed=4)
+        charged.reset(seed=4)
+        for r, cost in zip(residuals, expected):
+            o1, rew1, *_ = plain.step(r)
+            o2, rew2, *_, info = charged.step(r)
+            np.testing.assert_array_equal(o1, o2)
+            assert rew1 - rew2 == pytest.approx(cost, abs=1e-6)
+            assert info["residual_penalty"] == pytest.approx(cost, abs=1e-6)
+    with pytest.raises(ConfigError, match=r"residual_rate_penalty"):
+        ResidualActionWrapper(_lipm(), StateBase(), rate_penalty=-1.0)
+    with pytest.raises(ConfigError, match=r"residual.rate_penalty"):
+        ResidualSpec(base_policy="hpe_baselines.policies:pd_hold", rate_penalty=1e3)
