@@ -66,15 +66,16 @@ def test_curriculum_callback_sets_the_training_envs_push_range():
 
 
 @pytest.mark.parametrize("name", ["ppo_residual_ankle", "sac_residual_ankle", "ppo_residual_stepping",
-                                  "ppo_residual_ankle_50hz", "ppo_residual_stepping_50hz", "ppo_residual_ankle_task"])
+                                  "ppo_residual_ankle_50hz", "ppo_residual_stepping_50hz", "ppo_residual_ankle_task",
+                                  "ppo_residual_ankle_task_dir"])
 def test_shipped_residual_configs_name_model_based_bases(name):
     from humanoid_push_envs.core.config_files import find_config
 
     cfg = load_config(find_config(name, "agents"))
     assert cfg.residual is not None and cfg.residual.base_policy.startswith("hpe_baselines.")
     assert cfg.curriculum is not None and cfg.env.id == "HumanoidPush/Stand-v0"
-    assert cfg.residual.period == (8 if name.endswith(("_50hz", "_task")) else 1)  # 50 Hz agents, 400 Hz env
-    assert cfg.residual.space == ("task" if name.endswith("_task") else "torque")
+    assert cfg.residual.period == (8 if "_50hz" in name or "_task" in name else 1)  # 50 Hz agents, 400 Hz env
+    assert cfg.residual.space == ("task" if "_task" in name else "torque")
     policy_factory(cfg.residual.base_policy)  # the base resolves
 
 
@@ -85,7 +86,7 @@ _TINY_HYPERPARAMETERS = {"PPO": {"n_steps": 128, "batch_size": 64, "n_epochs": 1
 @pytest.mark.slow
 @pytest.mark.parametrize("name,algo", [("ppo_residual_ankle", "PPO"), ("sac_residual_ankle", "SAC"),
                                        ("ppo_residual_stepping", "PPO"), ("ppo_residual_ankle_50hz", "PPO"),
-                                       ("ppo_residual_ankle_task", "PPO")])
+                                       ("ppo_residual_ankle_task", "PPO"), ("ppo_residual_ankle_task_dir", "PPO")])
 def test_tiny_residual_run_saves_loads_and_evaluates_deterministically(tmp_path, name, algo):
     from hpe_agents.train import train
     from humanoid_push_envs.core.config_files import find_config
