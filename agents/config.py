@@ -126,10 +126,14 @@ class TrainConfig:
     residual: ResidualSpec | None = None
     curriculum: CurriculumSpec | None = None
     device: str = "cpu"
+    symmetric: bool = False  # a left-right mirror-equivariant policy (hpe_agents.symmetry; PPO, MlpPolicy)
 
     def __post_init__(self) -> None:
         if self.algo not in ALGOS:
             raise ConfigError(f"algo={self.algo!r}; choose one of {ALGOS}")
+        if self.symmetric and (self.algo != "PPO" or self.policy != "MlpPolicy"):
+            raise ConfigError(f"symmetric: true is for algo PPO with policy MlpPolicy, got algo={self.algo!r}, "
+                              f"policy={self.policy!r}")
         if self.vec_env not in VEC_ENVS:
             raise ConfigError(f"vec_env={self.vec_env!r}; choose one of {VEC_ENVS}")
         for name in ("total_timesteps", "n_envs", "checkpoint_freq"):

@@ -47,10 +47,26 @@ def make_vec_env(cfg: TrainConfig, n_envs: int, seed: int, monitor_dir: Path | N
     return venv
 
 
-def _model(cfg: TrainConfig, venv, tb_dir: Path):
+def env_mirrors_of(cfg: TrainConfig):
+    """(observation mirror, action mirror) of the config's training env (one env built to read them)."""
+    from hpe_agents.symmetry import env_mirrors
+
+    env = _env_fn(cfg, 0, None)()
+    try:
+        return env_mirrors(env)
+    finally:
+        env.close()
+
+
+def _model(cfg: TrainConfig, venv, tb_dir: Path, mirrors=None):
+    policy, kwargs = cfg.policy, dict(cfg.policy_kwargs)
+    if mirrors is not None:  # symmetric: the mirror-equivariant MLP policy
+        from hpe_agents.symmetry import MirrorPolicy
+
+        policy, kwargs = MirrorPolicy, {**kwargs, "obs_mirror": mirrors[0], "action_mirror": mirrors[1]}
     try:  # the values of the user's hyperparameters meet SB3's own checks here
-        return algorithm(cfg.algo)(cfg.policy, venv, seed=cfg.seed, device=cfg.device, tensorboard_log=str(tb_dir),
-                                   policy_kwargs=cfg.policy_kwargs or None, verbose=0, **cfg.hyperparameters)
+        return algorithm(cfg.algo)(policy, venv, seed=cfg.seed, device=cfg.device, tensorboard_log=str(tb_dir),
+                                   policy_kwargs=kwargs or None, verbose=0, **cfg.hyperparameters)
     except (TypeError, ValueError, AssertionError) as e:
         raise ConfigError(f"{cfg.algo} rejected the config's hyperparameters/policy_kwargs: {type(e).__name__}: "
                           f"{e}") from None
@@ -106,6 +122,7 @@ def _train(cfg: TrainConfig, out: Path, venv, eval_env, resume: bool, extra_time
 
     n = cfg.normalize
     model_file, vec_file = resume_point(out) if resume else (None, None)
+    mirrors = env_mirrors_of(cfg) if cfg.symmetric and not resume else None
     if n.observations or n.rewards:
         if resume:
             if vec_file is None:
@@ -114,13 +131,17 @@ def _train(cfg: TrainConfig, out: Path, venv, eval_env, resume: bool, extra_time
         else:
             venv = VecNormalize(venv, norm_obs=n.observations, norm_reward=n.rewards, clip_obs=n.clip_obs,
                                 gamma=cfg.hyperparameters.get("gamma", 0.99))
+            if mirrors is not None and n.observations:  # statistics that commute with the mirror
+                from hpe_agents.symmetry import MirrorRunningMeanStd
+
+                venv.obs_rms = MirrorRunningMeanStd(mirrors[0], shape=venv.observation_space.shape)
         eval_env = VecNormalize(eval_env, norm_obs=n.observations, norm_reward=False, clip_obs=n.clip_obs,
                                 training=False)
     if resume:
         model = algorithm(cfg.algo).load(model_file, env=venv, device=cfg.device)
         model.tensorboard_log = str(out / "tb")
     else:
-        model = _model(cfg, venv, out / "tb")
+        model = _model(cfg, venv, out / "tb", mirrors)
     steps = extra_timesteps if resume and extra_timesteps else cfg.total_timesteps
     per_env = lambda k: max(1, k // cfg.n_envs)
     schedule = []

@@ -20,6 +20,7 @@ from __future__ import annotations
 import numpy as np
 
 from humanoid_push_envs.core.errors import ConfigError
+from humanoid_push_envs.symmetry import PSEUDOVECTOR_SIGNS, VECTOR_SIGNS
 
 #: The components, in order, with their units.
 NAMES = ("com_acc_x", "com_acc_y", "hdot_x", "hdot_y", "hdot_z")
@@ -28,6 +29,8 @@ UNITS = ("m/s²", "m/s²", "N·m", "N·m", "N·m")
 #: 0.9 m COM height (beyond a foot's half length); 40 N·m is Table 4.1's flywheel torque limit τ_max, 10 N·m of yaw
 #: about what the feet's torsional friction carries.
 DEFAULT_SCALE = (2.0, 2.0, 40.0, 40.0, 10.0)
+#: The left-right mirror of a residual (:mod:`humanoid_push_envs.symmetry`): C̈_xy is a vector, Ḣ a pseudovector.
+MIRROR_SIGNS = VECTOR_SIGNS[:2] + PSEUDOVECTOR_SIGNS
 #: The largest offset accepted per component (SI): far beyond anything a standing robot can realize.
 LIMITS = (50.0, 50.0, 2000.0, 2000.0, 2000.0)
 
