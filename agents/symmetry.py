@@ -1,8 +1,9 @@
 """A left-right mirror-equivariant PPO policy: exactly symmetric agents on the (exactly symmetric) humanoid.
 
-The suite's humanoid and its physics are mirror symmetric bit for bit (``tests/test_symmetry.py``): mirroring the
-start, the pushes and every action mirrors the whole trajectory. An unconstrained MLP policy is not, and PPO's
-run-to-run spread shows up as a policy that is, say, +11 % at 90° and -10 % at 270°. With M_o, M_a the
+The suite's humanoid and its physics are mirror symmetric to rounding (``tests/test_symmetry.py``: mirroring the
+start, a push and every action mirrors the whole trajectory, qpos and qvel to 1e-12 after 0.75 s). An
+unconstrained MLP policy is not, and PPO's run-to-run spread shows up as a policy that is, say, +11 % at 90° and
+-10 % at 270°. With M_o, M_a the
 observation and action mirrors (:mod:`humanoid_push_envs.symmetry`, involutions) and f the network,
 
     mean(o) = (f(o) + M_a f(M_o o)) / 2,    V(o) = (v(o) + v(M_o o)) / 2,    log_std_i = (log_std_i + log_std_i') / 2

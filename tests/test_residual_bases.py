@@ -67,7 +67,7 @@ def test_curriculum_callback_sets_the_training_envs_push_range():
 
 @pytest.mark.parametrize("name", ["ppo_residual_ankle", "sac_residual_ankle", "ppo_residual_stepping",
                                   "ppo_residual_ankle_50hz", "ppo_residual_stepping_50hz", "ppo_residual_ankle_task",
-                                  "ppo_residual_ankle_task_dir"])
+                                  "ppo_residual_ankle_task_dir", "ppo_residual_ankle_task_sym"])
 def test_shipped_residual_configs_name_model_based_bases(name):
     from humanoid_push_envs.core.config_files import find_config
 
@@ -86,7 +86,8 @@ _TINY_HYPERPARAMETERS = {"PPO": {"n_steps": 128, "batch_size": 64, "n_epochs": 1
 @pytest.mark.slow
 @pytest.mark.parametrize("name,algo", [("ppo_residual_ankle", "PPO"), ("sac_residual_ankle", "SAC"),
                                        ("ppo_residual_stepping", "PPO"), ("ppo_residual_ankle_50hz", "PPO"),
-                                       ("ppo_residual_ankle_task", "PPO"), ("ppo_residual_ankle_task_dir", "PPO")])
+                                       ("ppo_residual_ankle_task", "PPO"), ("ppo_residual_ankle_task_dir", "PPO"),
+                                       ("ppo_residual_ankle_task_sym", "PPO")])
 def test_tiny_residual_run_saves_loads_and_evaluates_deterministically(tmp_path, name, algo):
     from hpe_agents.train import train
     from humanoid_push_envs.core.config_files import find_config
@@ -101,6 +102,15 @@ def test_tiny_residual_run_saves_loads_and_evaluates_deterministically(tmp_path,
     m = train(cfg, tmp_path / "run", progress_bar=False)
     assert m["period"] == cfg.residual.period  # an agent step of a 50 Hz residual is 8 env steps
     assert m["env_steps_per_s"] == pytest.approx(m["agent_steps_per_s"] * cfg.residual.period)
+    if cfg.symmetric:  # the saved statistics are the mirror-symmetric ones (hpe_agents.symmetry)
+        import pickle
+
+        from hpe_agents.symmetry import MirrorRunningMeanStd
+
+        with open(tmp_path / "run" / "vecnormalize.pkl", "rb") as f:
+            rms = pickle.load(f).obs_rms
+        assert isinstance(rms, MirrorRunningMeanStd)
+        np.testing.assert_allclose(rms.mirror(rms.mean), rms.mean, atol=1e-9)
     sc = PushScenario(env_kwargs={"model": "thesis72"}, settle_time=0.3)
     kw = dict(impulses=[10.0], directions=[0.0], seeds=[0], bisect=False, workers=1)
     a, b = evaluate(str(tmp_path / "run"), sc, **kw), evaluate(str(tmp_path / "run"), sc, **kw)

@@ -1,5 +1,5 @@
 # ppo_residual_ankle_task_dir with a left-right mirror-equivariant policy (symmetric: true, hpe_agents.symmetry): the
-# humanoid and its physics are mirror symmetric bit for bit, the unconstrained policies of ppo_residual_ankle_task_dir
+# humanoid and its physics are mirror symmetric to rounding, the unconstrained policies of ppo_residual_ankle_task_dir
 # were not (e.g. +11 % at 90°, -10 % at 270°, one run). Everything else as that config, so the row isolates symmetry.
 algo: PPO
 env:
