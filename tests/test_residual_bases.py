@@ -13,6 +13,7 @@ from hpe_agents.config import CurriculumSpec, load_config
 from hpe_agents.curriculum import ImpulseCurriculum, impulse_range_at
 from humanoid_push_envs.core.errors import ConfigError
 from humanoid_push_envs.evaluation.policies import policy_factory
+from tests.helpers.symmetry import assert_mirror_symmetric_run
 
 PUSH = {"impulse_range": (24.0, 24.0), "first_time": 0.3, "max_pushes": 1, "direction_deg": 0.0}
 
@@ -104,15 +105,8 @@ def test_tiny_residual_run_saves_loads_and_evaluates_deterministically(tmp_path,
     m = train(cfg, tmp_path / "run", progress_bar=False)
     assert m["period"] == cfg.residual.period  # an agent step of a 50 Hz residual is 8 env steps
     assert m["env_steps_per_s"] == pytest.approx(m["agent_steps_per_s"] * cfg.residual.period)
-    if cfg.symmetric:  # the saved statistics are the mirror-symmetric ones (hpe_agents.symmetry)
-        import pickle
-
-        from hpe_agents.symmetry import MirrorRunningMeanStd
-
-        with open(tmp_path / "run" / "vecnormalize.pkl", "rb") as f:
-            rms = pickle.load(f).obs_rms
-        assert isinstance(rms, MirrorRunningMeanStd)
-        np.testing.assert_allclose(rms.mirror(rms.mean), rms.mean, atol=1e-9)
+    if cfg.symmetric:  # mirror-symmetric statistics and closed loop (hpe_agents.symmetry)
+        assert_mirror_symmetric_run(tmp_path / "run")
     sc = PushScenario(env_kwargs={"model": "thesis72"}, settle_time=0.3)
     kw = dict(impulses=[10.0], directions=[0.0], seeds=[0], bisect=False, workers=1)
     a, b = evaluate(str(tmp_path / "run"), sc, **kw), evaluate(str(tmp_path / "run"), sc, **kw)
