@@ -1,8 +1,8 @@
 # Task-space residual PPO on the PR-MPC + DBFC stepping policy, mirror-symmetric (as ppo_residual_ankle_task_sym:
 # a 50 Hz agent on the 400 Hz base, an offset to C̈_des,xy and Ḣ_des through the base's task_residual seam, which the
 # stepping policy's DBFC applies in double and single support; penalty 0.5; symmetric: true). Pushes from the base's
-# maxima upward: its training-seed maxima are about 40-55 N·s in every direction (more backward), so the curriculum
-# climbs from [25, 45] to [35, 60] N·s without a direction scale.
+# maxima upward: its maxima on the training seeds 0 1 2 are 41.9-48.1 N·s in seven directions and 59.4 backward (the
+# README's stepping table), so the curriculum climbs from [25, 45] to [35, 60] N·s without a direction scale.
 algo: PPO
 env:
   id: HumanoidPush/Stand-v0
