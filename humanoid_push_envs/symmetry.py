@@ -121,6 +121,9 @@ def joint_mirror(model: mujoco.MjModel, joint_names: tuple[str, ...], home_qpos:
 def env_joint_mirror(env: Any) -> SignedPermutation:
     """:func:`joint_mirror` of a MuJoCo env of the suite (its generated model, joint order and home pose)."""
     u = env.unwrapped
+    if not all(hasattr(u, a) for a in ("model", "joint_names", "desc")):
+        raise ConfigError(f"mirror maps need a MuJoCo humanoid env of the suite; {type(u).__name__} has no generated "
+                          f"humanoid")
     return joint_mirror(u.model, u.joint_names, u.desc.home_qpos)
 
 

@@ -109,3 +109,24 @@ def test_the_shipped_symmetric_config_trains_a_mirror_policy(tmp_path):
         th.testing.assert_close(loaded.policy.get_distribution(o).distribution.mean,
                                 model.policy.get_distribution(o).distribution.mean)
     venv.close()
+
+
+@pytest.mark.slow
+def test_a_symmetric_run_from_scratch_resumes_symmetric(tmp_path):
+    import pickle
+
+    from hpe_agents.train import resume, train
+
+    cfg = load_config(find_config("ppo_residual_ankle_task_sym", "agents"),
+                      {"residual": None, "curriculum": None, "total_timesteps": 128, "n_envs": 1, "vec_env": "dummy",
+                       "hyperparameters": {"n_steps": 64, "batch_size": 64, "n_epochs": 1},
+                       "policy_kwargs": {"net_arch": [16]}, "eval": {"freq": 10_000, "n_episodes": 1},
+                       "checkpoint_freq": 10_000})
+    run = tmp_path / "run"
+    train(cfg, run, progress_bar=False)  # the plain env: a per-joint action mirror
+    m = resume(run, 64, progress_bar=False)
+    assert m["timesteps"] >= 192
+    model = PPO.load(run / "model.zip", device="cpu")
+    assert isinstance(model.policy, MirrorPolicy) and model.policy.action_mirror.size == 21
+    with open(run / "vecnormalize.pkl", "rb") as f:
+        assert isinstance(pickle.load(f).obs_rms, MirrorRunningMeanStd)

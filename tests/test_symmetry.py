@@ -88,6 +88,11 @@ def test_walk_observation_mirror_keeps_the_command():
     assert m.index[c] == c and m.sign[c] == 1.0
 
 
+def test_an_env_without_a_humanoid_is_refused():
+    with pytest.raises(ConfigError, match="LIPMEnv has no generated humanoid"):
+        observation_mirror(gym.make("HumanoidPush/LIPM-v0"))
+
+
 def test_an_asymmetric_model_is_refused_naming_the_joint():
     env = _env()
     u = env.unwrapped
