@@ -76,13 +76,12 @@ class SignedPermutation:
         """No permutation, only signs."""
         return cls(tuple(range(len(signs))), tuple(signs))
 
-    def swap(self, other: SignedPermutation) -> SignedPermutation:
-        """The map of the two groups [self's, other's] that mirror onto each other, each with these signs
-        (e.g. the left and right foot F/T sensors)."""
-        if other.size != self.size:
-            raise ConfigError(f"groups of sizes {self.size} and {other.size} cannot mirror onto each other")
-        n = self.size
-        return SignedPermutation(tuple(n + i for i in other.index) + tuple(self.index), self.sign + other.sign)
+    @classmethod
+    def swapped(cls, signs: tuple[float, ...]) -> SignedPermutation:
+        """Two consecutive groups of ``len(signs)`` entries that mirror onto each other, entry i of one onto entry
+        i of the other with sign ``signs[i]`` (e.g. the left and right foot F/T sensors)."""
+        n = len(signs)
+        return cls(tuple(range(n, 2 * n)) + tuple(range(n)), tuple(signs) * 2)
 
 
 def _partner(name: str) -> str:
@@ -137,7 +136,7 @@ def _group_mirrors(joints: SignedPermutation) -> dict[str, SignedPermutation]:
 
 
 #: An F/T sensor's (force, torque) in its foot frame; the left and right ones mirror onto each other.
-_WRENCH = SignedPermutation.signs(VECTOR_SIGNS + PSEUDOVECTOR_SIGNS)
+_WRENCH_SIGNS = VECTOR_SIGNS + PSEUDOVECTOR_SIGNS
 
 
 def layout_mirror(names_sizes: list[tuple[str, int]], joints: SignedPermutation,
@@ -153,7 +152,7 @@ def layout_mirror(names_sizes: list[tuple[str, int]], joints: SignedPermutation,
     while i < len(names):
         name = names[i]
         if name == "ft_l" and i + 1 < len(names) and names[i + 1] == "ft_r":
-            parts.append(_WRENCH.swap(_WRENCH))
+            parts.append(SignedPermutation.swapped(_WRENCH_SIGNS))
             i += 2
             continue
         if name not in rules:
