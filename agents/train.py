@@ -10,6 +10,7 @@ from __future__ import annotations
 import json
 import time
 from pathlib import Path
+from typing import Any
 
 import gymnasium as gym
 import numpy as np
@@ -59,7 +60,8 @@ def env_mirrors_of(cfg: TrainConfig):
 
 
 def _model(cfg: TrainConfig, venv, tb_dir: Path, mirrors=None):
-    policy, kwargs = cfg.policy, dict(cfg.policy_kwargs)
+    policy: Any = cfg.policy  # an SB3 alias, or the policy class itself
+    kwargs = dict(cfg.policy_kwargs)
     if mirrors is not None:  # symmetric: the mirror-equivariant MLP policy
         from hpe_agents.symmetry import MirrorPolicy
 
