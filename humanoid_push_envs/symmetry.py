@@ -10,7 +10,7 @@ world-frame axes at the home pose; joint velocities and joint torques mirror wit
 
 Every map here is a :class:`SignedPermutation` M (x -> sign * x[index]); each is an involution (M M = I),
 checked at construction. A symmetric policy, symmetric data augmentation or a symmetry test uses them:
-``observation_mirror(env)`` for any MuJoCo env of the suite, ``joint_mirror(env)`` for its per-joint actions
+``observation_mirror(env)`` for any MuJoCo env of the suite, ``env_joint_mirror(env)`` for its per-joint actions
 (every action mode is per joint, in ``env.joint_names`` order) and :func:`state_mirror` for ``qpos``/``qvel``.
 """
 
