@@ -69,7 +69,7 @@ def test_curriculum_callback_sets_the_training_envs_push_range():
 @pytest.mark.parametrize("name", ["ppo_residual_ankle", "sac_residual_ankle", "ppo_residual_stepping",
                                   "ppo_residual_ankle_50hz", "ppo_residual_stepping_50hz", "ppo_residual_ankle_task",
                                   "ppo_residual_ankle_task_dir", "ppo_residual_ankle_task_sym",
-                                  "ppo_residual_stepping_task_sym"])
+                                  "ppo_residual_stepping_task_sym", "ppo_residual_ankle_task_sym_p5"])
 def test_shipped_residual_configs_name_model_based_bases(name):
     from humanoid_push_envs.core.config_files import find_config
 
