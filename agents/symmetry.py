@@ -3,8 +3,8 @@
 The suite's humanoid and its physics are mirror symmetric to rounding (``tests/test_symmetry.py``: mirroring the
 start, a push and every action mirrors the whole trajectory, qpos and qvel to 1e-12 after 0.75 s). An
 unconstrained MLP policy is not, and PPO's run-to-run spread shows up as a policy that is, say, +11 % at 90° and
--10 % at 270°. With M_o, M_a the
-observation and action mirrors (:mod:`humanoid_push_envs.symmetry`, involutions) and f the network,
+-10 % at 270°. With M_o, M_a the observation and action mirrors (:mod:`humanoid_push_envs.symmetry`, involutions)
+and f the network,
 
     mean(o) = (f(o) + M_a f(M_o o)) / 2,    V(o) = (v(o) + v(M_o o)) / 2,    log_std_i = (log_std_i + log_std_i') / 2
 
@@ -91,13 +91,13 @@ class MirrorPolicy(ActorCriticPolicy):
                 "action_mirror": self.action_mirror}
 
     def _both(self, obs: PyTorchObs) -> th.Tensor:
+        """The batch and its mirror, stacked (2n, ...): what :meth:`_distribution` and :meth:`_values` take."""
         if not isinstance(obs, th.Tensor):
             raise ConfigError("symmetric policies need a flat Box observation, not a dict")
         obs = obs.float()
         return th.cat([obs, obs[:, self._obs_index] * self._obs_sign], dim=0)
 
-    def _distribution(self, obs: PyTorchObs) -> Distribution:
-        both = self._both(obs)
+    def _distribution(self, both: th.Tensor) -> Distribution:
         n = both.shape[0] // 2
         features = super().extract_features(both, self.pi_features_extractor)
         f = self.action_net(self.mlp_extractor.forward_actor(features))  # type: ignore[arg-type]
@@ -105,25 +105,26 @@ class MirrorPolicy(ActorCriticPolicy):
         log_std = 0.5 * (self.log_std + self.log_std[self._act_index])
         return self.action_dist.proba_distribution(mean, log_std)
 
-    def _values(self, obs: PyTorchObs) -> th.Tensor:
-        both = self._both(obs)
+    def _values(self, both: th.Tensor) -> th.Tensor:
         n = both.shape[0] // 2
         features = super().extract_features(both, self.vf_features_extractor)
         v = self.value_net(self.mlp_extractor.forward_critic(features))  # type: ignore[arg-type]
         return 0.5 * (v[:n] + v[n:])
 
     def forward(self, obs: th.Tensor, deterministic: bool = False) -> tuple[th.Tensor, th.Tensor, th.Tensor]:
-        distribution = self._distribution(obs)
+        both = self._both(obs)
+        distribution = self._distribution(both)
         actions = distribution.get_actions(deterministic=deterministic)
         log_prob = distribution.log_prob(actions)
-        return actions.reshape((-1, *self.action_space.shape)), self._values(obs), log_prob  # type: ignore[misc]
+        return actions.reshape((-1, *self.action_space.shape)), self._values(both), log_prob  # type: ignore[misc]
 
     def evaluate_actions(self, obs: PyTorchObs, actions: th.Tensor) -> tuple[th.Tensor, th.Tensor, th.Tensor | None]:
-        distribution = self._distribution(obs)
-        return self._values(obs), distribution.log_prob(actions), distribution.entropy()
+        both = self._both(obs)
+        distribution = self._distribution(both)
+        return self._values(both), distribution.log_prob(actions), distribution.entropy()
 
     def get_distribution(self, obs: PyTorchObs) -> Distribution:
-        return self._distribution(obs)
+        return self._distribution(self._both(obs))
 
     def predict_values(self, obs: PyTorchObs) -> th.Tensor:
-        return self._values(obs)
+        return self._values(self._both(obs))
