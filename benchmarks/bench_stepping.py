@@ -7,15 +7,14 @@ the ankle policy falls and is reset), 4-s episodes repeated. Stages of the stepp
 state (Pinocchio update + F/T contact), plan (Multi-Strategy PR-MPC at the trigger: five QPs; the chosen
 strategy's re-optimization on each weight-shift tick), force (COM tracking, swing row, weighted-objective ID, and the
 IK step of the legs' posture, 7.2.1, but for ``prmpc_dbfc_touchdown_posture``).
-One process, one core; median and p99 in µs.
+One process, one core; median and p99 in µs, by the wall clock and by CPU time (``bench_wbc.run``).
 """
 
 from __future__ import annotations
 
 import argparse
 
-import numpy as np
-from bench_wbc import run
+from bench_wbc import HEADER, row, run
 
 from hpe_baselines.stepping.policy import prmpc_dbfc, prmpc_dbfc_touchdown_posture
 from hpe_baselines.wbc.standing import ankle
@@ -27,13 +26,12 @@ def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--ticks", type=int, default=4000)
     args = ap.parse_args()
-    print("| policy | part | median (µs) | p99 (µs) |")
-    print("|---|---|---|---|")
+    print(HEADER)
     policies = (("DBFC-VMC ankle", ankle, None), ("PR-MPC + DBFC stepping (IK posture)", prmpc_dbfc, PARTS),
                 ("stepping, touchdown posture", prmpc_dbfc_touchdown_posture, PARTS))
     for name, make, parts in policies:
         for part, ts in run(make, args.ticks, parts, impulse=28.0, seconds=4.0).items():
-            print(f"| {name} | {part} | {np.median(ts) * 1e6:.0f} | {np.percentile(ts, 99) * 1e6:.0f} |")
+            print(row(name, part, ts))
 
 
 if __name__ == "__main__":

@@ -9,7 +9,9 @@ measured: state (Pinocchio update + F/T contact; with the estimator, the feet EK
 re-optimization, every ``replan_period``-th tick), force (COM tracking, swing row, weighted-objective ID), the
 whole ``predict`` (also split into the ticks with a new plan, re-optimized or a new step's, and the others)
 and the env step. Several ``--policy`` names (or ``--replan-periods``) are timed one after another in the same
-run. One process, one core; median and p99 in µs.
+run. One process, one core; median and p99 in µs, by the wall clock and by CPU time (``bench_wbc.run``). With
+BLAS free to use threads (``OMP_NUM_THREADS`` unset) the phase QPs' first builds ran multi-threaded and the
+plan stage's p99 grew from 6.7 to 42 ms on the shared 2-core machine, so BLAS is pinned to one thread here.
 """
 
 from __future__ import annotations
@@ -17,10 +19,12 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import itertools
+import os
+
+os.environ.setdefault("OMP_NUM_THREADS", "1")  # before NumPy's BLAS starts (see bench_wbc)
 
 import gymnasium as gym
-import numpy as np
-from bench_wbc import run
+from bench_wbc import HEADER, row, run
 
 import humanoid_push_envs  # noqa: F401
 from hpe_baselines.walking import policy as walking
@@ -64,8 +68,7 @@ def main() -> None:
     warm = round(args.warmup / 0.0025)
     labels = {"predict": "predict (whole tick)", "env step": "env step (same run)",
               "warm-up": "warm-up ticks (phase QPs built)", "other": "predict, the other ticks"}
-    print("| policy | part | median (µs) | p99 (µs) |")
-    print("|---|---|---|---|")
+    print(HEADER)
     for policy, period in itertools.product(args.policy, args.replan_periods or [None]):
         env = gym.make("HumanoidPush/Walk-v0", model="thesis72", push={"enabled": False},
                        command_speed_range=(0.4, 0.4), episode_length_s=(warm + args.ticks) * 0.0025 + 1.0)
@@ -74,11 +77,11 @@ def main() -> None:
         times["re-optimizing"], times["other"] = times["predict"][reopt], times["predict"][~reopt]
         labels["re-optimizing"] = f"predict, ticks with a new plan ({reopt.mean():.0%} of them)"
         name = policy if period is None else f"{policy}, replan_period={period}"
-        for key in (*PARTS.values(), "predict", "re-optimizing", "other", "env step", "warm-up"):
+        for key in (*PARTS.values(), "predict", "predict (CPU)", "re-optimizing", "other", "env step",
+                    "env step (CPU)", "warm-up"):
             ts = times[key]
             if len(ts):
-                print(f"| {name} | {labels.get(key, key)} | {np.median(ts) * 1e6:.0f} | "
-                      f"{np.percentile(ts, 99) * 1e6:.0f} |")
+                print(row(name, labels.get(key, key), ts))
 
 
 if __name__ == "__main__":
