@@ -20,10 +20,10 @@ from humanoid_push_envs.symmetry import (
 )
 
 
-def _env(model="thesis72", direction=None, env_id="HumanoidPush/Stand-v0"):
+def _env(model="thesis72", direction=None, env_id="HumanoidPush/Stand-v0", **kwargs):
     push = {"enabled": False} if direction is None else {"direction_deg": direction, "impulse_range": [18.0, 18.0],
                                                          "first_time": 0.2}
-    return gym.make(env_id, model=model, reset_noise_scale=0.0, push=push)
+    return gym.make(env_id, model=model, reset_noise_scale=0.0, push=push, **kwargs)
 
 
 @pytest.mark.parametrize("model", ["thesis72", "primus"])
@@ -52,9 +52,10 @@ def test_the_home_pose_is_its_own_mirror_image(model):
     np.testing.assert_array_equal(qv, 0.0)
 
 
-@pytest.mark.parametrize("model", ["thesis72", "primus"])
-def test_a_mirrored_push_and_action_sequence_give_the_mirrored_trajectory(model):
-    a, b = _env(model, 60.0), _env(model, -60.0)
+@pytest.mark.parametrize("model, action_mode", [("thesis72", "torque"), ("primus", "torque"), ("thesis72", "pd")])
+def test_a_mirrored_push_and_action_sequence_give_the_mirrored_trajectory(model, action_mode):
+    # pd: the action is a PD target offset from the home pose, which is its own mirror image, so it mirrors per joint
+    a, b = _env(model, 60.0, action_mode=action_mode), _env(model, -60.0, action_mode=action_mode)
     joints, obs_m = env_joint_mirror(a), observation_mirror(a)
     oa, _ = a.reset(seed=0)
     ob, _ = b.reset(seed=1)
@@ -76,7 +77,9 @@ def test_a_mirrored_push_and_action_sequence_give_the_mirrored_trajectory(model)
     qp, qv = state_mirror(joints, ua.data.qpos, ua.data.qvel)
     np.testing.assert_allclose(qp, ub.data.qpos, rtol=0, atol=1e-9)
     np.testing.assert_allclose(qv, ub.data.qvel, rtol=0, atol=1e-9)
-    assert ua.push_history[0].force_dir_world[1] == -ub.push_history[0].force_dir_world[1] != 0.0
+    # the push's world direction follows the torso's heading at the push: mirrored to rounding
+    dy_a, dy_b = ua.push_history[0].force_dir_world[1], ub.push_history[0].force_dir_world[1]
+    assert dy_a == pytest.approx(-dy_b, abs=1e-12) and abs(dy_a) > 0.5
 
 
 def test_walk_observation_mirror_keeps_the_command():
