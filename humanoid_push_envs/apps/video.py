@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import os
 from pathlib import Path
-from typing import Any
+from typing import Any, cast
 
 import mujoco
 import numpy as np
@@ -97,8 +97,9 @@ class VideoRecorder:
         path = Path(path)
         path.parent.mkdir(parents=True, exist_ok=True)
         with imageio.get_writer(path, fps=self.fps, macro_block_size=1) as writer:  # an ffmpeg Writer
+            ffmpeg_writer = cast(Any, writer)  # typed as the generic writer by some imageio versions, not others
             for frame in self.frames:
-                writer.append_data(frame)  # type: ignore[attr-defined]
+                ffmpeg_writer.append_data(frame)
         return path
 
     def close(self) -> None:
