@@ -127,6 +127,10 @@ class TrainConfig:
     curriculum: CurriculumSpec | None = None
     device: str = "cpu"
     symmetric: bool = False  # a left-right mirror-equivariant policy (hpe_agents.symmetry; PPO, MlpPolicy)
+    #: torch's intra-op threads in the learner. 1 by default: the networks are small MLPs, and the subprocess env
+    #: workers need the cores; with 2 on this 2-core machine a SAC gradient step took 171 ms against 36 ms with 1
+    #: while another run was training (OpenMP threads spin after every op and take the core the workers wait for).
+    torch_threads: int = 1
 
     def __post_init__(self) -> None:
         if self.algo not in ALGOS:
@@ -136,6 +140,9 @@ class TrainConfig:
                               f"policy={self.policy!r}")
         if self.vec_env not in VEC_ENVS:
             raise ConfigError(f"vec_env={self.vec_env!r}; choose one of {VEC_ENVS}")
+        if isinstance(self.torch_threads, bool) or not isinstance(self.torch_threads, int) or not (
+                1 <= self.torch_threads <= 1024):
+            raise ConfigError(f"torch_threads={self.torch_threads!r} must be an integer in [1, 1024]")
         for name in ("total_timesteps", "n_envs", "checkpoint_freq"):
             if getattr(self, name) < 1:
                 raise ConfigError(f"{name}={getattr(self, name)} must be >= 1")

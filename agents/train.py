@@ -98,9 +98,12 @@ def _save(model, venv, out: Path) -> None:
 def train(cfg: TrainConfig, out: str | Path, resume: bool = False, extra_timesteps: int | None = None,
           progress_bar: bool = True) -> dict:
     """Train (or, with ``resume``, continue) and save the run in ``out``; returns the metrics."""
+    import torch
+
     out = Path(out)
     if not resume and (out / MODEL_FILE).exists():
         raise ConfigError(f"{out} already holds a trained model; use resume or another --out")
+    torch.set_num_threads(cfg.torch_threads)  # the learner's; the env workers are separate processes
     out.mkdir(parents=True, exist_ok=True)
     (out / "monitor").mkdir(exist_ok=True)
     (out / CONFIG_FILE).write_text(yaml.safe_dump(cfg.to_dict(), sort_keys=False))

@@ -6,6 +6,10 @@ steps/s × k; ``--steps`` counts agent steps), with the agent steps/s in bracket
 
     python benchmarks/bench_training_throughput.py --steps 20000
     python benchmarks/bench_training_throughput.py --steps 10000 --configs sac_residual_ankle ppo_stand_scratch
+    python benchmarks/bench_training_throughput.py --steps 4000 --configs sac_residual_ankle_task --torch-threads 1 2
+
+``--torch-threads``: learning is timed once per value of the learner's ``torch_threads``, one row each, back to
+back in the same run (the bare and training env rates are the config's, measured once).
 """
 
 from __future__ import annotations
@@ -42,20 +46,25 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--steps", type=int, default=20_000)
     ap.add_argument("--configs", nargs="+", default=CONFIGS, help="shipped config names or YAML paths")
+    ap.add_argument("--torch-threads", type=int, nargs="+", default=None,
+                    help="time learning with each of these torch_threads values (default: the config's)")
     args = ap.parse_args()
-    print("| config | vec env | bare env, steps/s | training env, steps/s | learning, steps/s | learning / bare |")
-    print("|---|---|---|---|---|---|")
+    print("| config | vec env | torch threads | bare env, steps/s | training env, steps/s | learning, steps/s | "
+          "learning / bare |")
+    print("|---|---|---|---|---|---|---|")
     for c in args.configs:
         cfg = load_config(find_config(c, "agents"), {"total_timesteps": args.steps})
         cfg.eval.freq = 10 * args.steps  # no evaluation inside the timed run
         bare = vec_rate(dataclasses.replace(cfg, residual=None), args.steps)
         own = vec_rate(cfg, args.steps) if cfg.residual is not None else bare
-        with tempfile.TemporaryDirectory() as d:
-            m = train(cfg, Path(d) / "run", progress_bar=False)
         k = cfg.residual.period if cfg.residual is not None else 1
-        rate, own = m["env_steps_per_s"], own * k  # train() counts k env steps per agent step already
-        print(f"| {Path(c).stem} ({cfg.algo}) | {cfg.vec_env} x {cfg.n_envs} | {bare:,.0f} | {_rate(own, k)} | "
-              f"{_rate(rate, k)} | {rate / bare:.2f} |")
+        own *= k  # train() counts k env steps per agent step already
+        for threads in args.torch_threads or [cfg.torch_threads]:
+            with tempfile.TemporaryDirectory() as d:
+                m = train(dataclasses.replace(cfg, torch_threads=threads), Path(d) / "run", progress_bar=False)
+            rate = m["env_steps_per_s"]
+            print(f"| {Path(c).stem} ({cfg.algo}) | {cfg.vec_env} x {cfg.n_envs} | {threads} | {bare:,.0f} | "
+                  f"{_rate(own, k)} | {_rate(rate, k)} | {rate / bare:.2f} |")
 
 
 def _rate(env_steps_per_s: float, period: int) -> str:

@@ -35,6 +35,8 @@ def _write(tmp_path, data, name="c.yaml"):
     ({"hyperparameters": {"n_stepz": 8}}, r"hyperparameters has unknown keys \['n_stepz'\]"),
     ({"normalize": {"observations": 1}}, "normalize.observations must be bool"),
     ({"residual": {"scale": 0.1}}, r"missing key\(s\) \['base_policy'\] in residual"),
+    ({"torch_threads": 0}, r"torch_threads=0 must be an integer in \[1, 1024\]"),
+    ({"torch_threads": 1.5}, "torch_threads must be int"),
 ])
 def test_config_errors_name_the_key(tmp_path, patch, match):
     data = {**TINY, **patch}
@@ -60,9 +62,17 @@ def test_shipped_configs_are_valid():
 
 
 def test_tiny_training_save_load_evaluate_resume(tmp_path):
-    cfg = load_config(_write(tmp_path, TINY))
+    import torch
+
+    cfg = load_config(_write(tmp_path, {**TINY, "torch_threads": 1}))
     run = tmp_path / "run"
-    m = train(cfg, run, progress_bar=False)
+    before = torch.get_num_threads()
+    try:
+        torch.set_num_threads(2)
+        m = train(cfg, run, progress_bar=False)
+        assert torch.get_num_threads() == 1  # the learner's threads, as configured
+    finally:
+        torch.set_num_threads(before)
     assert m["timesteps"] >= 256 and m["env_steps_per_s"] > 0
     for f in ("model.zip", "vecnormalize.pkl", "config.yaml", "metrics.json", "eval/evaluations.npz"):
         assert (run / f).exists(), f
