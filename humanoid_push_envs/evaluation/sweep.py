@@ -69,7 +69,8 @@ def evaluate(policy, scenario: PushScenario, impulses=(), directions=(0.0,), see
     if progress:
         from tqdm import tqdm
 
-        bar = tqdm(total=len(impulses) * len(directions) * len(seeds), unit="trial", desc="push trials")
+        # disable=None: on a terminal only (a log file would get one long line of carriage returns)
+        bar = tqdm(total=len(impulses) * len(directions) * len(seeds), unit="trial", desc="push trials", disable=None)
     if trial_timeout is not None:
         check_range("trial_timeout", trial_timeout, 0.0, 1e6, lo_open=True)
     if resume and journal is None:
