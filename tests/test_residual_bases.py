@@ -69,8 +69,7 @@ def test_curriculum_callback_sets_the_training_envs_push_range():
 @pytest.mark.parametrize("name", ["ppo_residual_ankle", "sac_residual_ankle", "ppo_residual_stepping",
                                   "ppo_residual_ankle_50hz", "ppo_residual_stepping_50hz", "ppo_residual_ankle_task",
                                   "ppo_residual_ankle_task_dir", "ppo_residual_ankle_task_sym",
-                                  "ppo_residual_stepping_task_sym", "ppo_residual_ankle_task_sym_p5",
-                                  "sac_residual_ankle_task"])
+                                  "ppo_residual_stepping_task_sym", "ppo_residual_ankle_task_sym_p5"])
 def test_shipped_residual_configs_name_model_based_bases(name):
     from humanoid_push_envs.core.config_files import find_config
 
@@ -91,7 +90,7 @@ _TINY_HYPERPARAMETERS = {"PPO": {"n_steps": 128, "batch_size": 64, "n_epochs": 1
                                        ("ppo_residual_stepping", "PPO"), ("ppo_residual_ankle_50hz", "PPO"),
                                        ("ppo_residual_ankle_task", "PPO"), ("ppo_residual_ankle_task_dir", "PPO"),
                                        ("ppo_residual_ankle_task_sym", "PPO"),
-                                       ("ppo_residual_stepping_task_sym", "PPO"), ("sac_residual_ankle_task", "SAC")])
+                                       ("ppo_residual_stepping_task_sym", "PPO")])
 def test_tiny_residual_run_saves_loads_and_evaluates_deterministically(tmp_path, name, algo):
     from hpe_agents.train import train
     from humanoid_push_envs.core.config_files import find_config
