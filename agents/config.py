@@ -128,8 +128,9 @@ class TrainConfig:
     device: str = "cpu"
     symmetric: bool = False  # a left-right mirror-equivariant policy (hpe_agents.symmetry; PPO, MlpPolicy)
     #: torch's intra-op threads in the learner. 1 by default: the networks are small MLPs, and the subprocess env
-    #: workers need the cores; with 2 on this 2-core machine a SAC gradient step took 171 ms against 36 ms with 1
-    #: while another run was training (OpenMP threads spin after every op and take the core the workers wait for).
+    #: workers need the cores (torch's OpenMP threads spin after each op on the core a worker waits for). On 2
+    #: cores (benchmarks/bench_training_throughput.py --torch-threads 1 2): ppo_residual_ankle_task_sym_p5 learns
+    #: at 137 agent steps/s with 1 and 107 with 2; ppo_stand_scratch_rest at 512 and 529 env steps/s.
     torch_threads: int = 1
 
     def __post_init__(self) -> None:
