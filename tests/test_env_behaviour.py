@@ -241,6 +241,29 @@ def test_walk_command_is_sampled_observed_and_settable():
     assert obs[e.obs_layout["command"]][0] == pytest.approx(0.7) and info["command_speed"] == 0.7
 
 
+def test_walk_reward_terms_match_their_closed_forms():
+    """velocity_tracking = w exp(-((v_fwd - v_cmd)/σ)²), lateral_velocity = -w v_lat², along and across the pelvis
+    heading; foot_slip = -w Σ |Δp_xy / dt|² over the soles loaded at this step and the one before (0 at the first)."""
+    e = WalkEnv(push={"first_time": 0.05, "impulse_range": (40.0, 40.0), "direction_deg": 30.0})
+    _, info = e.reset(seed=3, options={"command_speed": 0.4})
+    w, rng, slipped = e.reward_weights, np.random.default_rng(2), 0
+    for k in range(150):
+        prev_pos, prev_on = info["foot_pos"], info["foot_contact"] & (k > 0)
+        _, _, term, _, info = e.step(rng.uniform(-0.3, 0.3, 21))
+        t, h = info["reward_terms"], e.physics.heading()
+        vx, vy = info["com_vel"][:2]
+        v_fwd, v_lat = math.cos(h) * vx + math.sin(h) * vy, -math.sin(h) * vx + math.cos(h) * vy
+        assert t["velocity_tracking"] == pytest.approx(math.exp(-((v_fwd - 0.4) / 0.25) ** 2), rel=1e-12)
+        assert t["lateral_velocity"] == pytest.approx(-w["lateral_velocity"] * v_lat ** 2, rel=1e-12, abs=1e-15)
+        both = info["foot_contact"] & prev_on
+        speed2 = (((info["foot_pos"][:, :2] - prev_pos[:, :2]) / e.control_dt) ** 2).sum(axis=1)
+        assert t["foot_slip"] == pytest.approx(-w["foot_slip"] * float(speed2[both].sum()), rel=1e-9, abs=1e-12)
+        slipped += t["foot_slip"] < -1e-6
+        if term:
+            break
+    assert slipped > 10  # pushed hard, the loaded soles slide: the term was exercised
+
+
 def _gl_backend_works() -> bool:
     """Probe offscreen GL in a subprocess, so that a missing backend cannot leave a broken context here."""
     code = "import mujoco; c = mujoco.GLContext(16, 16); c.make_current(); c.free()"

@@ -27,7 +27,8 @@ class WalkEnv(HumanoidPushEnv):
     * ``lateral_velocity`` = −w·v_lat²: COM velocity across the heading (m/s), walking straight;
     * ``upright`` = −w·tilt²: torso tilt from vertical (rad);
     * ``foot_slip`` = −w·Σ |v_xy|² over the feet in contact now and at the previous step: the horizontal speed of a
-      loaded sole (m/s, from its displacement over the control step) — a walking gait plants its feet;
+      loaded sole (m/s, from its displacement over the control step; 0 at an episode's first step) — a walking gait
+      plants its feet;
     * ``effort`` = −w·mean(a²): the normalized action.
 
     The walking reference's return on this reward is reported in the walking notes, next to which RL walkers can
@@ -50,6 +51,7 @@ class WalkEnv(HumanoidPushEnv):
         self.tracking_sigma = check_range("tracking_sigma", tracking_sigma, 0.0, 10.0, lo_open=True)
         self.command_speed = lo
         super().__init__(*args, **kwargs)
+        self._command_index = self.obs_layout["command"].start  # written every step (a lookup costs more)
         self._kwargs.update(command_speed_range=self.command_speed_range, tracking_sigma=self.tracking_sigma)
 
     def set_command_speed(self, speed: float) -> None:
@@ -66,10 +68,10 @@ class WalkEnv(HumanoidPushEnv):
             self.command_speed = check_range("options['command_speed']", options["command_speed"], lo, hi)
         else:
             self.command_speed = float(rng.uniform(*self.command_speed_range))
-        self._prev_feet: tuple | None = None  # ((x, y, loaded) left, right) of the last step
+        self._prev_feet: tuple | None = None  # (x, y, loaded) left then right, of the last step
 
     def _task_obs(self, out: np.ndarray) -> None:
-        out[self.obs_layout["command"]] = self.command_speed
+        out[self._command_index] = self.command_speed
 
     def _info(self, snap: PhysicsSnapshot, force: np.ndarray | None, terms: dict[str, float]) -> dict:
         info = super()._info(snap, force, terms)
@@ -84,14 +86,17 @@ class WalkEnv(HumanoidPushEnv):
         v_fwd = c * vx + s * vy
         v_lat = -s * vx + c * vy
         err = (v_fwd - self.command_speed) / self.tracking_sigma
-        feet = tuple((x, y, on) for (x, y, _), on in zip(st.soles, st.foot_contact))  # (x, y, loaded), left first
+        (lx, ly, _), (rx, ry, _) = st.soles
+        on_l, on_r = st.foot_contact
+        feet = (lx, ly, on_l, rx, ry, on_r)  # (x, y, loaded) per sole, left first
         slip = 0.0
-        if self._prev_feet is not None:  # a sole loaded now and at the step before: its horizontal speed, squared
-            dt = self.control_dt
-            for (x, y, on), (px, py, was) in zip(feet, self._prev_feet):
-                if on and was:
-                    ux, uy = (x - px) / dt, (y - py) / dt
-                    slip = slip + ux * ux + uy * uy
+        prev = self._prev_feet
+        if prev is not None:  # a sole loaded now and at the step before: its horizontal speed, squared
+            for i in (0, 3):
+                if feet[i + 2] and prev[i + 2]:
+                    dx, dy = feet[i] - prev[i], feet[i + 1] - prev[i + 1]
+                    slip += dx * dx + dy * dy
+            slip /= self.control_dt ** 2
         self._prev_feet = feet
         return {
             "alive": w["alive"],
