@@ -5,8 +5,11 @@ after the timed env step raw ``mj_step`` x substeps is timed from that state on 
 state is not timed; in pd and hydraulic mode the raw step keeps the control stored in that state, the torques of
 the step before, so the ratio includes the whole servo or valve loop). The two are interleaved step by step, so a
 change in the machine's load hits both alike (these machines are shared). Gymnasium's Humanoid-v5 is measured the
-same way. Resets are never timed. One process, one core, cases interleaved over ``--repeats`` rounds; the median
-round is reported, with the ratio env / raw computed within each round.
+same way, at its own frame skip and at Stand-v0's (2 physics steps per env step), and so is a floor: the least a
+Python env step of Stand-v0's robot does (check and clip the action, write the torques, the physics steps, copy
+the sensors; no reward, termination or info), a lower bound for any env of this robot written in Python. Resets
+are never timed. One process, one core, cases interleaved over ``--repeats`` rounds; the median round is
+reported, with the ratio env / raw computed within each round.
 
     python benchmarks/bench_env_throughput.py --steps 4000 --repeats 3 --json runs/bench_env.json
 """
@@ -61,8 +64,32 @@ def _time_interleaved(env, actions, seed: int, substeps: int, ctrls: list[np.nda
     return t_env, t_raw
 
 
+class _FloorStep(gym.Wrapper):
+    """The floor case: a step with only what every Gymnasium env of this robot must do (see the module doc)."""
+
+    def __init__(self, env: gym.Env):
+        super().__init__(env)
+        u = env.unwrapped
+        self._m, self._d, self._limits = u.model, u.data, u.torque_limits
+        self._sensors, self._ctrl, self._n = u.data.sensordata, u.data.ctrl, u.n_substeps
+
+    def step(self, action):
+        a = np.asarray(action, np.float64)
+        if not np.isfinite(a).all():
+            raise ValueError("non-finite action")
+        np.clip(a, -1.0, 1.0, out=a)
+        np.multiply(a, self._limits, out=self._ctrl)
+        for _ in range(self._n):
+            mujoco.mj_step2(self._m, self._d)
+            mujoco.mj_step1(self._m, self._d)
+        done = bool(self._d.qpos[2] < 0.5)  # reset when down, as the other cases (never timed)
+        return self._sensors.astype(np.float32), 0.0, done, False, {}
+
+
 def measure(case: dict, steps: int, seed: int) -> dict:
     env = gym.make(case["id"], **case.get("kwargs", {}))
+    if case.get("floor"):
+        env = _FloorStep(env)
     u = env.unwrapped
     actions = _actions(env.action_space, case["actions"], steps, seed)
     if hasattr(u, "n_substeps"):  # HumanoidPush: torque mode, ctrl = a * tau_max
@@ -103,6 +130,10 @@ CASES = [
      "id": "HumanoidPush/Stand-v0", "actions": "random", "kwargs": {"info_level": "lean", "control_dt": 0.015}},
     {"name": "Gymnasium Humanoid-v5, zero actions", "id": "Humanoid-v5", "actions": "zero"},
     {"name": "Gymnasium Humanoid-v5, random actions", "id": "Humanoid-v5", "actions": "random"},
+    {"name": "Gymnasium Humanoid-v5, random actions, frame_skip=2 (Stand-v0's substeps)", "id": "Humanoid-v5",
+     "actions": "random", "kwargs": {"frame_skip": 2}},
+    {"name": "floor: the least Python step of Stand-v0's robot, random actions", "id": "HumanoidPush/Stand-v0",
+     "actions": "random", "kwargs": {"info_level": "lean"}, "floor": True},
 ]
 
 
