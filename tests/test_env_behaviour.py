@@ -195,6 +195,30 @@ def test_stand_rest_and_joint_velocity_terms_match_their_closed_forms_and_are_of
     assert float(v @ v) > 0.01 and t["rest"] < 1.0 and t["joint_velocity"] < 0.0
 
 
+def test_stand_action_rate_term_matches_its_closed_form_and_restarts_at_reset():
+    """action_rate = -w mean((a - a_prev)²) of the clipped action, a_prev = 0 at an episode's first step; off (0)
+    by default, and on or off the physics is the same."""
+    on = gym.make("HumanoidPush/Stand-v0", action_mode="pd", reward_weights={"action_rate": 0.3})
+    off = gym.make("HumanoidPush/Stand-v0", action_mode="pd")
+    rng = np.random.default_rng(5)
+    for episode in range(2):
+        obs_on, _ = on.reset(seed=episode)
+        obs_off, _ = off.reset(seed=episode)
+        prev = np.zeros(21)
+        for _ in range(30):
+            a = rng.uniform(-1.3, 1.3, 21)  # beyond the bounds: the term sees the clipped action
+            obs_on, r_on, *_, info = on.step(a)
+            obs_off, r_off, *_, info_off = off.step(a)
+            clipped = np.clip(a, -1.0, 1.0)
+            expected = -0.3 * float(np.mean((clipped - prev) ** 2))
+            assert info["reward_terms"]["action_rate"] == pytest.approx(expected, rel=1e-12)
+            assert info_off["reward_terms"]["action_rate"] == 0.0
+            assert r_on == pytest.approx(r_off + expected, abs=1e-12)
+            np.testing.assert_array_equal(obs_on, obs_off)
+            prev = clipped
+        assert expected < -0.05
+
+
 def test_fall_terminates_with_a_reason_and_truncation_by_time_limit():
     env = gym.make("HumanoidPush/Stand-v0", action_mode="pd",
                    push={"first_time": 0.1, "impulse_range": (150.0, 150.0), "direction_deg": 0.0})
