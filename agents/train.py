@@ -20,6 +20,7 @@ import humanoid_push_envs  # noqa: F401
 from hpe_agents.config import TrainConfig, algorithm, load_config
 from hpe_agents.policy import CONFIG_FILE, MODEL_FILE, VECNORM_FILE
 from humanoid_push_envs.core.errors import ConfigError
+from humanoid_push_envs.core.threads import single_threaded_blas_children
 
 
 def _env_fn(cfg: TrainConfig, rank: int, monitor_dir: Path | None):
@@ -40,10 +41,15 @@ def _env_fn(cfg: TrainConfig, rank: int, monitor_dir: Path | None):
 
 
 def make_vec_env(cfg: TrainConfig, n_envs: int, seed: int, monitor_dir: Path | None):
-    from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
+    from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecEnv
 
     fns = [_env_fn(cfg, i, monitor_dir) for i in range(n_envs)]
-    venv = SubprocVecEnv(fns, start_method="spawn") if cfg.vec_env == "subproc" else DummyVecEnv(fns)
+    venv: VecEnv
+    if cfg.vec_env == "subproc":
+        with single_threaded_blas_children():  # each env process: one BLAS thread (the cores are taken)
+            venv = SubprocVecEnv(fns, start_method="spawn")
+    else:
+        venv = DummyVecEnv(fns)
     venv.seed(seed)
     return venv
 

@@ -22,6 +22,7 @@ from typing import Any, Protocol
 
 from humanoid_push_envs.core.distributed import RayConnection
 from humanoid_push_envs.core.errors import ConfigError, HumanoidPushError, check_choice, check_range
+from humanoid_push_envs.core.threads import single_threaded_blas_children
 
 #: The backends' names.
 BACKENDS = ("serial", "process", "ray")
@@ -55,7 +56,8 @@ def _worker_init() -> None:
 
 
 class ProcessBackend:
-    """A spawned process pool that lives for the whole sweep."""
+    """A spawned process pool that lives for the whole sweep; each worker uses one BLAS thread
+    (:mod:`humanoid_push_envs.core.threads`)."""
 
     def __init__(self, workers: int):
         self.pool: ProcessPoolExecutor | None = ProcessPoolExecutor(
@@ -63,7 +65,8 @@ class ProcessBackend:
 
     def run(self, fn, items, done) -> None:
         assert self.pool is not None, "the backend was closed"
-        pending = {self.pool.submit(fn, args): key for key, args in items.items()}
+        with single_threaded_blas_children():  # the pool starts its workers as the calls are submitted
+            pending = {self.pool.submit(fn, args): key for key, args in items.items()}
         try:
             while pending:
                 finished, _ = wait(pending, return_when=FIRST_COMPLETED)
