@@ -2,7 +2,8 @@
 # stands and comes to rest but sways about the protocol's 0.1 m/s rest threshold (unpushed, its COM speed peaks
 # at 0.10-0.13 m/s), so the rest test at the end of a window fails now and then at any impulse. The sway is an
 # oscillation of its own PD targets; the action-rate term prices it (exploration noise alone costs ~0.04 per step,
-# a reward of ~3 per step standing still), the rest of the config is unchanged.
+# a reward of ~3 per step standing still), the rest of the config is unchanged. Measured (README, footnote 10):
+# worse at rest than ppo_stand_scratch_rest (unpushed it drifts 0.30-0.47 m in 8 s); kept as that row's config.
 algo: PPO
 env:
   id: HumanoidPush/Stand-v0
