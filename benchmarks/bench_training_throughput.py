@@ -6,7 +6,7 @@ steps/s × k; ``--steps`` counts agent steps), with the agent steps/s in bracket
 
     python benchmarks/bench_training_throughput.py --steps 20000
     python benchmarks/bench_training_throughput.py --steps 10000 --configs sac_residual_ankle ppo_stand_scratch
-    python benchmarks/bench_training_throughput.py --steps 4000 --configs ppo_residual_ankle_task_sym_p5 --torch-threads 1 2
+    python benchmarks/bench_training_throughput.py --steps 4000 --configs ppo_residual_ankle_task --torch-threads 1 2
 
 ``--torch-threads``: learning is timed once per value of the learner's ``torch_threads``, one row each, back to
 back in the same run (the bare and training env rates are the config's, measured once).
