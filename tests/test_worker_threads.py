@@ -49,3 +49,32 @@ def test_the_environment_is_restored_when_the_block_raises(no_blas_vars):
         assert os.environ["OPENBLAS_NUM_THREADS"] == "1"
         raise RuntimeError("boom")
     assert all(k not in os.environ for k in BLAS_THREAD_VARS)
+
+
+def test_serial_trials_run_one_blas_thread_and_restore_the_count(no_blas_vars):
+    import scipy.linalg  # noqa: F401  (both BLAS libraries loaded before the counts are read)
+    import threadpoolctl
+
+    from humanoid_push_envs.core.threads import single_threaded_blas
+    from humanoid_push_envs.evaluation.backends import SerialBackend
+
+    before = [i["num_threads"] for i in threadpoolctl.threadpool_info() if i["user_api"] == "blas"]
+    seen: list = []
+    SerialBackend().run(lambda _: [i["num_threads"] for i in threadpoolctl.threadpool_info()
+                                   if i["user_api"] == "blas"], {"a": None}, lambda k, r: seen.append(r))
+    assert seen[0] and set(seen[0]) == {1}  # NumPy's and SciPy's BLAS
+    assert [i["num_threads"] for i in threadpoolctl.threadpool_info() if i["user_api"] == "blas"] == before
+    with single_threaded_blas():
+        assert {i["num_threads"] for i in threadpoolctl.threadpool_info() if i["user_api"] == "blas"} == {1}
+
+
+def test_a_stepping_sweep_gives_the_same_records_serial_and_in_processes(no_blas_vars):
+    """The stepping policy's closed loop differs at 1e-10 between BLAS thread counts (its peak COM offset, forward
+    at 30 N·s); with one thread in every trial the serial and process backends agree bit for bit."""
+    from humanoid_push_envs.evaluation import PushScenario, evaluate
+
+    sc = PushScenario(env_kwargs={"model": "thesis72"})
+    runs = [evaluate("hpe_baselines.stepping.policy:prmpc_dbfc", sc, impulses=[30.0], directions=[0.0],
+                     seeds=[0, 1], bisect=False, workers=w, backend=b) for w, b in ((1, "serial"), (2, "process"))]
+    assert [r.as_dict() for r in runs[0].records] == [r.as_dict() for r in runs[1].records]
+    assert all(r.success and r.steps_taken >= 1 for r in runs[0].records)

@@ -22,7 +22,7 @@ from typing import Any, Protocol
 
 from humanoid_push_envs.core.distributed import RayConnection
 from humanoid_push_envs.core.errors import ConfigError, HumanoidPushError, check_choice, check_range
-from humanoid_push_envs.core.threads import single_threaded_blas_children
+from humanoid_push_envs.core.threads import single_threaded_blas, single_threaded_blas_children
 
 #: The backends' names.
 BACKENDS = ("serial", "process", "ray")
@@ -43,9 +43,13 @@ class Backend(Protocol):
 
 
 class SerialBackend:
+    """The calls one after the other in this process, each with one BLAS thread (as a process worker's)."""
+
     def run(self, fn, items, done) -> None:
         for key, args in items.items():
-            done(key, fn(args))
+            with single_threaded_blas():
+                result = fn(args)
+            done(key, result)
 
     def close(self, terminate: bool = False) -> None:
         pass
