@@ -51,21 +51,26 @@ def test_the_environment_is_restored_when_the_block_raises(no_blas_vars):
     assert all(k not in os.environ for k in BLAS_THREAD_VARS)
 
 
+def _blas_counts(_args=None) -> list[int]:
+    """This process's BLAS libraries' thread counts (NumPy's and SciPy's)."""
+    import threadpoolctl
+
+    return [i["num_threads"] for i in threadpoolctl.threadpool_info() if i["user_api"] == "blas"]
+
+
 def test_serial_trials_run_one_blas_thread_and_restore_the_count(no_blas_vars):
     import scipy.linalg  # noqa: F401  (both BLAS libraries loaded before the counts are read)
-    import threadpoolctl
 
     from humanoid_push_envs.core.threads import single_threaded_blas
     from humanoid_push_envs.evaluation.backends import SerialBackend
 
-    before = [i["num_threads"] for i in threadpoolctl.threadpool_info() if i["user_api"] == "blas"]
+    before = _blas_counts()
     seen: list = []
-    SerialBackend().run(lambda _: [i["num_threads"] for i in threadpoolctl.threadpool_info()
-                                   if i["user_api"] == "blas"], {"a": None}, lambda k, r: seen.append(r))
+    SerialBackend().run(_blas_counts, {"a": None}, lambda k, r: seen.append(r))
     assert seen[0] and set(seen[0]) == {1}  # NumPy's and SciPy's BLAS
-    assert [i["num_threads"] for i in threadpoolctl.threadpool_info() if i["user_api"] == "blas"] == before
+    assert _blas_counts() == before
     with single_threaded_blas():
-        assert {i["num_threads"] for i in threadpoolctl.threadpool_info() if i["user_api"] == "blas"} == {1}
+        assert set(_blas_counts()) == {1}
 
 
 def test_a_stepping_sweep_gives_the_same_records_serial_and_in_processes(no_blas_vars):
