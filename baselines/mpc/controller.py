@@ -139,7 +139,8 @@ class PRMPC:
         if z is None:
             plan = self._fallback(np.asarray(X, float), left, right, elapsed, res.status)
         else:
-            plan = self._make_plan(pq, z, theta, f, np.asarray(X, float), elapsed, swing, status, res.status)
+            qp_cost = res.objective if status is PlanStatus.OPTIMAL else None  # ½zᵀHz + fᵀz, from the solver
+            plan = self._make_plan(pq, z, theta, f, np.asarray(X, float), elapsed, swing, status, res.status, qp_cost)
         plan.solve_time = time.perf_counter() - t0
         #: seconds: phase lookup + QP update + solve ("reopt"), and the whole call ("plan")
         self.last_timing = {"reopt": t_qp - t0, "plan": plan.solve_time}
@@ -185,17 +186,17 @@ class PRMPC:
                        rep(np.zeros(2)), rep(cop), np.zeros((N, 2)), np.zeros((0, 2)), (), np.zeros(0),
                        PlanStatus.HOLD, qp_status.value, float("inf"))
 
-    def _make_plan(self, pq: PhaseQP, z, theta, f, X, elapsed, swing, status, qp_status) -> MPCPlan:
-        pred, N, nu, K = pq.pred, self.cfg.horizon_steps, self.pred.nu, pq.tl.K
+    def _make_plan(self, pq: PhaseQP, z, theta, f, X, elapsed, swing, status, qp_status,
+                   qp_cost: float | None = None) -> MPCPlan:
+        pred, N, nu = pq.pred, self.cfg.horizon_steps, self.pred.nu
         out = pq.readout(z, theta)  # (2, 4, N)
-        acc0 = X @ pred.accel_X + pred.accel_w * theta[pq.lay.w[0].start::N][:2]
         knots = np.empty((2, 4, N + 1))
-        knots[:, :3, 0], knots[:, 3, 0], knots[:, :, 1:] = X[:, [pred.ic, pred.iv, pred.iz]], acc0, out
+        knots[:, :3, 0] = X[:, pq.state_idx]
+        knots[:, 3, 0] = X @ pred.accel_X + pred.accel_w * theta[pq.lay.w[0].start::N][:2]
+        knots[:, :, 1:] = out
         knots = knots.transpose(1, 2, 0)  # (4, N + 1, 2)
-        rates, steps = np.empty((N, 2)), np.empty((K, 2))
-        rates[:, 0], rates[:, 1] = z[0:N * nu:nu], z[pq.nza:pq.nza + N * nu:nu]
-        steps[:, 0], steps[:, 1] = z[N * nu:pq.nza], z[pq.nza + N * nu:]
-        other = {"left": "right", "right": "left"}
-        feet = tuple(swing if i % 2 == 0 else other[swing] for i in range(K))
+        zz = z.reshape(2, pq.nza)  # per axis: Ū (N·nu), then the K footsteps
+        rates, steps = zz[:, 0:N * nu:nu].T.copy(), zz[:, N * nu:].T.copy()
         return MPCPlan(elapsed + pq.pred.knot_times, knots[0], knots[1], knots[3], knots[2], rates,
-                       steps, feet, elapsed + pq.tl.touchdowns, status, qp_status.value, pq.cost(z, theta, f))
+                       steps, pq.footstep_feet(swing), elapsed + pq.tl.touchdowns, status, qp_status.value,
+                       pq.cost(z, theta, f, qp_cost))

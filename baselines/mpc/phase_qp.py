@@ -67,6 +67,7 @@ class PhaseQP:
         omega = float(np.sqrt(max(pred.model.A[pred.iv, pred.ic], 1e-12)))
         self.omega = omega
         self.exact = np.array([r == "exact" for r in tl.knot_region])
+        self.state_idx = np.array([pred.ic, pred.iv, pred.iz])  # X's columns [c, ċ, z]
         terminal = cfg.terminal_capture if terminal_capture is None else terminal_capture
         Gs, Ps, ws = [], [], []
         rows, lows, ups = [], [], []
@@ -170,19 +171,28 @@ class PhaseQP:
         self.L, self.U = np.vstack(lows), np.vstack(ups)
         self.n_strip = int(self.exact.sum())
         self._strip_idx = np.flatnonzero(self.exact)
+        k = self._strip_idx
+        self._Gs = (self._Gz_x[k], self._Gz_y[k])  # the exact knots' COP rows, per axis (the strip's A, 4.31)
         self._feet: tuple | None = None
         A = np.vstack([self.A_fixed, np.zeros((self.n_strip, self.nz))])
         self.solver = ParametricQP(self.H, A, backend=cfg.backend)
-        # θ-side matrices, full and without the disturbance columns (the common case: no known disturbance;
+        # θ-side matrices: f, l, u of the fixed rows and the strip's free COP terms stacked, so that one product
+        # gives them all; in full and without the disturbance columns (the common case: no known disturbance;
         # 4x less data to stream per solve).
-        k = self._strip_idx
-        full = dict(F=self.F, L=self.L, U=self.U, out_T=self.out_T, Tzx=self._Tz_x[k], Tzy=self._Tz_y[k])
+        nf = self.L.shape[0]
+        self._cut = np.cumsum([self.nz, nf, nf, self.n_strip])  # S θ = [f, l, u, T_zx θ, T_zy θ]
+        S = np.vstack([self.F, self.L, self.U, self._Tz_x[k], self._Tz_y[k]])
         keep = np.ones(lay.size, bool)
         keep[lay.w[0].start:lay.w[1].stop] = False
         self._keep = keep
-        self._full = {**full, "Q0": self.Q0}
-        self._compact = {**{n: np.ascontiguousarray(v[:, keep]) for n, v in full.items()},
+        self._full = {"S": S, "out_T": self.out_T, "Q0": self.Q0}
+        self._compact = {"S": np.ascontiguousarray(S[:, keep]), "out_T": np.ascontiguousarray(self.out_T[:, keep]),
                          "Q0": np.ascontiguousarray(self.Q0[np.ix_(keep, keep)])}
+
+    def footstep_feet(self, swing: str) -> tuple[str, ...]:
+        """Which foot places each of the K footsteps, the first by ``swing`` ("left"/"right"), then alternating."""
+        other = "right" if swing == "left" else "left"
+        return tuple(swing if i % 2 == 0 else other for i in range(self.tl.K))
 
     def _mats(self, theta: np.ndarray):
         if theta[self.lay.w[0].start:self.lay.w[1].stop].any():
@@ -217,46 +227,49 @@ class PhaseQP:
                 G[i, v0 + i - 1] = -1.0
         return G, P
 
-    def _strip(self, theta: np.ndarray):
-        """Angled double-support rows (Eq. 4.31 with the exact half-width) for the current feet."""
+    def _strip(self, theta: np.ndarray, free_x: np.ndarray, free_y: np.ndarray):
+        """Angled double-support rows (Eq. 4.31 with the exact half-width) for the current feet: (A, l, u), the
+        rows' A None when they are inactive. ``free_x``, ``free_y``: the exact knots' COP terms T_z θ."""
         lay = self.lay
-        if self.n_strip == 0:
-            return None, np.zeros(0), np.zeros(0)
         a, b = theta[lay.a], theta[lay.b]
-        k = self._strip_idx
         hl, hw = self.cfg.foot_half_length, self.cfg.foot_half_width
         assert hl is not None and hw is not None, "PRMPC resolves the config for the robot (PRMPCConfig.for_robot)"
         strip = double_support_strip(a, b, hl, hw)
         if strip is None:  # axis-aligned feet: the box is exact, the rows are inactive
-            return np.zeros((self.n_strip, self.nz)), np.full(self.n_strip, -np.inf), np.full(self.n_strip, np.inf)
+            return None, np.full(self.n_strip, -np.inf), np.full(self.n_strip, np.inf)
         n, h = strip
-        A = n[0] * self._Gz_x[k] + n[1] * self._Gz_y[k]
-        m, th = self._mats(theta)
-        free = n[0] * (m["Tzx"] @ th) + n[1] * (m["Tzy"] @ th)
-        c = float(n @ b)
-        return A, c - h - free, c + h - free
+        n0, n1 = float(n[0]), float(n[1])
+        free = n0 * free_x + n1 * free_y
+        c = n0 * float(b[0]) + n1 * float(b[1])
+        return n, c - h - free, c + h - free
 
     def data(self, theta: np.ndarray):
         """(f, l, u) for θ; refreshes the angled rows of A when the feet changed."""
+        m, th = self._mats(theta)
+        v = m["S"] @ th
+        c = self._cut
+        f, lo, hi = v[:c[0]], v[c[0]:c[1]], v[c[1]:c[2]]
+        if not self.n_strip:
+            return f, lo, hi
+        n, lo_s, hi_s = self._strip(theta, v[c[2]:c[3]], v[c[3]:])
         lay = self.lay
         feet = (theta[lay.a[0]], theta[lay.a[1]], theta[lay.b[0]], theta[lay.b[1]])
-        A_s, lo_s, hi_s = self._strip(theta)
-        if self.n_strip and feet != self._feet:
-            A = np.vstack([self.A_fixed, A_s])
-            self.solver.update_A(A)
+        if feet != self._feet:
+            rows = np.zeros((self.n_strip, self.nz)) if n is None else n[0] * self._Gs[0] + n[1] * self._Gs[1]
+            self.solver.update_rows(self.A_fixed.shape[0], rows)
             self._feet = feet
-        m, th = self._mats(theta)
-        f = m["F"] @ th
-        lo = np.concatenate([m["L"] @ th, lo_s])
-        hi = np.concatenate([m["U"] @ th, hi_s])
-        return f, lo, hi
+        return f, np.concatenate([lo, lo_s]), np.concatenate([hi, hi_s])
 
     def problem(self, theta: np.ndarray) -> QPProblem:
         f, lo, hi = self.data(theta)
         return QPProblem(self.H, f, self.solver.A, lo, hi)
 
-    def cost(self, z: np.ndarray, theta: np.ndarray, f: np.ndarray | None = None) -> float:
-        """The full objective (4.17)/(4.37) at z, constant terms included (for comparing strategies)."""
+    def cost(self, z: np.ndarray, theta: np.ndarray, f: np.ndarray | None = None,
+             qp_cost: float | None = None) -> float:
+        """The full objective (4.17)/(4.37) at z, constant terms included (for comparing strategies); ``qp_cost``:
+        the QP's own objective ½zᵀHz + fᵀz at z when the solver reported it (then only the constant is added)."""
         m, th = self._mats(theta)
-        f = m["F"] @ th if f is None else f
-        return float(0.5 * z @ self.H @ z + f @ z + 0.5 * th @ m["Q0"] @ th)
+        if qp_cost is None:
+            f = self.F @ theta if f is None else f
+            qp_cost = float(0.5 * z @ self.H @ z + f @ z)
+        return float(qp_cost + 0.5 * th @ m["Q0"] @ th)

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from scipy.spatial import ConvexHull
 
@@ -44,9 +46,9 @@ def double_support_strip(a, b, half_length: float, half_width: float) -> tuple[n
     = bounding box ∩ {z : |n·(z − b)| ≤ h}, n ⊥ (a − b) a unit vector and h = Δx|n_x| + Δy|n_y| the foot's
     support function (Eq. 4.29-4.31 with the exact half-width). None when a − b is axis-aligned (the box
     alone is exact)."""
-    d = np.asarray(a, float)[:2] - np.asarray(b, float)[:2]
-    C = float(np.hypot(*d))
-    if C < 1e-9 or min(abs(d[0]), abs(d[1])) < 1e-9 * max(C, 1.0):
+    dx, dy = float(a[0]) - float(b[0]), float(a[1]) - float(b[1])  # plain floats: this runs every PR-MPC solve
+    C = math.hypot(dx, dy)
+    if C < 1e-9 or min(abs(dx), abs(dy)) < 1e-9 * max(C, 1.0):
         return None
-    n = np.array([d[1], -d[0]]) / C
-    return n, half_length * abs(n[0]) + half_width * abs(n[1])
+    nx, ny = dy / C, -dx / C
+    return np.array([nx, ny]), half_length * abs(nx) + half_width * abs(ny)

@@ -1,10 +1,23 @@
 """Parametric QPs: a fixed H and constraint pattern, re-solved many times with new f and bounds.
 
 This is the real-time structure of thesis 4.3.4. The Hessian of a PR-MPC problem does not depend on the
-state, so its factorization is computed once at :meth:`ParametricQP.__init__` (DAQP keeps the Cholesky factor
-and the least-distance form of the constraints inside a persistent ``daqp.Model``; OSQP keeps its KKT
-factorization) and each solve only writes the new linear term and bounds, warm-started from the previous
-active set. ``update_A`` replaces the constraint values (same shape), for rows that depend on known footholds.
+state, so it is factorized once at :meth:`ParametricQP.__init__` and each solve only writes the new linear term
+and bounds, warm-started from the previous active set (DAQP keeps its working set inside a persistent
+``daqp.Model``; OSQP keeps its KKT factorization). ``update_A`` replaces the constraint values (same shape) and
+``update_rows`` a block of them, for rows that depend on known footholds.
+
+**Whitened form (DAQP).** With H = RᵀR (Cholesky, once) and x = R⁻¹y the problem is
+
+    min ½‖y‖² + (R⁻ᵀf)ᵀy   s.t.   l ≤ (A R⁻¹) y ≤ u,
+
+the least-distance form DAQP builds internally from any H. It is handed to DAQP with an identity Hessian and
+the whitened rows A R⁻¹ kept here, so that new values of k rows cost k row-times-R⁻¹ products (O(k n²)) instead
+of DAQP re-whitening all m rows (O(m n²)): DAQP's ``update(A=...)`` of a 64 × 62 problem (a PR-MPC phase's
+size) takes 12.7 µs with the identity Hessian against 31.3 µs with a full one (daqp 0.11, one core here). The
+solution is x = R⁻¹y, the multipliers are those of the original rows (the same constraints in other
+coordinates) and DAQP's objective is the original one. (A Hessian 2I with x = √2 R⁻¹y refreshes faster still,
+8.4 µs, but moves the solutions of these ill-conditioned QPs by ~1e-9 instead of ~1e-11, which changed the
+outcome of a closed-loop walk that the tests pin; not used.)
 """
 
 from __future__ import annotations
@@ -12,6 +25,7 @@ from __future__ import annotations
 import time
 
 import numpy as np
+from scipy.linalg import solve_triangular
 
 from hpe_baselines.qp.backends import _DAQP_STATUS, DEFAULT_BACKEND, OsqpSolver
 from hpe_baselines.qp.problem import QPProblem, QPResult, QPStatus
@@ -23,6 +37,7 @@ _BIG = 1e30  # DAQP's "no bound"
 class ParametricQP:
     """min ½xᵀHx + fᵀx s.t. l ≤ Ax ≤ u with H (and the shape of A) fixed; ``solve(f, l, u)`` per call.
 
+    H must be symmetric positive definite (DAQP backend: checked by its Cholesky factor at construction).
     Rows with ``l == u`` given at construction are equalities for every later solve. Non-finite entries in
     ``f`` or NaN bounds raise :class:`ConfigError`; every result carries a :class:`QPStatus`.
     """
@@ -40,6 +55,14 @@ class ParametricQP:
         if backend == "daqp":
             import daqp
 
+            try:
+                R = np.linalg.cholesky(self.H).T  # upper: H = RᵀR
+            except np.linalg.LinAlgError:
+                raise ConfigError("ParametricQP needs a positive definite H (its Cholesky factorization failed)") \
+                    from None
+            self._S = solve_triangular(R, np.eye(self.n))  # S = R⁻¹: x = S y
+            self._Aw = self.A @ self._S  # the whitened rows A S
+            self._Hw = np.eye(self.n)  # Sᵀ H S
             self._model = daqp.Model()
             self._model.settings = {"iter_limit": 10_000, **settings}
             self._sense = np.where(self.equality, 5, 0).astype(np.int32)
@@ -50,9 +73,9 @@ class ParametricQP:
         else:
             raise ConfigError(f"backend={backend!r} is unknown; choose 'daqp' or 'osqp'")
 
-    def _setup(self, f, bl, bu) -> bool:
-        """Factorize H and form the least-distance problem (once; DAQP keeps it between solves)."""
-        flag = self._model.setup(self.H, f, self.A, bu, bl, self._sense)
+    def _setup(self, fw, bl, bu) -> bool:
+        """Hand DAQP the whitened problem (identity Hessian; once, and again after a failed solve)."""
+        flag = self._model.setup(self._Hw, fw, self._Aw, bu, bl, self._sense)
         flag = flag[0] if isinstance(flag, tuple) else flag
         self._setup_done = flag >= 0
         return self._setup_done
@@ -63,8 +86,28 @@ class ParametricQP:
         if A.shape != self.A.shape or not np.all(np.isfinite(A)):
             raise ConfigError(f"update_A needs a finite array of shape {self.A.shape}, got {A.shape}")
         self.A = A
-        if self.backend == "daqp" and self._setup_done:
-            self._model.update(A=A)
+        if self.backend == "daqp":
+            self._Aw = A @ self._S
+            self._push_rows()
+
+    def update_rows(self, first: int, values: np.ndarray) -> None:
+        """New values (k × n) of the k constraint rows ``first`` … ``first + k − 1``; the other rows and H are kept.
+        With DAQP only these rows are re-whitened."""
+        values = np.asarray(values, dtype=float)
+        k = values.shape[0] if values.ndim == 2 else -1
+        if k < 0 or values.shape[1] != self.n or not 0 <= first <= self.m - k or not np.isfinite(values).all():
+            raise ConfigError(f"update_rows needs finite rows of {self.n} values within rows [0, {self.m}); got "
+                              f"shape {values.shape} from row {first}")
+        A = self.A.copy()  # a new array: earlier results' problems keep the rows they were solved with
+        A[first:first + k] = values
+        self.A = A
+        if self.backend == "daqp":
+            self._Aw[first:first + k] = values @ self._S
+            self._push_rows()
+
+    def _push_rows(self) -> None:
+        if self._setup_done:
+            self._model.update(A=self._Aw)
 
     def problem(self, f, l, u) -> QPProblem:
         return QPProblem(self.H, f, self.A, l, u)
@@ -79,16 +122,17 @@ class ParametricQP:
             return self._osqp.solve(QPProblem.trusted(self.H, f, self.A, np.asarray(l, float), np.asarray(u, float)))
         bu = np.minimum(u, _BIG)
         bl = np.maximum(l, -_BIG)
+        fw = f @ self._S  # Sᵀ f
         t0 = time.perf_counter()
         if not self._setup_done:
-            if not self._setup(f, bl, bu):
+            if not self._setup(fw, bl, bu):
                 return self._failed(f, l, u, QPStatus.NUMERICAL_ERROR, time.perf_counter() - t0)
         else:
-            self._model.update(f=f, bupper=bu, blower=bl)
-        x, fval, exitflag, info = self._model.solve()
+            self._model.update(f=fw, bupper=bu, blower=bl)
+        y, fval, exitflag, info = self._model.solve()
         elapsed = time.perf_counter() - t0
         status = _DAQP_STATUS.get(int(exitflag), QPStatus.NUMERICAL_ERROR)
-        x = np.asarray(x, dtype=float)
+        x = self._S @ np.asarray(y, dtype=float)
         if status is not QPStatus.SOLVED or not np.isfinite(x).all():
             return self._failed(f, l, u, status if status is not QPStatus.SOLVED else QPStatus.NUMERICAL_ERROR,
                                 elapsed)
