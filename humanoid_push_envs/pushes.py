@@ -251,12 +251,13 @@ class PushScheduler:
         self.next_start = self._start + c.duration + gap if self._more_allowed() else math.inf
         return rec
 
-    def state(self, force: np.ndarray | None, point: np.ndarray) -> dict:
-        """The ``info["push"]`` entry: push state after the last physics step of a control step."""
+    def state(self, force: np.ndarray | None, point: np.ndarray, copy: bool = True) -> dict:
+        """The ``info["push"]`` entry: push state after the last physics step of a control step. ``copy=False``:
+        ``force`` and ``point`` are fresh arrays the caller keeps no reference to, stored as they are."""
         return {
             "active": self.active,
-            "force": np.zeros(3) if force is None else force.copy(),
-            "point": point.copy(),
+            "force": np.zeros(3) if force is None else force.copy() if copy else force,
+            "point": point.copy() if copy else point,
             "impulse": self.applied,
             "target_impulse": self._impulse if self.index >= 0 else 0.0,
             "direction_deg": self._direction if self.index >= 0 else 0.0,

@@ -247,3 +247,37 @@ def test_step_env_cop_moves_onto_the_stance_foot_at_lift_off():
     assert obs[lay["cop"]][1] == pytest.approx(edge, abs=1e-7)  # (float32 observation)
     expected = p.omega ** 2 * (0.5 * (y0 + y1) - edge) * env.control_dt
     assert vy1 - vy0 == pytest.approx(expected, abs=1e-3)
+
+
+@pytest.mark.parametrize("cls", [LIPMEnv, LIPMFlywheelEnv, LIPMStepEnv])
+def test_full_info_vectors_are_the_state_and_independent_of_each_other(cls):
+    """``info_level="full"`` (the vectors share one fresh array per step): each entry equals the state it reports
+    (COM from the observation at the model's height, the capture point of Eq. 3.13, the push point at the COM, the
+    push force summing to the impulse), writing into one changes no other entry, and no later step's info."""
+    env = cls(model="thesis72", action_mode="target", push=_forward_push(10.0, duration=0.05))
+    obs, _ = env.reset(seed=3)
+    lay = env.obs_layout
+    infos, impulse = [], 0.0
+    for _ in range(12):
+        obs, _, _, _, info = env.step(np.zeros(env.action_space.shape, np.float32))
+        c, v = obs[lay["com_pos"]], obs[lay["com_vel"]]
+        np.testing.assert_allclose(info["com_pos"], [*c, p.com_height], atol=1e-6)
+        np.testing.assert_allclose(info["com_vel"], [*v, 0.0], atol=1e-6)
+        np.testing.assert_allclose(info["cop"], obs[lay["cop"]], atol=1e-6)
+        np.testing.assert_allclose(info["capture_point"], c + v / p.omega, atol=1e-5)
+        np.testing.assert_array_equal(info["push"]["point"], info["com_pos"])
+        assert info["push"]["force"][1:].tolist() == [0.0, 0.0]
+        impulse += info["push"]["force"][0] * env.control_dt
+        infos.append(info)
+    assert impulse == pytest.approx(10.0, rel=1e-9)  # the push (0.05 s from 0.05 s) lies inside the 12 steps
+    first = infos[0]
+    kept = {k: first[k].copy() for k in ("com_pos", "com_vel", "cop", "capture_point")}
+    force, point = first["push"]["force"].copy(), first["push"]["point"].copy()
+    first["com_pos"][:] = 7.0  # a user's in-place edit of one entry
+    first["capture_point"][:] = -7.0
+    np.testing.assert_array_equal(first["push"]["point"], point)
+    np.testing.assert_array_equal(first["push"]["force"], force)
+    for k in ("com_vel", "cop"):
+        np.testing.assert_array_equal(first[k], kept[k])
+    assert not np.shares_memory(first["com_pos"], infos[1]["com_pos"])
+    np.testing.assert_array_equal(infos[1]["com_pos"][2], p.com_height)

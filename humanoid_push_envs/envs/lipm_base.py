@@ -247,7 +247,11 @@ class SimpleModelPushEnv(gym.Env, metaclass=abc.ABCMeta):
         if xi is None:
             xi = (capture_point(x, vx, self.omega), capture_point(y, vy, self.omega))
         z = self.params.com_height
-        pos = np.array([x, y, z])
-        return {"time": self._time, "com_pos": pos, "com_vel": np.array([vx, vy, 0.0]), "cop": np.array(self._cop()),
-                "capture_point": np.array(xi), "push": self._push.state(force, pos), "reward_terms": terms,
+        cx, cy = self._cop()
+        f = (0.0, 0.0, 0.0) if force is None else force
+        # One fresh array per step holds every vector of this info, each entry a disjoint view of it: one
+        # allocation instead of six (this runs every step).
+        v = np.array((x, y, z, vx, vy, 0.0, cx, cy, xi[0], xi[1], x, y, z, f[0], f[1], f[2]))
+        return {"time": self._time, "com_pos": v[0:3], "com_vel": v[3:6], "cop": v[6:8], "capture_point": v[8:10],
+                "push": self._push.state(v[13:16], v[10:13], copy=False), "reward_terms": terms,
                 "physics_diverged": False}
