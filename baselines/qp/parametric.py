@@ -66,7 +66,7 @@ class ParametricQP:
             self._model = daqp.Model()
             self._model.settings = {"iter_limit": 10_000, **settings}
             self._sense = np.where(self.equality, 5, 0).astype(np.int32)
-            self._setup_done = False
+            self._setup_done = self._rows_changed = False
             self._setup(np.zeros(self.n), np.full(self.m, -_BIG), np.full(self.m, _BIG))
         elif backend == "osqp":
             self._osqp = OsqpSolver(**settings)
@@ -88,7 +88,7 @@ class ParametricQP:
         self.A = A
         if self.backend == "daqp":
             self._Aw = A @ self._S
-            self._push_rows()
+            self._rows_changed = True  # handed to DAQP by the next solve, with its f and bounds (one update)
 
     def update_rows(self, first: int, values: np.ndarray) -> None:
         """New values (k × n) of the k constraint rows ``first`` … ``first + k − 1``; the other rows and H are kept.
@@ -103,11 +103,7 @@ class ParametricQP:
         self.A = A
         if self.backend == "daqp":
             self._Aw[first:first + k] = values @ self._S
-            self._push_rows()
-
-    def _push_rows(self) -> None:
-        if self._setup_done:
-            self._model.update(A=self._Aw)
+            self._rows_changed = True  # handed to DAQP by the next solve, with its f and bounds (one update)
 
     def problem(self, f, l, u) -> QPProblem:
         return QPProblem(self.H, f, self.A, l, u)
@@ -127,8 +123,11 @@ class ParametricQP:
         if not self._setup_done:
             if not self._setup(fw, bl, bu):
                 return self._failed(f, l, u, QPStatus.NUMERICAL_ERROR, time.perf_counter() - t0)
+        elif self._rows_changed:
+            self._model.update(A=self._Aw, f=fw, bupper=bu, blower=bl)
         else:
             self._model.update(f=fw, bupper=bu, blower=bl)
+        self._rows_changed = False
         y, fval, exitflag, info = self._model.solve()
         elapsed = time.perf_counter() - t0
         status = _DAQP_STATUS.get(int(exitflag), QPStatus.NUMERICAL_ERROR)
