@@ -213,8 +213,11 @@ def test_a_push_toward_the_staying_foot_makes_the_other_foot_step():
 def test_the_pelvis_keeps_facing_the_feet_at_speed():
     """primus at 0.6 m/s, the seed that fell at 3.9 s while the hip-yaw references followed each touchdown: the
     steps' yaw reaction turned the free pelvis until both hip-yaw joints and the waist reached their ±0.6 rad
-    limits. With the hip-yaw joints held at home (the walker's ``hip_yaw_weight=10``) it walks and they stay
-    far from those limits."""
+    limits. With the hip-yaw joints held at home (the walker's ``hip_yaw_weight=10``) it walks and they stay near
+    home on average, with only short excursions. (Not their peak: a transient turn of the pelvis
+    reaches 0.24 or 0.63 rad on this walk depending on rounding, e.g. one or two BLAS threads, while the mean stays
+    0.055-0.080 rad and the time above 0.4 rad 0-3.5 %; seeds 0-7 at most 0.107 and 8.2 %. The free pelvis,
+    ``prmpc_walk_free_pelvis``, reads 0.26-0.29 rad and 28-31 % on the same walk.)"""
     yaw = []
 
     def observer(env, info, pol):
@@ -224,7 +227,9 @@ def test_the_pelvis_keeps_facing_the_feet_at_speed():
 
     r = run_walk(POLICY, "primus", 0.6, seed=1, duration=6.0, window=2.0, observer=observer)
     assert not r.fell, r.reason
-    assert np.abs(np.array(yaw)).max() < 0.4
+    worst = np.abs(np.array(yaw)).max(axis=1)  # the largest of the three yaw joints, each tick (rad)
+    assert worst.mean() < 0.15
+    assert (worst > 0.4).mean() < 0.1
     assert WalkingConfig().stepping.hip_yaw_weight == 10.0
 
 

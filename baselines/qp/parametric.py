@@ -15,9 +15,9 @@ the whitened rows A R⁻¹ kept here, so that new values of k rows cost k row-ti
 of DAQP re-whitening all m rows (O(m n²)): DAQP's ``update(A=...)`` of a 64 × 62 problem (a PR-MPC phase's
 size) takes 12.7 µs with the identity Hessian against 31.3 µs with a full one (daqp 0.11, one core here). The
 solution is x = R⁻¹y, the multipliers are those of the original rows (the same constraints in other
-coordinates) and DAQP's objective is the original one. (A Hessian 2I with x = √2 R⁻¹y refreshes faster still,
-8.4 µs, but moves the solutions of these ill-conditioned QPs by ~1e-9 instead of ~1e-11, which changed the
-outcome of a closed-loop walk that the tests pin; not used.)
+coordinates) and DAQP's objective is the original one. The plans move by ~1e-9 against DAQP's own
+whitening (the QPs' conditioning; their KKT residuals reach 1e-9 either way). (A Hessian of exactly 2I refreshes
+faster still in daqp 0.11, 8.4 µs; an implementation detail, not relied on.)
 """
 
 from __future__ import annotations
@@ -25,7 +25,7 @@ from __future__ import annotations
 import time
 
 import numpy as np
-from scipy.linalg import solve_triangular
+from scipy.linalg.lapack import dtrtri
 
 from hpe_baselines.qp.backends import _DAQP_STATUS, DEFAULT_BACKEND, OsqpSolver
 from hpe_baselines.qp.problem import QPProblem, QPResult, QPStatus
@@ -60,7 +60,11 @@ class ParametricQP:
             except np.linalg.LinAlgError:
                 raise ConfigError("ParametricQP needs a positive definite H (its Cholesky factorization failed)") \
                     from None
-            self._S = solve_triangular(R, np.eye(self.n))  # S = R⁻¹: x = S y
+            # S = R⁻¹ by LAPACK's triangular inverse: unblocked at these sizes, so one thread whatever the BLAS
+            # thread count (scipy's solve_triangular(R, I) took ~4 ms instead of ~0.03 under 2 OpenBLAS threads)
+            self._S, info = dtrtri(R, lower=0)  # x = S y
+            if info != 0:
+                raise ConfigError(f"ParametricQP: inverting the Cholesky factor of H failed (dtrtri info={info})")
             self._Aw = self.A @ self._S  # the whitened rows A S
             self._Hw = np.eye(self.n)  # Sᵀ H S
             self._model = daqp.Model()
