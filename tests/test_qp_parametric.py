@@ -62,7 +62,7 @@ def test_a_hessian_that_is_not_positive_definite_is_rejected():
     _, H, A = _data(4)
     v = np.linalg.eigh(H)[1][:, 0]
     with pytest.raises(ConfigError, match="positive definite H"):
-        ParametricQP(H - (v @ H @ v) * np.outer(v, v), A)  # singular along v
+        ParametricQP(H - 2.0 * (v @ H @ v) * np.outer(v, v), A)  # its smallest eigenvalue negated: indefinite
 
 
 def test_infeasible_is_reported_and_the_next_solve_recovers():
