@@ -467,3 +467,27 @@ def test_lateral_gap_and_foot_yaw_in_the_heading_frame(yaw):
     assert lateral_gap(feet[::-1], yaw) == pytest.approx(-0.20, abs=1e-12)  # crossed
     quat = np.array([[np.cos(yaw / 2), 0.0, 0.0, np.sin(yaw / 2)], [1.0, 0.0, 0.0, 0.0]])
     np.testing.assert_allclose(foot_yaws(quat), [yaw, 0.0], atol=1e-12)
+
+
+def test_pr_mpc_plans_on_the_real_or_the_force_controllers_feet():
+    """``plan_support_scale`` (decision: 1.0, the real feet): every strategy's PR-MPC has the feet's half-sizes
+    times it, None gives the force controller's ``support_scale`` (``prmpc_dbfc_controller_feet``), an explicit
+    ``mpc`` override wins, and a scale outside [0.1, 1] is refused with the field's name."""
+    from hpe_baselines.stepping.policy import prmpc_dbfc_controller_feet
+    from hpe_baselines.walking.config import walking_stepping
+
+    env = _env(0.0)
+    real = SteppingPolicy(env).foot_half
+    np.testing.assert_allclose(real, [0.1, 0.05])
+    cases = ((SteppingConfig(), real), (walking_stepping(), real), (SteppingConfig(plan_support_scale=0.5), 0.5 * real),
+             (prmpc_dbfc_controller_feet(env).cfg, 0.8 * real),
+             (SteppingConfig(plan_support_scale=None, support_scale=0.7), 0.7 * real),
+             (SteppingConfig(plan_support_scale=0.5, mpc={"foot_half_width": 0.03}), [0.05, 0.03]))
+    for cfg, half in cases:
+        pol = SteppingPolicy(env, cfg)
+        for mpc in pol.mpc.controllers.values():
+            np.testing.assert_allclose([mpc.cfg.foot_half_length, mpc.cfg.foot_half_width], half, rtol=1e-12)
+        np.testing.assert_allclose(pol.foot_half, real)  # the trigger's support stays the real feet
+    for bad in (0.05, 1.5, float("nan")):
+        with pytest.raises(ConfigError, match="plan_support_scale"):
+            SteppingConfig(plan_support_scale=bad)

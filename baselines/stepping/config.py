@@ -122,6 +122,14 @@ class SteppingConfig:
             leg at its footstep) would otherwise bend its knee less than this (rad).
         support_scale: the COP region used by the COM tracking and the force controller's COP constraints, as a
             fraction of the foot (a COP on the edge lets the foot roll over it at the smallest model error).
+        plan_support_scale: PR-MPC's COP regions (4.3.2), as a fraction of each foot's half-sizes; None: the same
+            ``support_scale`` the COM tracking and the force controller use (an ``mpc`` override of
+            ``foot_half_length``/``foot_half_width`` wins). **Decision**: 1.0, the real feet. Planned on the
+            controller's feet (None, ``:prmpc_dbfc_controller_feet``; 4.3.2's "smaller-than-actual-size feet") the
+            policy steps sooner out of a staggered stance: on thesis72, 8 directions, the mean maximum rises
+            47.34 → 48.48 N·s on seeds 0-2 and 47.62 → 48.75 on seeds 3-5 and the non-monotone pairs fall 3 → 3
+            and 8 → 1 of 24, but backward drops 59.38 → 55.31 and 59.38 → 56.25, and on the feet EKF with sensor
+            noise a 30 N·s backward push fells 3 of 8 seeds against 1 (README, stepping).
         support_region: the base of support the capture point is tested against (the trigger, the stall's depth,
             the touchdown replan): ``"hull"``, the convex hull of the feet's rectangles (3.2's "the capture point
             remains inside the base of support"), or ``"box"``, their bounding box. **Decision**: the hull. The
@@ -178,6 +186,7 @@ class SteppingConfig:
     touchdown_after: float = 0.5
     touchdown_clearance: float | None = 0.03
     support_scale: float = 0.8
+    plan_support_scale: float | None = 1.0
     support_region: str = "hull"
     corner: float = 1.6
     min_knee_bend: float = 0.3
@@ -233,4 +242,6 @@ class SteppingConfig:
             check_range("touchdown_clearance", self.touchdown_clearance, 0.0, 0.5, lo_open=True)
         check_range("min_knee_bend", self.min_knee_bend, 0.0, 1.5)
         check_range("support_scale", self.support_scale, 0.1, 1.0)
+        if self.plan_support_scale is not None:
+            check_range("plan_support_scale", self.plan_support_scale, 0.1, 1.0)
         check_range("corner", self.corner, 1.0, 2.0)

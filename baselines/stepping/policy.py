@@ -86,9 +86,10 @@ class SteppingPolicy:
         full = PRMPCConfig().for_robot(p)
         #: the feet's COP half-sizes about the sole centre (m): the trigger's support
         self.foot_half = np.array([full.foot_half_length, full.foot_half_width])
-        # Measured: planning with the force controller's smaller COP region (support_scale, 4.3.2's "smaller-than-
-        # actual-size feet") recovers less (forward 30 N·s fails), so PR-MPC plans with the real feet by default.
-        self.mpc = MultiStrategyPRMPC(PRMPCConfig(replan="touchdown", step_time=self.cfg.step_time, **self.cfg.mpc),
+        k = self.cfg.support_scale if self.cfg.plan_support_scale is None else self.cfg.plan_support_scale
+        feet = {"foot_half_length": float(k * self.foot_half[0]), "foot_half_width": float(k * self.foot_half[1])}
+        self.mpc = MultiStrategyPRMPC(PRMPCConfig(replan="touchdown", step_time=self.cfg.step_time,
+                                                  **{**feet, **self.cfg.mpc}),
                                       params=p,
                                       strategies=self.cfg.strategies)
         self.mpc_cfg = next(iter(self.mpc.controllers.values())).cfg
@@ -366,6 +367,11 @@ def prmpc_dbfc_damping_only(env) -> SteppingPolicy:
     """Ḣ damping alone: the plain COM velocity for the trigger, PR-MPC and the tracking (the default before the
     tenth session)."""
     return SteppingPolicy(env, SteppingConfig(momentum_in_plan=False))
+
+
+def prmpc_dbfc_controller_feet(env) -> SteppingPolicy:
+    """PR-MPC planning on the force controller's feet (``plan_support_scale=None``: ``support_scale`` of each)."""
+    return SteppingPolicy(env, SteppingConfig(plan_support_scale=None))
 
 
 def prmpc_dbfc_touchdown_posture(env) -> SteppingPolicy:
