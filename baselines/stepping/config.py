@@ -127,8 +127,8 @@ class SteppingConfig:
             ``foot_half_length``/``foot_half_width`` wins). **Decision**: 1.0, the real feet. Planned on the
             controller's feet (None, ``:prmpc_dbfc_controller_feet``; 4.3.2's "smaller-than-actual-size feet") the
             policy steps sooner out of a staggered stance: on thesis72, 8 directions, the mean maximum rises
-            47.34 → 48.48 N·s on seeds 0-2 and 47.62 → 48.75 on seeds 3-5 and the non-monotone pairs fall 3 → 3
-            and 8 → 1 of 24, but backward drops 59.38 → 55.31 and 59.38 → 56.25, and on the feet EKF with sensor
+            47.34 → 48.67 N·s on seeds 0-2 and 47.62 → 49.26 on seeds 3-5 and the non-monotone pairs fall 3 → 3
+            and 8 → 2 of 24, but backward drops 59.38 → 55.31 and 59.38 → 56.25, and on the feet EKF with sensor
             noise a 30 N·s backward push fells 3 of 8 seeds against 1 (README, stepping).
         support_region: the base of support the capture point is tested against (the trigger, the stall's depth,
             the touchdown replan): ``"hull"``, the convex hull of the feet's rectangles (3.2's "the capture point
