@@ -146,8 +146,9 @@ def test_the_gait_clock_of_the_policy():
 
 @pytest.mark.slow
 def test_walking_on_the_feet_ekf_estimate():
-    """The walker on its own sensors (6.6 feet EKF): it walks, and the estimated COM velocity and COM-to-feet
-    offset track the truth (the absolute position drifts: leg odometry cannot observe it)."""
+    """The walker on its own sensors (6.6 feet EKF): it walks, and the estimated COM-to-feet offset, the EKF's COM
+    velocity and the fed-back (kinematic) COM velocity track the truth (the absolute position drifts: leg
+    odometry cannot observe it)."""
     errs = []
 
     def observer(env, info, pol):
@@ -155,7 +156,7 @@ def test_walking_on_the_feet_ekf_estimate():
         rel_est = d.com[:2] - d.foot_pos[:, :2].mean(axis=0)
         rel_true = info["com_pos"][:2] - info["foot_pos"][:, :2].mean(axis=0)
         vel_est = pol.stand.source.estimator.ekf.x[[IVX, IVY]]
-        errs.append(np.r_[rel_est - rel_true, vel_est - info["com_vel"][:2]])
+        errs.append(np.r_[rel_est - rel_true, vel_est - info["com_vel"][:2], d.com_vel[:2] - info["com_vel"][:2]])
 
     r = run_walk("hpe_baselines.walking.policy:prmpc_walk_estimated", "thesis72", 0.3, seed=2, duration=6.0,
                  window=3.0, observer=observer)
@@ -163,7 +164,8 @@ def test_walking_on_the_feet_ekf_estimate():
     assert r.mean_speed == pytest.approx(0.3, abs=0.06)
     e = np.array(errs[400:])
     rms = np.sqrt((e ** 2).mean(axis=0))
-    assert np.all(rms[:2] < 0.005) and np.all(rms[2:] < 0.06), rms
+    # measured: offset 0.7 / 0.1 mm, EKF velocity 0.035 / 0.020 m/s, kinematic velocity 0.014 / 0.020 m/s (x / y)
+    assert np.all(rms[:2] < 0.005) and np.all(rms[2:4] < 0.06) and np.all(rms[4:] < 0.04), rms
 
 
 def test_hpe_walk_cli(tmp_path, capsys):

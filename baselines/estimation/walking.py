@@ -9,7 +9,9 @@ its α-dependent foot process noise (Fig. 6.14) nails a loaded foot to the groun
 
 * measurements (6.40), every control tick: each sole relative to the COM (forward kinematics of the joint angles
   and the IMU orientation, Eqs. 6.29-6.31), each foot's COP offset from its sole (ankle F/T, Eq. 6.33) and
-  α = F_L / (F_L + F_R) from the vertical loads;
+  α = F_L / (F_L + F_R) from the vertical loads; with ``accel_std`` the pelvis IMU's horizontal acceleration
+  (world axes) as the COM's, and with ``force_input`` the F/T sensors' horizontal ground force over the mass
+  as the process's contact acceleration (:func:`~hpe_baselines.estimation.feet.make_feet_ekf`);
 * outputs: the COM position and velocity (world), the feet, α, and the pelvis position that places the
   kinematic model on the estimated COM (the policies' world frame: the swing foot's trajectory and the
   footsteps stay fixed on the ground while the robot walks).
@@ -37,11 +39,13 @@ from hpe_baselines.estimation.feet import (
     IYCR,
     IYL,
     IYR,
+    check_feet_ekf_options,
     make_feet_ekf,
 )
 from hpe_baselines.estimation.feet import N as NX
 from hpe_baselines.estimation.robot import FootMeasurements, StateEstimator
 from humanoid_push_envs.core.capture import lipm_omega
+from humanoid_push_envs.core.geometry import quat_to_matrix
 
 _FEET = ((IXL, IYL, IXCL, IYCL), (IXR, IYR, IXCR, IYCR))
 
@@ -67,20 +71,35 @@ class WalkingStateEstimator:
     def __init__(self, env, **ekf_kwargs):
         self.sensors = StateEstimator(env)  # its kinematics and F/T measurement (the filters are not used)
         self.dt = env.unwrapped.control_dt
+        check_feet_ekf_options(ekf_kwargs)
         self._ekf_kwargs = ekf_kwargs
+        self._accel = ekf_kwargs.get("accel_std") is not None
+        self._force = bool(ekf_kwargs.get("force_input", False))
+        u = env.unwrapped
+        self._imu = (u.obs_layout["imu_quat"], u.obs_layout["imu_accel"]) if self._accel else None
+        self._mass = float(u.desc.total_mass)
         self.ekf = None
+        #: the last tick's kinematics and F/T data (pelvis-origin world-aligned frame)
+        self.measurement: FootMeasurements | None = None
 
     @staticmethod
     def _alpha(m: FootMeasurements) -> float:
         total = float(m.loads.sum())
         return 0.5 if total < 1e-6 else float(m.loads[0] / total)
 
-    def _y(self, m: FootMeasurements) -> np.ndarray:
-        """The measurement vector of Eq. (6.40)."""
+    def _y(self, m: FootMeasurements, obs: np.ndarray, u: np.ndarray | None) -> np.ndarray:
+        """The measurement vector of Eq. (6.40), then the IMU's rows when on (less the input u when given)."""
         rel = m.soles[:, :2] - m.com[:2]
         off = m.cops - m.soles[:, :2]
-        return np.array([rel[0, 0], off[0, 0], rel[0, 1], off[0, 1], rel[1, 0], off[1, 0], rel[1, 1], off[1, 1],
-                         self._alpha(m)])
+        y = [rel[0, 0], off[0, 0], rel[0, 1], off[0, 1], rel[1, 0], off[1, 0], rel[1, 1], off[1, 1], self._alpha(m)]
+        if self._imu is not None:  # proper acceleration in the pelvis frame -> world axes (gravity is vertical)
+            acc = (quat_to_matrix(obs[self._imu[0]]) @ obs[self._imu[1]])[:2]
+            y += list(acc if u is None else acc - u)
+        return np.array(y)
+
+    def _input(self, m: FootMeasurements) -> np.ndarray | None:
+        """The process input of ``force_input``: the horizontal ground force over the mass (m/s², world axes)."""
+        return m.force / self._mass if self._force else None
 
     def reset(self, obs: np.ndarray) -> WalkingEstimate:
         m = self.sensors.measure_feet(np.asarray(obs, float))
@@ -99,11 +118,13 @@ class WalkingStateEstimator:
         if self.ekf is None:
             return self.reset(obs)
         m = self.sensors.measure_feet(np.asarray(obs, float))
-        self.ekf.step(self._y(m))
+        u = self._input(m)
+        self.ekf.step(self._y(m, obs, u), u)
         return self._estimate(m)
 
     def _estimate(self, m: FootMeasurements) -> WalkingEstimate:
         assert self.ekf is not None
+        self.measurement = m
         X = self.ekf.x
         com = X[[IX, IY]].copy()
         pelvis = np.array([*(com - m.com[:2]), -float(m.soles[:, 2].min())])

@@ -58,6 +58,9 @@ class StandingConfig:
     cop_ki: float = 0.0  # Eq. (5.31) K_i, and T_0
     cop_t0: float = 700.0
     state: str = "privileged"
+    #: keyword options of the state source: "estimated", StateEstimator's (process, sensors, ...); "feet_ekf",
+    #: make_feet_ekf's (noise variances, accel_std / force_std for the acceleration rows)
+    state_options: dict = field(default_factory=dict)
     mismatch: ModelMismatch | None = None
     contact: ContactForceConfig | None = None  # None: the env model's feet (half length and width), μ = 0.8
     hip_weights: dict = field(default_factory=lambda: dict(HIP_WEIGHTS))
@@ -68,6 +71,8 @@ class StandingConfig:
         check_choice("strategy", self.strategy, ("ankle", "hip"))
         check_choice("feedback", self.feedback, ("capture_point", "com_pd"))
         check_choice("state", self.state, ("privileged", "estimated", "feet_ekf"))
+        if self.state == "privileged" and self.state_options:
+            raise ConfigError(f"state_options={self.state_options!r}: the privileged state takes no options")
         check_choice("hip_plan", self.hip_plan, ("flywheel", "capture_point"))
         for name in ("k_xi", "com_kp", "com_kd", "height_kp", "height_kd", "momentum_damping", "torso_kp",
                      "torso_kd", "joint_kp_scale", "joint_kd_ratio", "cop_ki"):
@@ -108,7 +113,7 @@ class StandingBalancePolicy:
             weights=cfg.hip_weights, contact=cfg.contact)) if cfg.strategy == "hip" else None
         self.hip = HipStrategy(cfg, self.com_feedback, u.desc.params) if cfg.strategy == "hip" else None
         sources = {"privileged": PrivilegedState, "estimated": SensorState, "feet_ekf": FeetEKFState}
-        self.source = sources[cfg.state](env)
+        self.source = sources[cfg.state](env, **cfg.state_options)
         self.cop_integral = CopIntegral(cfg.cop_ki, cfg.cop_t0)
         #: An offset to C̈_des and Ḣ_des set by a caller (a task-space RL residual); zero unless set.
         self.task_residual = TaskResidual()

@@ -19,6 +19,8 @@ import numpy as np
 from scipy.linalg.lapack import dposv
 
 from hpe_baselines.wbc.dynamics import RobotDynamics, mujoco_to_pin_q, mujoco_velocity_to_pin
+from humanoid_push_envs.core.errors import check_choice
+from humanoid_push_envs.core.geometry import skew
 
 
 @dataclass
@@ -77,10 +79,15 @@ class _SensorQV:
         return q, v
 
     @staticmethod
-    def _no_slip_velocity(dyn: RobotDynamics, q: np.ndarray, v: np.ndarray, weights=(1.0, 1.0)) -> np.ndarray:
+    def _no_slip_velocity(dyn: RobotDynamics, q: np.ndarray, v: np.ndarray, weights=(1.0, 1.0),
+                          contacts: np.ndarray | None = None) -> np.ndarray:
         """Base linear velocity from feet that do not slip: weighted least squares of J_b,lin v_lin = −(J v)|_{v_lin
-        = 0} over the feet (``weights``: per foot, 0 drops it)."""
+        = 0} over the feet (``weights``: per foot, 0 drops it). The point that does not move is each sole's centre,
+        or with ``contacts`` ((2, 3), world axes, m) the point at that offset from it (the foot's COP: a foot that
+        rolls on an edge turns about it, and its centre moves)."""
         Js = dyn.foot_jacobians(q)
+        if contacts is not None:  # v_point = v_sole + ω × r = (J_lin − [r]ₓ J_ang) v
+            Js = [Ji[:3] - skew(r) @ Ji[3:] for Ji, r in zip(Js, contacts)]
         rows = [w * Ji for w, Ji in zip(weights, Js) if w != 0.0]  # a dropped foot's rows would be zeros
         J = rows[0] if len(rows) == 1 else np.vstack(rows)
         Jb = J[:, :3]
@@ -111,15 +118,25 @@ class FeetEKFState(_SensorQV):
     """The robot's sensors through the walking estimator (6.6, :mod:`hpe_baselines.estimation.walking`): the
     pelvis placed where the feet EKF puts the COM (a world frame in which the loaded foot stays put), the base
     linear velocity from the loaded feet (each foot weighted by its load share; an unloaded foot swings), the
-    COM position and velocity fed back from the EKF."""
+    COM position fed back from the EKF.
+
+    ``velocity`` is where the fed-back COM velocity comes from: ``"kinematic"`` (the default) the whole-body COM
+    velocity of that base velocity and the joint rates, J_com v, what the kinematics say at this tick;
+    ``"ekf"`` the EKF's LIPM state (Eq. 6.39), which lags a push by about its duration (README: estimation).
+    ``contact_point`` is the point of a loaded foot taken not to move: ``"sole"`` (the default) its sole's centre,
+    ``"cop"`` its COP from the F/T sensor (right also for a foot that rolls on an edge). The other keywords go to
+    the EKF (:func:`~hpe_baselines.estimation.feet.make_feet_ekf`).
+    """
 
     name = "feet_ekf"
     MIN_LOAD_SHARE = 0.1  # a foot carrying less of the weight is not used for the no-slip velocity
 
-    def __init__(self, env, **ekf_kwargs):
+    def __init__(self, env, velocity: str = "kinematic", contact_point: str = "sole", **ekf_kwargs):
         from hpe_baselines.estimation.walking import WalkingStateEstimator
 
         super().__init__(env)
+        self.velocity = check_choice("velocity", velocity, ("kinematic", "ekf"))
+        self.contact_point = check_choice("contact_point", contact_point, ("cop", "sole"))
         self.estimator = WalkingStateEstimator(env, **ekf_kwargs)
 
     def read(self, obs, dyn: RobotDynamics) -> RobotState:
@@ -129,6 +146,12 @@ class FeetEKFState(_SensorQV):
         q[:3] = est.pelvis
         a = min(1.0, max(0.0, est.alpha))
         weights = tuple(w if w >= self.MIN_LOAD_SHARE else 0.0 for w in (a, 1.0 - a))
-        v[:3] = self._no_slip_velocity(dyn, q, v, weights)
+        contacts = None
+        if self.contact_point == "cop":
+            m = self.estimator.measurement
+            assert m is not None  # the update above set it
+            contacts = np.c_[m.cops - m.soles[:, :2], np.zeros(2)]
+        v[:3] = self._no_slip_velocity(dyn, q, v, weights, contacts)
         dyn.update(q, v)
-        return RobotState(q, v, est.com_pos, est.com_vel, updated=True)
+        com_vel = dyn.com_vel[:2].copy() if self.velocity == "kinematic" else est.com_vel
+        return RobotState(q, v, est.com_pos, com_vel, updated=True)
