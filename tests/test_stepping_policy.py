@@ -428,24 +428,34 @@ def test_config_errors_name_the_field():
 
 
 @pytest.mark.slow
-def test_stepping_on_its_estimated_state_with_sensor_noise():
-    """The stepping policy on its own noisy sensors (the feet EKF of 6.6): a 30 N·s backward push, beyond the
-    privileged ankle policy's 23.75 N·s, is recovered with a step; the estimated COM velocity tracks the truth."""
-    from hpe_baselines.stepping.policy import prmpc_dbfc_estimated
+@pytest.mark.parametrize("velocity, impulse, direction", [("kinematic", 40.0, 90.0), ("ekf", 30.0, 180.0)])
+def test_stepping_on_its_estimated_state_with_sensor_noise(velocity, impulse, direction):
+    """The stepping policy on its own noisy sensors (the feet EKF of 6.6) recovers with a step a push beyond the
+    privileged ankle policy's maximum, and the fed-back COM velocity tracks the truth. With the kinematic COM
+    velocity (the default): 40 N·s to the left (ankle: 34.06 N·s); with the EKF's (``velocity="ekf"``, the
+    policy before), 30 N·s backward (ankle: 23.75), which the default's row does not hold (README: 27.50)."""
+    import dataclasses
 
-    env = _env(30.0, 180.0, sensor_noise={"joint_pos": 0.001, "imu_gyro": 0.01, "ft_force": 2.0})
+    from hpe_baselines.stepping.policy import SteppingPolicy, prmpc_dbfc_estimated
+
+    env = _env(impulse, direction, sensor_noise={"joint_pos": 0.001, "imu_gyro": 0.01, "ft_force": 2.0})
     pol = prmpc_dbfc_estimated(env)
-    assert pol.stand.source.name == "feet_ekf"  # the decision: 6.6's estimator, whose feet may lift
+    if velocity != "kinematic":
+        cfg = pol.cfg
+        pol = SteppingPolicy(env, dataclasses.replace(cfg, standing=dataclasses.replace(
+            cfg.standing, state_options={"velocity": velocity})))
+    assert pol.stand.source.name == "feet_ekf" and pol.stand.source.velocity == velocity
     errs = []
 
-    def hook(p, info):
-        errs.append(p.stand.dyn.com_vel[:2] - info["com_vel"][:2])
+    def hook(p, info):  # the velocity fed back: the kinematic one is the dynamics model's, the other the EKF's
+        fed = p.stand.dyn.com_vel[:2] if velocity == "kinematic" else p.stand.source.estimator.ekf.x[2:4]
+        errs.append(fed - info["com_vel"][:2])
 
     _, fell, info = _run(env, pol, seed=1, hook=hook)
     assert not fell, info.get("termination")
     assert pol.steps >= 1
     rms = np.sqrt(np.mean(np.square(errs[400:])))
-    assert rms < 0.1, rms  # m/s, against the push's Δv of 0.42 m/s (measured 0.076)
+    assert rms < 0.1, rms  # m/s, against the push's Δv of 0.42-0.56 m/s
 
 
 def test_the_standing_estimator_variant_assumes_both_feet_planted():
