@@ -5,6 +5,7 @@ derivatives, a push and a non-LIPM motion, the robot's sensors."""
 from __future__ import annotations
 
 import gymnasium as gym
+import mujoco
 import numpy as np
 import pytest
 
@@ -14,7 +15,7 @@ from hpe_baselines.estimation.kalman import ExtendedKalmanFilter
 from hpe_baselines.estimation.walking import WalkingStateEstimator
 from hpe_baselines.wbc.standing import StandingBalancePolicy, StandingConfig
 from humanoid_push_envs.core.errors import ConfigError
-from humanoid_push_envs.core.geometry import quat_to_matrix
+from humanoid_push_envs.core.geometry import skew
 
 OMEGA, DT = 3.3, 0.0025
 
@@ -168,8 +169,9 @@ def test_the_robot_estimator_feeds_the_imu_rows_and_the_force_input_in_world_axe
     y = est._y(m, obs, u)
     assert y.shape == (11,)
     np.testing.assert_allclose(u, m.force / env.unwrapped.total_mass, rtol=1e-12)
-    np.testing.assert_allclose(y[9:11] + u, (quat_to_matrix(obs[L["imu_quat"]]) @ obs[L["imu_accel"]])[:2],
-                               rtol=1e-12, atol=1e-12)
+    R = np.zeros(9)
+    mujoco.mju_quat2Mat(R, obs[L["imu_quat"]] / np.linalg.norm(obs[L["imu_quat"]]))  # an independent conversion
+    np.testing.assert_allclose(y[9:11] + u, (R.reshape(3, 3) @ obs[L["imu_accel"]])[:2], rtol=1e-9, atol=1e-9)
     assert np.abs(y[9:]).max() < 0.5 and np.abs(u).max() < 0.5
     e = est.update(obs)
     assert np.all(np.isfinite(e.com_vel)) and np.linalg.norm(e.com_vel) < 0.02
@@ -228,7 +230,7 @@ def test_no_slip_velocity_about_the_contact_point_is_exact_for_a_rolling_foot():
     v = rng.normal(0.0, 0.3, dyn.nv)
     r = np.array([[0.02, 0.05, 0.0], [0.0, 0.0, 0.0]])
     J = dyn.foot_jacobians(q)[0]
-    Jp = J[:3] - np.array([[0, -r[0, 2], r[0, 1]], [r[0, 2], 0, -r[0, 0]], [-r[0, 1], r[0, 0], 0]]) @ J[3:]
+    Jp = J[:3] - skew(r[0]) @ J[3:]
     v[:3] = 0.0
     v[:3] = np.linalg.solve(Jp[:, :3], -Jp @ v)  # the point's velocity is zero
     np.testing.assert_allclose(Jp @ v, 0.0, atol=1e-12)

@@ -22,6 +22,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+import pinocchio as pin
 
 from hpe_baselines.estimation.feet import (
     IA,
@@ -45,7 +46,6 @@ from hpe_baselines.estimation.feet import (
 from hpe_baselines.estimation.feet import N as NX
 from hpe_baselines.estimation.robot import FootMeasurements, StateEstimator
 from humanoid_push_envs.core.capture import lipm_omega
-from humanoid_push_envs.core.geometry import quat_to_matrix
 
 _FEET = ((IXL, IYL, IXCL, IYCL), (IXR, IYR, IXCR, IYCR))
 
@@ -73,10 +73,10 @@ class WalkingStateEstimator:
         self.dt = env.unwrapped.control_dt
         check_feet_ekf_options(ekf_kwargs)
         self._ekf_kwargs = ekf_kwargs
-        self._accel = ekf_kwargs.get("accel_std") is not None
         self._force = bool(ekf_kwargs.get("force_input", False))
         u = env.unwrapped
-        self._imu = (u.obs_layout["imu_quat"], u.obs_layout["imu_accel"]) if self._accel else None
+        accel_rows = ekf_kwargs.get("accel_std") is not None
+        self._imu = (u.obs_layout["imu_quat"], u.obs_layout["imu_accel"]) if accel_rows else None
         self._mass = float(u.desc.total_mass)
         self.ekf = None
         #: the last tick's kinematics and F/T data (pelvis-origin world-aligned frame)
@@ -93,7 +93,8 @@ class WalkingStateEstimator:
         off = m.cops - m.soles[:, :2]
         y = [rel[0, 0], off[0, 0], rel[0, 1], off[0, 1], rel[1, 0], off[1, 0], rel[1, 1], off[1, 1], self._alpha(m)]
         if self._imu is not None:  # proper acceleration in the pelvis frame -> world axes (gravity is vertical)
-            acc = (quat_to_matrix(obs[self._imu[0]]) @ obs[self._imu[1]])[:2]
+            qw, qx, qy, qz = (float(c) for c in obs[self._imu[0]])
+            acc = (pin.Quaternion(qw, qx, qy, qz).normalized().toRotationMatrix() @ obs[self._imu[1]])[:2]
             y += list(acc if u is None else acc - u)
         return np.array(y)
 
@@ -117,7 +118,8 @@ class WalkingStateEstimator:
     def update(self, obs: np.ndarray) -> WalkingEstimate:
         if self.ekf is None:
             return self.reset(obs)
-        m = self.sensors.measure_feet(np.asarray(obs, float))
+        obs = np.asarray(obs, float)
+        m = self.sensors.measure_feet(obs)
         u = self._input(m)
         self.ekf.step(self._y(m, obs, u), u)
         return self._estimate(m)

@@ -16,10 +16,3 @@ def skew(p: np.ndarray) -> np.ndarray:
     """The 3 x 3 cross-product matrix [p]ₓ, so that [p]ₓ v = p × v."""
     return np.array([[0, -p[2], p[1]], [p[2], 0, -p[0]], [-p[1], p[0], 0]])
 
-
-def quat_to_matrix(q: np.ndarray) -> np.ndarray:
-    """The rotation matrix of a quaternion in MuJoCo's (w, x, y, z) order; q need not be unit (normalized)."""
-    w, x, y, z = np.asarray(q, dtype=float) / np.linalg.norm(q)
-    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-                     [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-                     [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]])
