@@ -8,7 +8,8 @@
   reset observation).
 * ``sensor_offsets``: constant biases added to sensor channels, the calibration problem of thesis 7.6
   (observed = true + offset): ``joint_pos`` (n, rad, potentiometer zero offsets), ``joint_torque`` (n, N·m),
-  ``ft_l``/``ft_r`` (6, N and N·m).
+  ``ft_l``/``ft_r`` (6, N and N·m), ``imu_gyro`` (3, rad/s) and ``imu_accel`` (3, m/s²), both in the IMU's
+  (pelvis) frame.
 
 All are deterministic; sensor noise (seeded) is the env's ``sensor_noise``. The values, with the sensor
 noise standard deviations, are reported in ``info["model_error"]``.
@@ -24,7 +25,7 @@ import numpy as np
 
 from humanoid_push_envs.core.errors import ConfigError, check_vector, config_from_value
 
-OFFSET_CHANNELS = ("joint_pos", "joint_torque", "ft_l", "ft_r")
+OFFSET_CHANNELS = ("joint_pos", "joint_torque", "ft_l", "ft_r", "imu_gyro", "imu_accel")
 
 
 def _vec3(name: str, value) -> tuple[float, float, float]:

@@ -182,17 +182,19 @@ def test_the_robot_estimator_feeds_the_imu_rows_and_the_force_input_in_world_axe
 def test_the_kinematic_com_velocity_follows_a_push_the_ekf_state_lags():
     """Stand-v0, the ankle policy balancing on the privileged state, pushed sideways (20 N·s over 0.1 s, the
     README's sensor-noise example): the feet-EKF state source read alongside. At the push's end the kinematic
-    COM velocity (``velocity="kinematic"``, the default: J_com v of the loaded feet's no-slip base velocity and
-    the joint rates) is within 0.06 m/s of the truth's 0.2 m/s, the EKF's LIPM velocity (``velocity="ekf"``) off
-    by more than 0.15 (measured on seeds 3-5: 0.007-0.032 and 0.22-0.23). Unpushed, the EKF is the smoother
-    (0.004-0.006 against 0.026-0.035 m/s: the differenced joint angles' noise). A bad choice names the option."""
+    COM velocity (``velocity="kinematic"``: J_com v of the loaded feet's no-slip base velocity and the joint
+    rates) and the default, that base velocity fused with the accelerometer (``"fused"``), are within 0.06 m/s of
+    the truth's 0.2 m/s, the EKF's LIPM velocity (``velocity="ekf"``) off
+    by more than 0.15 (measured on seeds 3-5: 0.007-0.032 and 0.22-0.23). Unpushed, the EKF is smoother than
+    the kinematic velocity (0.004-0.006 against 0.026-0.035 m/s). The fused
+    one is the best in both (seeds 0-5: 0.0014-0.0033 and 0.0009-0.0022 m/s). A bad choice names the option."""
     noise = {"joint_pos": 0.001, "imu_gyro": 0.01, "ft_force": 2.0}
     push = {"impulse_range": (20.0, 20.0), "direction_deg": 90.0, "duration": 0.1, "first_time": 1.0,
             "max_pushes": 1}
     env = gym.make("HumanoidPush/Stand-v0", model="thesis72", sensor_noise=noise, push=push)
     actor = StandingBalancePolicy(env)
     readers = {v: StandingBalancePolicy(env, StandingConfig(state="feet_ekf", state_options={"velocity": v}))
-               for v in ("kinematic", "ekf")}
+               for v in ("kinematic", "fused", "ekf")}
     obs, info = env.reset(seed=3)
     for r in readers.values():
         r.source.reset(obs)
@@ -203,7 +205,7 @@ def test_the_kinematic_com_velocity_follows_a_push_the_ekf_state_lags():
         for v, r in readers.items():
             st = r.source.read(obs, r.dyn)
             e = float(np.linalg.norm(st.com_vel - info["com_vel"][:2]))
-            if v == "kinematic":
+            if v != "ekf":
                 np.testing.assert_array_equal(st.com_vel, r.dyn.com_vel[:2])
             key = "push" if info["time"] >= 1.1 - 1e-9 else ("rest" if 0.8 <= info["time"] < 1.0 else None)
             if key is not None:
@@ -211,6 +213,7 @@ def test_the_kinematic_com_velocity_follows_a_push_the_ekf_state_lags():
     assert np.linalg.norm(info["com_vel"][:2]) > 0.2
     assert err["kinematic"]["push"] < 0.06 and err["ekf"]["push"] > 0.15, err
     assert err["kinematic"]["rest"] < 0.05 and err["ekf"]["rest"] < 0.02, err
+    assert err["fused"]["push"] < 0.01 and err["fused"]["rest"] < 0.01, err
     with pytest.raises(ConfigError, match="velocity='lipm'"):
         StandingBalancePolicy(env, StandingConfig(state="feet_ekf", state_options={"velocity": "lipm"}))
 

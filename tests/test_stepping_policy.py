@@ -428,27 +428,29 @@ def test_config_errors_name_the_field():
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("velocity, impulse, direction", [("kinematic", 40.0, 90.0), ("ekf", 30.0, 180.0)])
+@pytest.mark.parametrize("velocity, impulse, direction", [("fused", 40.0, 90.0), ("fused", 45.0, 180.0),
+                                                         ("kinematic", 40.0, 90.0), ("ekf", 30.0, 180.0)])
 def test_stepping_on_its_estimated_state_with_sensor_noise(velocity, impulse, direction):
     """The stepping policy on its own noisy sensors (the feet EKF of 6.6) recovers with a step a push beyond the
-    privileged ankle policy's maximum, and the fed-back COM velocity tracks the truth. With the kinematic COM
-    velocity (the default): 40 N·s to the left (ankle: 34.06 N·s); with the EKF's (``velocity="ekf"``, the
-    policy before), 30 N·s backward (ankle: 23.75), which the default's row does not hold (README: 27.50)."""
+    privileged ankle policy's maximum, and the fed-back COM velocity tracks the truth. With the default COM
+    velocity (the kinematic one fused with the accelerometer): 40 N·s to the left (ankle: 34.06 N·s) and 45 N·s
+    backward (ankle: 23.75); with the kinematic one alone (the policy before), 40 N·s to the left, not backward,
+    where a slipping stance foot misleads it (README); with the EKF's (``velocity="ekf"``), 30 N·s backward."""
     import dataclasses
 
     from hpe_baselines.stepping.policy import SteppingPolicy, prmpc_dbfc_estimated
 
     env = _env(impulse, direction, sensor_noise={"joint_pos": 0.001, "imu_gyro": 0.01, "ft_force": 2.0})
     pol = prmpc_dbfc_estimated(env)
-    if velocity != "kinematic":
+    if velocity != "fused":
         cfg = pol.cfg
         pol = SteppingPolicy(env, dataclasses.replace(cfg, standing=dataclasses.replace(
             cfg.standing, state_options={"velocity": velocity})))
     assert pol.stand.source.name == "feet_ekf" and pol.stand.source.velocity == velocity
     errs = []
 
-    def hook(p, info):  # the velocity fed back: the kinematic one is the dynamics model's, the other the EKF's
-        fed = p.stand.dyn.com_vel[:2] if velocity == "kinematic" else p.stand.source.estimator.ekf.x[2:4]
+    def hook(p, info):  # the velocity fed back: the fused and kinematic ones are the dynamics model's, else the EKF's
+        fed = p.stand.dyn.com_vel[:2] if velocity != "ekf" else p.stand.source.estimator.ekf.x[2:4]
         errs.append(fed - info["com_vel"][:2])
 
     _, fell, info = _run(env, pol, seed=1, hook=hook)

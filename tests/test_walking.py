@@ -147,8 +147,8 @@ def test_the_gait_clock_of_the_policy():
 @pytest.mark.slow
 def test_walking_on_the_feet_ekf_estimate():
     """The walker on its own sensors (6.6 feet EKF): it walks, and the estimated COM-to-feet offset, the EKF's COM
-    velocity and the fed-back (kinematic) COM velocity track the truth (the absolute position drifts: leg
-    odometry cannot observe it)."""
+    velocity and the fed-back COM velocity (the kinematic one fused with the accelerometer) track the truth (the
+    absolute position drifts: leg odometry cannot observe it)."""
     errs = []
 
     def observer(env, info, pol):
@@ -164,8 +164,9 @@ def test_walking_on_the_feet_ekf_estimate():
     assert r.mean_speed == pytest.approx(0.3, abs=0.06)
     e = np.array(errs[400:])
     rms = np.sqrt((e ** 2).mean(axis=0))
-    # measured: offset 0.7 / 0.1 mm, EKF velocity 0.035 / 0.020 m/s, kinematic velocity 0.014 / 0.020 m/s (x / y)
-    assert np.all(rms[:2] < 0.005) and np.all(rms[2:4] < 0.06) and np.all(rms[4:] < 0.04), rms
+    # measured: offset 0.7 / 0.1 mm, EKF velocity 0.035 / 0.011 m/s, fed-back velocity 0.0012 / 0.0054 m/s (x / y;
+    # the kinematic one alone, the default before: 0.014 / 0.020)
+    assert np.all(rms[:2] < 0.005) and np.all(rms[2:4] < 0.06) and np.all(rms[4:] < 0.02), rms
 
 
 def test_hpe_walk_cli(tmp_path, capsys):

@@ -16,6 +16,7 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
+import pinocchio as pin
 from scipy.linalg.lapack import dposv
 
 from hpe_baselines.wbc.dynamics import RobotDynamics, mujoco_to_pin_q, mujoco_velocity_to_pin
@@ -120,9 +121,12 @@ class FeetEKFState(_SensorQV):
     linear velocity from the loaded feet (each foot weighted by its load share; an unloaded foot swings), the
     COM position fed back from the EKF.
 
-    ``velocity`` is where the fed-back COM velocity comes from: ``"kinematic"`` (the default) the whole-body COM
-    velocity of that base velocity and the joint rates, J_com v, what the kinematics say at this tick;
-    ``"ekf"`` the EKF's LIPM state (Eq. 6.39), which lags a push by about its duration (README: estimation).
+    ``velocity`` is where the fed-back COM velocity comes from: ``"fused"`` (the default) the whole-body COM
+    velocity J_com v with the base velocity of the feet's kinematics fused with the pelvis accelerometer
+    (:class:`~hpe_baselines.estimation.inertial.InertialVelocityFilter`, time constant ``fusion_time`` s: right
+    also while a stance foot slides); ``"kinematic"`` J_com v with the no-slip base velocity alone, what the
+    kinematics say at this tick (wrong by the slip while a loaded foot slides); ``"ekf"`` the EKF's LIPM state
+    (Eq. 6.39), which lags a push by about its duration (README: estimation).
     ``contact_point`` is the point of a loaded foot taken not to move: ``"sole"`` (the default) its sole's centre,
     ``"cop"`` its COP from the F/T sensor (right also for a foot that rolls on an edge). The other keywords go to
     the EKF (:func:`~hpe_baselines.estimation.feet.make_feet_ekf`).
@@ -131,13 +135,21 @@ class FeetEKFState(_SensorQV):
     name = "feet_ekf"
     MIN_LOAD_SHARE = 0.1  # a foot carrying less of the weight is not used for the no-slip velocity
 
-    def __init__(self, env, velocity: str = "kinematic", contact_point: str = "sole", **ekf_kwargs):
+    def __init__(self, env, velocity: str = "fused", contact_point: str = "sole", fusion_time: float = 0.2,
+                 **ekf_kwargs):
+        from hpe_baselines.estimation.inertial import InertialVelocityFilter
         from hpe_baselines.estimation.walking import WalkingStateEstimator
 
         super().__init__(env)
-        self.velocity = check_choice("velocity", velocity, ("kinematic", "ekf"))
+        self.velocity = check_choice("velocity", velocity, ("ekf", "fused", "kinematic"))
         self.contact_point = check_choice("contact_point", contact_point, ("cop", "sole"))
+        self.inertial = InertialVelocityFilter(fusion_time, self.dt)
+        self._accel = self.layout["imu_accel"]
         self.estimator = WalkingStateEstimator(env, **ekf_kwargs)
+
+    def reset(self, obs) -> None:
+        super().reset(obs)
+        self.inertial.reset()
 
     def read(self, obs, dyn: RobotDynamics) -> RobotState:
         obs = np.asarray(obs, float)
@@ -152,6 +164,9 @@ class FeetEKFState(_SensorQV):
             assert m is not None  # the update above set it
             contacts = np.c_[m.cops - m.soles[:, :2], np.zeros(2)]
         v[:3] = self._no_slip_velocity(dyn, q, v, weights, contacts)
+        if self.velocity == "fused":  # Pinocchio's base velocity is in the pelvis frame, the filter's in the world
+            R = pin.Quaternion(q[6], q[3], q[4], q[5]).toRotationMatrix()  # q[3:7]: the IMU's, x y z w, unit
+            v[:3] = R.T @ self.inertial.update(R @ v[:3], R, obs[self._accel])
         dyn.update(q, v)
-        com_vel = dyn.com_vel[:2].copy() if self.velocity == "kinematic" else est.com_vel
+        com_vel = est.com_vel if self.velocity == "ekf" else dyn.com_vel[:2].copy()
         return RobotState(q, v, est.com_pos, com_vel, updated=True)
