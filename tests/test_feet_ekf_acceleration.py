@@ -187,7 +187,7 @@ def test_the_kinematic_com_velocity_follows_a_push_the_ekf_state_lags():
     the truth's 0.2 m/s, the EKF's LIPM velocity (``velocity="ekf"``) off
     by more than 0.15 (measured on seeds 3-5: 0.007-0.032 and 0.22-0.23). Unpushed, the EKF is smoother than
     the kinematic velocity (0.004-0.006 against 0.026-0.035 m/s). The fused
-    one is the best in both (seeds 0-5: 0.0014-0.0033 and 0.0009-0.0022 m/s). A bad choice names the option."""
+    one is the best in both (seeds 0-5: 0.0013-0.0033 and 0.0009-0.0022 m/s). A bad choice names the option."""
     noise = {"joint_pos": 0.001, "imu_gyro": 0.01, "ft_force": 2.0}
     push = {"impulse_range": (20.0, 20.0), "direction_deg": 90.0, "duration": 0.1, "first_time": 1.0,
             "max_pushes": 1}

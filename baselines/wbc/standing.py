@@ -59,7 +59,8 @@ class StandingConfig:
     cop_t0: float = 700.0
     state: str = "privileged"
     #: keyword options of the state source: "estimated", StateEstimator's (process, sensors, ...); "feet_ekf",
-    #: FeetEKFState's (velocity, contact_point) and make_feet_ekf's (noise variances, accel_std, force_input)
+    #: FeetEKFState's (velocity, contact_point, fusion_time, slip_speed) and make_feet_ekf's (noise variances,
+    #: accel_std, force_input)
     state_options: dict = field(default_factory=dict)
     mismatch: ModelMismatch | None = None
     contact: ContactForceConfig | None = None  # None: the env model's feet (half length and width), μ = 0.8

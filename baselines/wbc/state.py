@@ -123,10 +123,11 @@ class FeetEKFState(_SensorQV):
 
     ``velocity`` is where the fed-back COM velocity comes from: ``"fused"`` (the default) the whole-body COM
     velocity J_com v with the base velocity of the feet's kinematics fused with the pelvis accelerometer
-    (:class:`~hpe_baselines.estimation.inertial.InertialVelocityFilter`, time constant ``fusion_time`` s: right
-    also while a stance foot slides); ``"kinematic"`` J_com v with the no-slip base velocity alone, what the
-    kinematics say at this tick (wrong by the slip while a loaded foot slides); ``"ekf"`` the EKF's LIPM state
-    (Eq. 6.39), which lags a push by about its duration (README: estimation).
+    (:class:`~hpe_baselines.estimation.inertial.InertialVelocityFilter`, time constant ``fusion_time`` s, slips
+    beyond ``slip_speed`` m/s cut down: right also while a stance foot slides); ``"kinematic"`` J_com v with the
+    no-slip base velocity alone, what the kinematics say at this tick (wrong by the slip while a loaded foot
+    slides); ``"ekf"`` the EKF's LIPM state (Eq. 6.39), which lags a push by about its duration (README:
+    estimation).
     ``contact_point`` is the point of a loaded foot taken not to move: ``"sole"`` (the default) its sole's centre,
     ``"cop"`` its COP from the F/T sensor (right also for a foot that rolls on an edge). The other keywords go to
     the EKF (:func:`~hpe_baselines.estimation.feet.make_feet_ekf`).
@@ -136,14 +137,14 @@ class FeetEKFState(_SensorQV):
     MIN_LOAD_SHARE = 0.1  # a foot carrying less of the weight is not used for the no-slip velocity
 
     def __init__(self, env, velocity: str = "fused", contact_point: str = "sole", fusion_time: float = 0.2,
-                 **ekf_kwargs):
+                 slip_speed: float | None = 0.1, **ekf_kwargs):
         from hpe_baselines.estimation.inertial import InertialVelocityFilter
         from hpe_baselines.estimation.walking import WalkingStateEstimator
 
         super().__init__(env)
         self.velocity = check_choice("velocity", velocity, ("ekf", "fused", "kinematic"))
         self.contact_point = check_choice("contact_point", contact_point, ("cop", "sole"))
-        self.inertial = InertialVelocityFilter(fusion_time, self.dt)
+        self.inertial = InertialVelocityFilter(fusion_time, self.dt, slip_speed)
         self._accel = self.layout["imu_accel"]
         self.estimator = WalkingStateEstimator(env, **ekf_kwargs)
 
