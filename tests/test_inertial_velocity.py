@@ -112,7 +112,8 @@ def test_first_update_and_reset_take_the_kinematic_velocity():
     f = InertialVelocityFilter(0.2, DT)
     v = np.array([0.3, 0.1, 0.0])
     np.testing.assert_array_equal(f.update(v, np.eye(3), np.zeros(3)), v)
-    f.update(v, np.eye(3), np.zeros(3))  # free fall read as such: the estimate leaves v
+    fell = f.update(v, np.eye(3), np.zeros(3))  # free fall read as such: v leaves by g T (1 − k)
+    np.testing.assert_allclose(fell, v + np.array([0.0, 0.0, -GRAVITY * DT * (1.0 - f.gain)]), atol=1e-12)
     f.reset()
     np.testing.assert_array_equal(f.update(2 * v, np.eye(3), np.zeros(3)), 2 * v)
 
