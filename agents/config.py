@@ -22,12 +22,31 @@ ALGOS = ("PPO", "SAC")
 
 
 def algorithm(name: str) -> Any:
-    """The stable-baselines3 class of ``name`` (one of :data:`ALGOS`): the one place the names are mapped."""
+    """The stable-baselines3 class of ``name`` (one of :data:`ALGOS`): the one place the names are mapped. SAC is
+    :class:`hpe_agents.sac.ResidualSAC` (SB3's SAC with two more hyperparameters, ``warmup`` and
+    ``critic_burn_in``, whose defaults leave it SB3's)."""
     if name not in ALGOS:
         raise ConfigError(f"algo={name!r}; choose one of {ALGOS}")
+    if name == "SAC":
+        from hpe_agents.sac import ResidualSAC
+
+        return ResidualSAC
     import stable_baselines3
 
     return getattr(stable_baselines3, name)
+def init_parameters(cls) -> set:
+    """The named constructor parameters of ``cls``, through the bases an ``__init__(*args, **kwargs)`` forwards to."""
+    names: set = set()
+    for klass in cls.__mro__:
+        if "__init__" not in vars(klass):
+            continue
+        params = inspect.signature(klass.__init__).parameters.values()
+        names |= {p.name for p in params if p.kind not in (p.VAR_POSITIONAL, p.VAR_KEYWORD)}
+        if not any(p.kind == p.VAR_KEYWORD for p in params):
+            break
+    return names
+
+
 VEC_ENVS = ("dummy", "subproc")
 DEVICES = ("cpu", "cuda", "auto")
 
@@ -132,6 +151,10 @@ class TrainConfig:
     #: cores (benchmarks/bench_training_throughput.py --torch-threads 1 2): ppo_residual_ankle_task_sym_p5 learns
     #: at 137 agent steps/s with 1 and 107 with 2; ppo_stand_scratch_rest at 512 and 529 env steps/s.
     torch_threads: int = 1
+    #: the policy's mean action starts at exactly 0 (its output layer zeroed: a residual agent starts as its base,
+    #: action for action); for SAC also its state-dependent log-std head starts flat at
+    #: ``policy_kwargs.log_std_init`` (hpe_agents.train.zero_action_head)
+    zero_init: bool = False
 
     def __post_init__(self) -> None:
         if self.algo not in ALGOS:
@@ -154,9 +177,8 @@ class TrainConfig:
         policies = sorted(getattr(cls, "policy_aliases", {}))
         if policies and self.policy not in policies:
             raise ConfigError(f"policy={self.policy!r} is not a {self.algo} policy; choose one of {policies}")
-        allowed = set(inspect.signature(cls).parameters) - {"self", "policy", "env", "seed", "device",
-                                                                     "tensorboard_log", "policy_kwargs", "verbose",
-                                                                     "_init_setup_model"}
+        allowed = init_parameters(cls) - {"self", "policy", "env", "seed", "device", "tensorboard_log",
+                                          "policy_kwargs", "verbose", "_init_setup_model"}
         unknown = set(self.hyperparameters) - allowed
         if unknown:
             raise ConfigError(f"hyperparameters has unknown keys {sorted(unknown)} for {self.algo}; allowed "

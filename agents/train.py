@@ -66,6 +66,13 @@ def env_mirrors_of(cfg: TrainConfig):
 
 
 def _model(cfg: TrainConfig, venv, tb_dir: Path, mirrors=None):
+    if cfg.algo == "SAC" and "log_std_init" in cfg.policy_kwargs and not cfg.zero_init \
+            and not cfg.hyperparameters.get("use_sde", False):
+        # SB3's SAC actor reads log_std_init only with gSDE; its plain log-std head starts at random weights (a
+        # pre-squash std of about 1: residuals at full scale from the first step). Checked here, for new models
+        # only: runs saved with such a config still load and evaluate.
+        raise ConfigError("policy_kwargs.log_std_init has no effect for SAC without hyperparameters.use_sde; set "
+                          "zero_init: true to start the actor's log-std head at it, or remove it")
     policy: Any = cfg.policy  # an SB3 alias, or the policy class itself
     kwargs = dict(cfg.policy_kwargs)
     if mirrors is not None:  # symmetric: the mirror-equivariant MLP policy
@@ -73,11 +80,38 @@ def _model(cfg: TrainConfig, venv, tb_dir: Path, mirrors=None):
 
         policy, kwargs = MirrorPolicy, {**kwargs, "obs_mirror": mirrors[0], "action_mirror": mirrors[1]}
     try:  # the values of the user's hyperparameters meet SB3's own checks here
-        return algorithm(cfg.algo)(policy, venv, seed=cfg.seed, device=cfg.device, tensorboard_log=str(tb_dir),
-                                   policy_kwargs=kwargs or None, verbose=0, **cfg.hyperparameters)
+        model = algorithm(cfg.algo)(policy, venv, seed=cfg.seed, device=cfg.device, tensorboard_log=str(tb_dir),
+                                    policy_kwargs=kwargs or None, verbose=0, **cfg.hyperparameters)
     except (TypeError, ValueError, AssertionError) as e:
         raise ConfigError(f"{cfg.algo} rejected the config's hyperparameters/policy_kwargs: {type(e).__name__}: "
                           f"{e}") from None
+    if cfg.zero_init:
+        zero_action_head(model, float(cfg.policy_kwargs.get("log_std_init", -3.0)))
+    return model
+
+
+def zero_action_head(model, log_std: float) -> None:
+    """Zero the output layer of ``model``'s mean action (weights and biases): the deterministic action is 0 for
+    every observation until training moves it — for a residual agent, its base exactly. SAC's actor (without
+    gSDE) has a state-dependent log-std head too, which SB3 starts at random weights whatever
+    ``log_std_init`` says (that setting is gSDE's): its weights are zeroed and its biases set to ``log_std``, a
+    pre-squash std of exp(log_std) everywhere. PPO's log-std is a parameter SB3 already starts at
+    ``log_std_init``."""
+    import torch
+    from stable_baselines3 import SAC
+
+    heads: list[tuple[Any, float]]
+    if isinstance(model, SAC):
+        mu = model.actor.mu
+        heads = [(mu[0] if isinstance(mu, torch.nn.Sequential) else mu, 0.0)]
+        if not model.actor.use_sde:
+            heads.append((model.actor.log_std, log_std))
+    else:
+        heads = [(model.policy.action_net, 0.0)]
+    with torch.no_grad():
+        for layer, bias in heads:
+            layer.weight.zero_()
+            layer.bias.fill_(bias)
 
 
 def resume_point(run: Path) -> tuple[Path, Path | None]:

@@ -184,3 +184,49 @@ def test_vec_envs_are_closed_when_learning_raises(tmp_path, monkeypatch):
     with pytest.raises(RuntimeError, match="learning failed"):
         train_mod.train(cfg, tmp_path / "run", progress_bar=False)
     assert len(closed) >= 2  # the training and the evaluation envs
+
+
+@pytest.mark.parametrize("algo,hyper", [("PPO", {"n_steps": 64, "batch_size": 64}),
+                                        ("SAC", {"learning_starts": 64, "batch_size": 32, "buffer_size": 1000})])
+def test_zero_init_starts_at_action_zero_with_the_configured_std(tmp_path, algo, hyper):
+    """``zero_init``: the deterministic action is exactly 0 for any observation (a residual agent starts as its
+    base), and the exploration std is exp(log_std_init) — for SAC, whose plain log-std head SB3 starts at random
+    weights whatever ``log_std_init`` says, the head is flattened to it."""
+    import torch
+    from stable_baselines3.common.vec_env import DummyVecEnv
+
+    from hpe_agents.train import _model
+
+    cfg = load_config(_write(tmp_path, {**TINY, "algo": algo, "hyperparameters": hyper, "zero_init": True,
+                                        "policy_kwargs": {"net_arch": [16], "log_std_init": -2.5}}))
+    venv = DummyVecEnv([lambda: gym.make("HumanoidPush/LIPM-v0", action_mode="target")])
+    try:
+        model = _model(cfg, venv, tmp_path / "tb")
+        obs = np.random.default_rng(0).normal(size=(5, *venv.observation_space.shape)).astype(np.float32) * 3
+        action, _ = model.predict(obs, deterministic=True)
+        assert np.array_equal(action, np.zeros_like(action))
+        with torch.no_grad():
+            t = torch.as_tensor(obs)
+            if algo == "SAC":
+                _, log_std, _ = model.actor.get_action_dist_params(t)
+            else:
+                log_std = model.policy.log_std.expand(5, -1)
+        np.testing.assert_allclose(log_std.detach().numpy(), -2.5, atol=1e-7)
+    finally:
+        venv.close()
+
+
+def test_sac_log_std_init_without_zero_init_is_refused(tmp_path):
+    """SB3 ignores ``log_std_init`` for SAC without gSDE; a config relying on it is refused when a model is built."""
+    from stable_baselines3.common.vec_env import DummyVecEnv
+
+    from hpe_agents.train import _model
+
+    cfg = load_config(_write(tmp_path, {**TINY, "algo": "SAC", "hyperparameters": {"learning_starts": 64},
+                                        "policy_kwargs": {"net_arch": [16], "log_std_init": -3.0}}))
+    venv = DummyVecEnv([lambda: gym.make("HumanoidPush/LIPM-v0", action_mode="target")])
+    try:
+        with pytest.raises(ConfigError, match=r"policy_kwargs.log_std_init has no effect for SAC.*zero_init"):
+            _model(cfg, venv, tmp_path / "tb")
+    finally:
+        venv.close()

@@ -1,5 +1,7 @@
 # Residual SAC on the standing DBFC-VMC ankle policy: the same residual, env and curriculum as
-# ppo_residual_ankle.yaml, off-policy.
+# ppo_residual_ankle.yaml, off-policy. (Its README row was trained with `log_std_init: -3.0` here, which SB3's SAC
+# reads only with gSDE: the actor's log-std head started at random weights, a pre-squash std of about 1, so the
+# setting is gone; sac_residual_ankle_task.yaml starts the head at it with `zero_init: true`.)
 algo: SAC
 env:
   id: HumanoidPush/Stand-v0
@@ -16,6 +18,6 @@ total_timesteps: 200000
 normalize: {observations: true, rewards: false, clip_obs: 10.0}
 hyperparameters: {learning_rate: 0.0003, buffer_size: 200000, batch_size: 256, learning_starts: 5000, gamma: 0.99,
                   train_freq: 1, gradient_steps: 1}
-policy_kwargs: {net_arch: [256, 256], log_std_init: -3.0}
+policy_kwargs: {net_arch: [256, 256]}
 eval: {freq: 50000, n_episodes: 3}
 checkpoint_freq: 100000
