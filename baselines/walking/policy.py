@@ -261,6 +261,14 @@ def prmpc_walk_estimated(env) -> WalkingPolicy:
     return WalkingPolicy(env, WalkingConfig(stepping=walking_stepping(StandingConfig(state="feet_ekf"))))
 
 
+def prmpc_walk_momentum(env) -> WalkingPolicy:
+    """The walker planning on the stepping policy's momentum-adjusted COM velocity (``momentum_in_plan=True``:
+    ċ + κ (L_y, −L_x)/(m z), what stopping the body's rotation with ground moments adds, for the plan's start and its
+    tracking; thesis 8.1's missing angular momentum, as in :func:`hpe_baselines.stepping.policy.prmpc_dbfc`). A push
+    at mid torso that pitches the torso then moves the footsteps by the rotation it started too (README)."""
+    return WalkingPolicy(env, WalkingConfig(stepping=dataclasses.replace(walking_stepping(), momentum_in_plan=True)))
+
+
 def prmpc_walk_switch_feet(env) -> WalkingPolicy:
     """The walker with the within-walk foot choice (``switch_ratio=0.5``, Multi-Strategy PR-MPC in each double
     support)."""
