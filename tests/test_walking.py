@@ -344,3 +344,18 @@ def test_quick_step_ratio_errors():
     for bad in (-0.1, 1.5):
         with pytest.raises(ConfigError, match="quick_step_ratio"):
             WalkingConfig(quick_step_ratio=bad)
+
+
+@pytest.mark.slow
+def test_the_momentum_adjusted_velocity_catches_a_torso_pitching_backward_push():
+    """primus, 28.75 N·s backward at mid left single support (a band where the plain-velocity walker falls on seeds
+    0 and 1 and recovers 30 and 40 N·s on seed 1): the push pitches the torso back, and the walker planning on the
+    momentum-adjusted COM velocity (``prmpc_walk_momentum``) recovers where the default falls (torso tilt)."""
+    push = {"impulse_range": (28.75, 28.75), "direction_deg": 180, "max_pushes": 1, "first_time": 3.0,
+            "gait_phase": "left:0.5"}
+    for seed in (0, 1):
+        plain = run_walk(POLICY, "primus", 0.4, seed=seed, duration=6.5, window=1.0, push=push)
+        assert plain.fell and plain.reason == "torso_tilt"
+        r = run_walk("hpe_baselines.walking.policy:prmpc_walk_momentum", "primus", 0.4, seed=seed, duration=6.5,
+                     window=1.0, push=push)
+        assert not r.fell and len(r.pushes) == 1, r.reason
