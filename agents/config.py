@@ -34,6 +34,8 @@ def algorithm(name: str) -> Any:
     import stable_baselines3
 
     return getattr(stable_baselines3, name)
+
+
 def init_parameters(cls) -> set:
     """The named constructor parameters of ``cls``, through the bases an ``__init__(*args, **kwargs)`` forwards to."""
     names: set = set()

@@ -86,17 +86,17 @@ def _model(cfg: TrainConfig, venv, tb_dir: Path, mirrors=None):
         raise ConfigError(f"{cfg.algo} rejected the config's hyperparameters/policy_kwargs: {type(e).__name__}: "
                           f"{e}") from None
     if cfg.zero_init:
-        zero_action_head(model, float(cfg.policy_kwargs.get("log_std_init", -3.0)))
+        zero_action_head(model)
     return model
 
 
-def zero_action_head(model, log_std: float) -> None:
+def zero_action_head(model) -> None:
     """Zero the output layer of ``model``'s mean action (weights and biases): the deterministic action is 0 for
     every observation until training moves it — for a residual agent, its base exactly. SAC's actor (without
     gSDE) has a state-dependent log-std head too, which SB3 starts at random weights whatever
-    ``log_std_init`` says (that setting is gSDE's): its weights are zeroed and its biases set to ``log_std``, a
-    pre-squash std of exp(log_std) everywhere. PPO's log-std is a parameter SB3 already starts at
-    ``log_std_init``."""
+    ``log_std_init`` says (that setting is gSDE's): its weights are zeroed and its biases set to the actor's
+    ``log_std_init``, a pre-squash std of exp(log_std_init) everywhere. PPO's log-std is a parameter SB3 already
+    starts at ``log_std_init``."""
     import torch
     from stable_baselines3 import SAC
 
@@ -105,7 +105,7 @@ def zero_action_head(model, log_std: float) -> None:
         mu = model.actor.mu
         heads = [(mu[0] if isinstance(mu, torch.nn.Sequential) else mu, 0.0)]
         if not model.actor.use_sde:
-            heads.append((model.actor.log_std, log_std))
+            heads.append((model.actor.log_std, float(model.actor.log_std_init)))
     else:
         heads = [(model.policy.action_net, 0.0)]
     with torch.no_grad():
