@@ -134,6 +134,10 @@ class WalkingPolicy(SteppingPolicy):
             speed = self._speed + min(max(speed - self._speed, -a * self.dt), a * self.dt)
         h = self._heading(d) if self.tasks.heading is None else self.tasks.heading
         self._speed = speed
+        lead = self.wcfg.max_speed_lead
+        if lead is not None and self.walking:  # PR-MPC's speed leads the robot's by at most ``lead`` (a decision)
+            u = float(com_vel[0]) * math.cos(h) + float(com_vel[1]) * math.sin(h)
+            speed = min(max(speed, u - lead), u + lead)
         self._vd = speed * np.array([math.cos(h), math.sin(h)])
         if self.phase in ("stand", "balance") and self._wants_to_walk():
             stance = int(np.argmin(np.linalg.norm(d.foot_pos[:, :2] - xi, axis=1)))
