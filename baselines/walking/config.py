@@ -47,13 +47,14 @@ class WalkingConfig:
             4.6.3 ramped the command "slowly ... from zero to 0.4 m/s and back to zero"; a step change from
             standing made the first step overshoot (0.8 m/s after 1 s for a 0.4 m/s command on primus) and the
             walk fall sideways.
-        max_speed_lead: the desired speed PR-MPC is given stays within this of the robot's forward COM speed
-            (along the walk's heading; m/s; ``None``: off). **Decision** (beyond the thesis): after a push that
-            slows the walk the ramped command is still the full speed, and PR-MPC asked for the whole difference
-            at once: the next steps overshot (primus, 37.5 N·s backward at mid double support: 0 → 0.74 m/s
-            within 0.7 s, the pelvis pitching 20°) and the walk fell 2-3 s after a push it had caught; after a
-            forward push it braked as hard. With the difference bounded the walk returns to the command through
-            the steps it can take (README). 0.2 is about twice the COM speed's swing within an unpushed step.
+        max_speed_lead, max_speed_lag: the desired speed PR-MPC is given is at most ``max_speed_lead`` above and
+            ``max_speed_lag`` below the robot's forward COM speed (along the walk's heading; m/s; ``None``: no
+            bound on that side). **Decision** (beyond the thesis): after a push that slows the walk the ramped
+            command is still the full speed, and PR-MPC asked for the whole difference at once: the next steps
+            overshot (primus, 37.5 N·s backward at mid double support: 0 → 0.74 m/s within 0.7 s, the pelvis
+            pitching 20°) and the walk fell 2-3 s after a push it had caught; after a forward push it braked as
+            hard. With the difference bounded the walk returns to the command through the steps it can take
+            (README). 0.2 is about twice the COM speed's swing within an unpushed step.
         w_com, w_vel, w_input, w_step: the walking PR-MPC's weights w1-w4 (Eq. 4.17: COM position toward the
             final feet, COM velocity toward v_des, COP rate, footstep against its reference; with the
             capture-point objective w_com weighs the capture point and w_vel is unused).
@@ -90,6 +91,7 @@ class WalkingConfig:
     stop_speed: float = 0.02
     max_acceleration: float | None = 0.5
     max_speed_lead: float | None = 0.2
+    max_speed_lag: float | None = 0.2
     w_com: float = 0.1
     w_vel: float = 1.0
     w_input: float = 1e-3
@@ -112,8 +114,9 @@ class WalkingConfig:
         check_range("stop_speed", self.stop_speed, 0.0, 0.5)
         if self.max_acceleration is not None:
             check_range("max_acceleration", self.max_acceleration, 0.0, 100.0, lo_open=True)
-        if self.max_speed_lead is not None:
-            check_range("max_speed_lead", self.max_speed_lead, 0.0, 2.0, lo_open=True)
+        for name in ("max_speed_lead", "max_speed_lag"):
+            if getattr(self, name) is not None:
+                check_range(name, getattr(self, name), 0.0, 2.0, lo_open=True)
         check_range("w_com", self.w_com, 0.0, 1e9)
         check_range("w_vel", self.w_vel, 0.0, 1e9)
         check_range("w_input", self.w_input, 0.0, 1e9, lo_open=True)

@@ -1,7 +1,8 @@
 """The PR-MPC walking policy (thesis 4.3.7, 4.6.2-4.6.3, 5.6.5): continuous footstep planning at a commanded
 velocity on the stepping policy's force controller.
 
-    command (obs ``command`` or a fixed speed), ramped (``max_acceleration``) -> v_des = v · walk heading
+    command (obs ``command`` or a fixed speed), ramped (``max_acceleration``) and kept within
+        ``max_speed_lead`` / ``max_speed_lag`` of the COM's forward speed -> v_des = v · walk heading
     double support (``shift``, the first ``double_support_time`` of each step period): PR-MPC (Eq. 4.17 with its
         velocity term toward v_des, ``lookahead`` footsteps ahead, fixed timing 4.3.1), re-optimized every tick
     single support (``swing``): the first planned footstep tracked by the swing foot, re-optimized and
@@ -134,10 +135,11 @@ class WalkingPolicy(SteppingPolicy):
             speed = self._speed + min(max(speed - self._speed, -a * self.dt), a * self.dt)
         h = self._heading(d) if self.tasks.heading is None else self.tasks.heading
         self._speed = speed
-        lead = self.wcfg.max_speed_lead
-        if lead is not None and self.walking:  # PR-MPC's speed leads the robot's by at most ``lead`` (a decision)
+        lead, lag = self.wcfg.max_speed_lead, self.wcfg.max_speed_lag
+        if self.walking and (lead is not None or lag is not None):  # PR-MPC's speed near the robot's (a decision)
             u = float(com_vel[0]) * math.cos(h) + float(com_vel[1]) * math.sin(h)
-            speed = min(max(speed, u - lead), u + lead)
+            speed = min(speed, u + lead) if lead is not None else speed
+            speed = max(speed, u - lag) if lag is not None else speed
         self._vd = speed * np.array([math.cos(h), math.sin(h)])
         if self.phase in ("stand", "balance") and self._wants_to_walk():
             stance = int(np.argmin(np.linalg.norm(d.foot_pos[:, :2] - xi, axis=1)))
