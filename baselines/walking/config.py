@@ -51,10 +51,10 @@ class WalkingConfig:
             ``max_speed_lag`` below the robot's forward COM speed (along the walk's heading; m/s; ``None``: no
             bound on that side). **Decision** (beyond the thesis): after a push that slows the walk the ramped
             command is still the full speed, and PR-MPC asked for the whole difference at once: the next steps
-            overshot (primus, 37.5 N·s backward at mid double support: 0 → 0.74 m/s within 0.7 s, the pelvis
-            pitching 20°) and the walk fell 2-3 s after a push it had caught; after a forward push it braked as
+            overshot (primus, 47.5 N·s backward at mid double support: −0.19 → 1.22 m/s within 1.3 s, the pelvis
+            yawing 25-35°) and the walk fell 2-3 s after a push it had caught; after a forward push it braked as
             hard. With the difference bounded the walk returns to the command through the steps it can take
-            (README). 0.2 is about twice the COM speed's swing within an unpushed step.
+            (README). Unpushed walks never meet 0.2: there the ramp stays within 0.05-0.10 m/s of the COM speed.
         w_com, w_vel, w_input, w_step: the walking PR-MPC's weights w1-w4 (Eq. 4.17: COM position toward the
             final feet, COM velocity toward v_des, COP rate, footstep against its reference; with the
             capture-point objective w_com weighs the capture point and w_vel is unused).
