@@ -134,13 +134,15 @@ class WalkingPolicy(SteppingPolicy):
         if a is not None:  # the desired speed ramps toward the command (4.6.3)
             speed = self._speed + min(max(speed - self._speed, -a * self.dt), a * self.dt)
         h = self._heading(d) if self.tasks.heading is None else self.tasks.heading
+        ex, ey = math.cos(h), math.sin(h)
         self._speed = speed
-        lead, lag = self.wcfg.max_speed_lead, self.wcfg.max_speed_lag
-        if self.walking and (lead is not None or lag is not None):  # PR-MPC's speed near the robot's (a decision)
-            u = float(com_vel[0]) * math.cos(h) + float(com_vel[1]) * math.sin(h)
-            speed = min(speed, u + lead) if lead is not None else speed
-            speed = max(speed, u - lag) if lag is not None else speed
-        self._vd = speed * np.array([math.cos(h), math.sin(h)])
+        if self.walking:  # PR-MPC's speed kept near the robot's forward speed (a decision, WalkingConfig)
+            u = float(com_vel[0]) * ex + float(com_vel[1]) * ey
+            if self.wcfg.max_speed_lead is not None:
+                speed = min(speed, u + self.wcfg.max_speed_lead)
+            if self.wcfg.max_speed_lag is not None:
+                speed = max(speed, u - self.wcfg.max_speed_lag)
+        self._vd = np.array([speed * ex, speed * ey])
         if self.phase in ("stand", "balance") and self._wants_to_walk():
             stance = int(np.argmin(np.linalg.norm(d.foot_pos[:, :2] - xi, axis=1)))
             self._start_step(d, com, com_vel, 1 - stance, start=True)
