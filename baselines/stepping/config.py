@@ -7,6 +7,7 @@ from dataclasses import dataclass, field
 
 from hpe_baselines.mpc import PRMPCConfig
 from hpe_baselines.mpc.multi_strategy import STRATEGIES
+from hpe_baselines.wbc.contact_forces import TORSION_BOUNDS
 from hpe_baselines.wbc.standing import StandingConfig
 from hpe_baselines.wbc.weighted_id import STEPPING_ROWS, TABLE_7_1
 from humanoid_push_envs.actuators import action_modes
@@ -147,6 +148,9 @@ class SteppingConfig:
             directions × seeds 3-7 (80 trials): at 28 N·s the rectangle recovers 70, the cut 80; at 33 N·s 67
             and 76. Cutting the stepping phase's regions as well (1.6: 80 and 74; 1.7: 80 and 70; 1.85: 77 at
             28 N·s) cost 1-7 N·s of the protocol's maxima and was not kept (see the README's stepping section).
+        torsion: the feet's yaw-moment bound in both phases' contact wrenches
+            (:class:`~hpe_baselines.wbc.contact_forces.ContactForceConfig`): ``"half_size"`` (default) or
+            ``"cwc"``, the rectangle's exact contact wrench cone (no yaw moment at a corner).
     """
 
     standing: StandingConfig = field(default_factory=StandingConfig)
@@ -189,6 +193,7 @@ class SteppingConfig:
     plan_support_scale: float | None = 1.0
     support_region: str = "hull"
     corner: float = 1.6
+    torsion: str = "half_size"
     min_knee_bend: float = 0.3
     contact: ContactDetectorConfig = field(default_factory=ContactDetectorConfig)
 
@@ -245,3 +250,4 @@ class SteppingConfig:
         if self.plan_support_scale is not None:
             check_range("plan_support_scale", self.plan_support_scale, 0.1, 1.0)
         check_range("corner", self.corner, 1.0, 2.0)
+        check_choice("torsion", self.torsion, TORSION_BOUNDS)

@@ -72,7 +72,7 @@ class SteppingPolicy:
         standing = self.cfg.standing
         contact = standing.contact or robot_feet(u.desc.params)
         self.stand = StandingBalancePolicy(env, dataclasses.replace(
-            standing, contact=dataclasses.replace(contact, corner=self.cfg.corner)))
+            standing, contact=dataclasses.replace(contact, corner=self.cfg.corner, torsion=self.cfg.torsion)))
         self.task_residual = self.stand.task_residual  # a caller's offset to C̈_des, Ḣ_des (wbc.task_residual)
         self.dt = u.control_dt
         actuation = getattr(u, "actuation", u.action_mode)

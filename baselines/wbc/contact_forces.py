@@ -20,7 +20,7 @@ import numpy as np
 
 from hpe_baselines.qp import QPStatus, make_solver
 from hpe_baselines.qp.problem import QPProblem
-from humanoid_push_envs.core.errors import ConfigError, check_range
+from humanoid_push_envs.core.errors import ConfigError, check_choice, check_range
 from humanoid_push_envs.core.geometry import skew
 
 
@@ -30,6 +30,9 @@ class ContactSolve(enum.Enum):
     LEAST_SQUARES = "least_squares"  # (5.11)-(5.12): the request was infeasible; closest feasible wrench
     FAILED = "failed"  # no solver succeeded: the gravity-only distribution is returned
 
+
+#: the yaw-moment bounds of :class:`ContactForceConfig` (``torsion``)
+TORSION_BOUNDS = ("half_size", "cwc")
 
 #: K of Eq. (5.2) without the moment arms, for 1 and 2 feet: the identity blocks (ΣF rows, moment columns)
 _K_IDENTITY = {n: np.vstack([np.tile(np.eye(3, 6), n), np.tile(np.eye(3, 6, 3), n)]) for n in (1, 2)}
@@ -47,6 +50,20 @@ class ContactForceConfig:
             nothing (the rectangle's corners have |x|/d_x + |y|/d_y = 2); below 2 the corners are cut off (1: the
             inscribed diamond). Not in the thesis: a rigid sole loaded at a corner rests on one contact point,
             with no torsional friction (see the stepping policy's notes).
+        torsion: the yaw-moment bound (neither is in the thesis). ``"half_size"`` (default): |m_z| ≤ μ'
+            min(d_x, d_y) f_z, whatever the COP and the tangential force. ``"cwc"``: the exact contact wrench
+            cone of the rectangle (Caron, Pham and Nakamura, "Stability of surface contacts for humanoid robots:
+            closed-form formulae of the contact wrench cone for rectangular support areas", ICRA 2015): the
+            wrenches four corner forces within the friction pyramid μ' can give, which adds to the COP and
+            friction rows  τ_min ≤ m_z ≤ τ_max,  τ_max = μ'(d_x + d_y) f_z − |d_y f_x + μ' m_x| − |d_x f_y + μ'
+            m_y|,  τ_min = −μ'(d_x + d_y) f_z + |d_y f_x − μ' m_x| + |d_x f_y − μ' m_y|  (the moments about the
+            sole centre, m_x = f_z · COP_y, m_y = −f_z · COP_x): the yaw moment the sole can carry falls to
+            μ' d f_z at an edge and to 0 at a corner, and with the tangential force used. It is MuJoCo's own
+            model of a flat box sole (a contact point per corner, tangential friction only, ``condim=3``).
+            μ' = μ/√2, the pyramid of the friction rows.
+        torsion_size: the half-length and half-width (m) of the sole whose cone bounds the yaw moment with
+            ``torsion="cwc"``; ``None``: the COP limits'. A COP region shrunk inside the sole (the stepping
+            policy's ``support_scale``) keeps the real sole's cone: the yaw moment is the sole's to carry.
     """
 
     foot_half_length: float = 0.1
@@ -56,6 +73,8 @@ class ContactForceConfig:
     weights: tuple[float, ...] = (1e-3, 1e-3, 1e-4, 1e-2, 1e-2, 1e-2)
     lsq_residual_weight: float = 1.0
     corner: float = 2.0
+    torsion: str = "half_size"
+    torsion_size: tuple[float, float] | None = None
 
     def __post_init__(self) -> None:
         check_range("foot_half_length", self.foot_half_length, 0.0, 1.0, lo_open=True)
@@ -66,6 +85,24 @@ class ContactForceConfig:
             raise ConfigError("weights must be 6 positive values (f_x, f_y, f_z, m_x, m_y, m_z)")
         check_range("lsq_residual_weight", self.lsq_residual_weight, 0.0, 1e9, lo_open=True)
         check_range("corner", self.corner, 1.0, 2.0)
+        check_choice("torsion", self.torsion, TORSION_BOUNDS)
+        if self.torsion_size is not None:
+            if len(self.torsion_size) != 2:
+                raise ConfigError(f"torsion_size={self.torsion_size!r} must be (half-length, half-width) in m")
+            check_range("torsion_size[0]", self.torsion_size[0], self.foot_half_length, 1.0)
+            check_range("torsion_size[1]", self.torsion_size[1], self.foot_half_width, 1.0)
+
+
+def _cwc_torsion_rows(lx: float, ly: float, mu: float) -> list[list[float]]:
+    """The yaw rows of the rectangle's contact wrench cone (``torsion="cwc"``), each row · (f, m) ≤ 0: for the four
+    sign pairs (s1, s2),  m_z + s1 (d_y f_x + μ m_x) + s2 (d_x f_y + μ m_y) ≤ μ (d_x + d_y) f_z  and
+    −m_z + s1 (d_y f_x − μ m_x) + s2 (d_x f_y − μ m_y) ≤ μ (d_x + d_y) f_z."""
+    rows = []
+    for s1 in (1.0, -1.0):
+        for s2 in (1.0, -1.0):
+            rows.append([s1 * ly, s2 * lx, -mu * (lx + ly), s1 * mu, s2 * mu, 1.0])
+            rows.append([s1 * ly, s2 * lx, -mu * (lx + ly), -s1 * mu, -s2 * mu, -1.0])
+    return rows
 
 
 def robot_feet(params, **changes) -> ContactForceConfig:
@@ -99,7 +136,8 @@ class ContactForceSolver:
             [0, 0, -ly, 1, 0, 0], [0, 0, -ly, -1, 0, 0],  # −d_y ≤ m_x / f_z ≤ d_y
             [0, 0, -lx, 0, -1, 0], [0, 0, -lx, 0, 1, 0],  # −d_x ≤ −m_y / f_z ≤ d_x
             [1, 0, -mu, 0, 0, 0], [-1, 0, -mu, 0, 0, 0], [0, 1, -mu, 0, 0, 0], [0, -1, -mu, 0, 0, 0],
-            [0, 0, -mu * min(lx, ly), 0, 0, 1], [0, 0, -mu * min(lx, ly), 0, 0, -1],
+            *(_cwc_torsion_rows(*(c.torsion_size or (lx, ly)), mu) if c.torsion == "cwc" else
+              [[0, 0, -mu * min(lx, ly), 0, 0, 1], [0, 0, -mu * min(lx, ly), 0, 0, -1]]),
             [0, 0, -1, 0, 0, 0]], dtype=float)
         if c.corner < 2.0:  # sx (−m_y)/d_x + sy m_x/d_y ≤ corner f_z: the COP's corners cut off
             cut = [[0, 0, -c.corner, sy / ly, -sx / lx, 0] for sx in (1, -1) for sy in (1, -1)]
@@ -121,7 +159,7 @@ class ContactForceSolver:
 
     def inequalities(self, foot_rot: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """B, c with B F ≤ c: COP (5.6-5.7), friction (5.9-5.10), F_z ≥ f_min and a torsional friction bound
-        |m_z| ≤ μ min(d_x, d_y) F_z (not in the thesis; without it the QP may trade an unbounded yaw moment
+        (``ContactForceConfig.torsion``; not in the thesis: without it the QP may trade an unbounded yaw moment
         against the tilt of a foot), in each foot's *yaw* frame (the contact is flat on the ground)."""
         n, k = len(foot_rot), self._local.shape[0]
         B = np.zeros((k * n, 6 * n))
