@@ -60,7 +60,7 @@ def main() -> None:
     ap.add_argument("--ticks", type=int, default=4000)
     ap.add_argument("--warmup", type=float, default=2.0)
     ap.add_argument("--policy", nargs="+", default=["prmpc_walk"],
-                    choices=("prmpc_walk", "prmpc_walk_estimated", "prmpc_walk_fixed_timing"),
+                    choices=("prmpc_walk", "prmpc_walk_estimated", "prmpc_walk_fixed_timing", "prmpc_walk_half_size"),
                     help="time each of these walking factories, one after another in this run")
     ap.add_argument("--replan-periods", type=int, nargs="+", default=None,
                     help="time the policy with each of these replan_period values, one after another in this run")

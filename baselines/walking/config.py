@@ -23,10 +23,14 @@ def walking_stepping(standing: StandingConfig | None = None) -> SteppingConfig:
     strategy plans no step (``stall_residual=None``, ``edge_time=None``), the capture point is tested against the feet's
     bounding box (``support_region="box"``) and read from the plain COM velocity (``momentum_in_plan=False``), and
     an F/T touchdown needs no kinematic check (``touchdown_clearance=None``): the walking tables were measured so,
-    before the stepping policy gained them."""
+    before the stepping policy gained them. The feet's yaw moment is bounded by the rectangle's exact contact wrench
+    cone (``torsion="cwc"``, twenty-sixth session): with the COP-blind bound the force controller asked a stance
+    foot for its full yaw moment with the COP in a corner of the sole, where the box sole rests on one contact
+    point; the sole pivoted on it (up to 15 rad/s) and, on the robot's own sensors, the feet EKF, which nails a
+    loaded foot to the ground, read the pivot as COM motion (README)."""
     return SteppingConfig(standing=standing or StandingConfig(), replan="every_tick", cop_lead=0.005,
                           hip_yaw_weight=10.0, leg_posture="touchdown", corner=2.0, stall_residual=None, edge_time=None,
-                          support_region="box", momentum_in_plan=False, touchdown_clearance=None)
+                          support_region="box", momentum_in_plan=False, touchdown_clearance=None, torsion="cwc")
 
 
 @dataclass

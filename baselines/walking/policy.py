@@ -295,3 +295,9 @@ def prmpc_walk_free_pelvis(env) -> WalkingPolicy:
     recovers larger forward and backward pushes while walking, and fell walking primus at 0.6 m/s (see the
     README's walking decisions)."""
     return WalkingPolicy(env, WalkingConfig(stepping=dataclasses.replace(walking_stepping(), hip_yaw_weight=None)))
+
+
+def prmpc_walk_half_size(env) -> WalkingPolicy:
+    """The walker before the contact wrench cone: the feet's yaw moment bounded by μ' min(d_x, d_y) f_z wherever
+    the COP is (``torsion="half_size"``, the stepping policy's default)."""
+    return WalkingPolicy(env, WalkingConfig(stepping=dataclasses.replace(walking_stepping(), torsion="half_size")))
