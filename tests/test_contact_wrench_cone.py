@@ -108,14 +108,3 @@ def test_torsion_must_be_a_known_bound():
     with pytest.raises(ConfigError, match="torsion"):
         ContactForceConfig(torsion="box")
 
-
-def test_the_cone_of_a_larger_sole_leaves_a_yaw_moment_at_the_regions_corner():
-    # a COP region shrunk inside the sole (torsion_size: the sole's half sizes) keeps the sole's cone
-    solver = ContactForceSolver(ContactForceConfig(foot_half_length=0.8 * LX, foot_half_width=0.8 * LY, friction=MU,
-                                                   min_normal_force=0.0, torsion="cwc", torsion_size=(LX, LY)))
-    B, c = solver.inequalities(np.eye(3)[None])
-    fz = 500.0
-    lo, hi = _yaw_interval(B, c, np.array([0, 0, fz, fz * 0.8 * LY, -fz * 0.8 * LX, 0.0]))
-    assert hi == pytest.approx(0.2 * MU / np.sqrt(2) * (LX + LY) * fz) and lo == pytest.approx(-hi)
-    with pytest.raises(ConfigError, match=r"torsion_size\[0\]"):
-        ContactForceConfig(foot_half_length=LX, torsion_size=(0.5 * LX, LY))

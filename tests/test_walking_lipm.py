@@ -3,14 +3,12 @@
 import pytest
 
 from hpe_baselines.walking.config import WalkingConfig
-from hpe_baselines.walking.lipm import lipm_push_capacity, lipm_pushed_walk, lipm_walk_speed
+from hpe_baselines.walking.lipm import lipm_push_capacity, lipm_pushed_walk, lipm_walk_speed, walker_kwargs
 from humanoid_push_envs.core.errors import ConfigError
 
 _C = WalkingConfig()
 #: the walker's PR-MPC on primus, as `python -m hpe_baselines.walking.lipm --capacity` runs it
-KW = {"params": "primus", "period": _C.step_time + _C.double_support_time, "quick_step_ratio": _C.quick_step_ratio,
-      "weights": {"w_com": _C.w_com, "w_vel": _C.w_vel, "w_input": _C.w_input, "w_step": _C.w_step,
-                  "max_stance_width": _C.max_stance_width}}
+KW = walker_kwargs(_C, "primus")
 MID_DS = _C.double_support_time / 2
 
 

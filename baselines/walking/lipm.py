@@ -77,6 +77,16 @@ class LipmWalk:
         return True
 
 
+def walker_kwargs(cfg: WalkingConfig | None = None, params: str = "thesis72") -> dict[str, Any]:
+    """:class:`LipmWalk` keyword arguments of the walker ``cfg`` (default :class:`WalkingConfig`'s): its PR-MPC
+    weights and reach, step period, quick step and double support."""
+    c = cfg or WalkingConfig()
+    return {"params": params, "period": c.step_time + c.double_support_time, "quick_step_ratio": c.quick_step_ratio,
+            "double_support_time": c.double_support_time,
+            "weights": {"w_com": c.w_com, "w_vel": c.w_vel, "w_input": c.w_input, "w_step": c.w_step,
+                        "max_stance_width": c.max_stance_width}}
+
+
 def lipm_walk_speed(speed: float, objective: str = "com", period: float = 0.35, lookahead: int = 3,
                     params: str = "thesis72", duration: float = 8.0, sim_dt: float = 0.01,
                     weights: dict[str, Any] | None = None) -> tuple[float, float]:
@@ -144,10 +154,8 @@ def main(argv: list[str] | None = None) -> None:
             print(f"| {objective} | " + " | ".join(cells) + " |")
         return
     c = WalkingConfig()
-    weights = {"w_com": c.w_com, "w_vel": c.w_vel, "w_input": c.w_input, "w_step": c.w_step,
-               "max_stance_width": c.max_stance_width, **json.loads(a.weights)}
-    kw = {"params": a.params, "weights": weights, "period": c.step_time + c.double_support_time,
-          "quick_step_ratio": c.quick_step_ratio, "double_support_time": c.double_support_time}
+    kw = walker_kwargs(c, a.params)
+    kw["weights"].update(json.loads(a.weights))
     dirs = range(0, 360, 45)
     print("| Δv (m/s), " + a.params + " | " + " | ".join(f"{d}°" for d in dirs) + " |")
     print("|---|" + "---|" * len(dirs))

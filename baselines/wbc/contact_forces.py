@@ -61,9 +61,6 @@ class ContactForceConfig:
             μ' d f_z at an edge and to 0 at a corner, and with the tangential force used. It is MuJoCo's own
             model of a flat box sole (a contact point per corner, tangential friction only, ``condim=3``).
             μ' = μ/√2, the pyramid of the friction rows.
-        torsion_size: the half-length and half-width (m) of the sole whose cone bounds the yaw moment with
-            ``torsion="cwc"``; ``None``: the COP limits'. A COP region shrunk inside the sole (the stepping
-            policy's ``support_scale``) keeps the real sole's cone: the yaw moment is the sole's to carry.
     """
 
     foot_half_length: float = 0.1
@@ -74,7 +71,6 @@ class ContactForceConfig:
     lsq_residual_weight: float = 1.0
     corner: float = 2.0
     torsion: str = "half_size"
-    torsion_size: tuple[float, float] | None = None
 
     def __post_init__(self) -> None:
         check_range("foot_half_length", self.foot_half_length, 0.0, 1.0, lo_open=True)
@@ -86,11 +82,6 @@ class ContactForceConfig:
         check_range("lsq_residual_weight", self.lsq_residual_weight, 0.0, 1e9, lo_open=True)
         check_range("corner", self.corner, 1.0, 2.0)
         check_choice("torsion", self.torsion, TORSION_BOUNDS)
-        if self.torsion_size is not None:
-            if len(self.torsion_size) != 2:
-                raise ConfigError(f"torsion_size={self.torsion_size!r} must be (half-length, half-width) in m")
-            check_range("torsion_size[0]", self.torsion_size[0], self.foot_half_length, 1.0)
-            check_range("torsion_size[1]", self.torsion_size[1], self.foot_half_width, 1.0)
 
 
 def _cwc_torsion_rows(lx: float, ly: float, mu: float) -> list[list[float]]:
@@ -136,7 +127,7 @@ class ContactForceSolver:
             [0, 0, -ly, 1, 0, 0], [0, 0, -ly, -1, 0, 0],  # −d_y ≤ m_x / f_z ≤ d_y
             [0, 0, -lx, 0, -1, 0], [0, 0, -lx, 0, 1, 0],  # −d_x ≤ −m_y / f_z ≤ d_x
             [1, 0, -mu, 0, 0, 0], [-1, 0, -mu, 0, 0, 0], [0, 1, -mu, 0, 0, 0], [0, -1, -mu, 0, 0, 0],
-            *(_cwc_torsion_rows(*(c.torsion_size or (lx, ly)), mu) if c.torsion == "cwc" else
+            *(_cwc_torsion_rows(lx, ly, mu) if c.torsion == "cwc" else
               [[0, 0, -mu * min(lx, ly), 0, 0, 1], [0, 0, -mu * min(lx, ly), 0, 0, -1]]),
             [0, 0, -1, 0, 0, 0]], dtype=float)
         if c.corner < 2.0:  # sx (−m_y)/d_x + sy m_x/d_y ≤ corner f_z: the COP's corners cut off
