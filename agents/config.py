@@ -95,12 +95,15 @@ class ResidualSpec:
     task_scale: list | None = None  # space "task": SI units per unit residual (5,); None: the seam's default
     penalty: float = 0.0  # training reward − penalty · mean(residual²) per env step (hpe_agents.residual)
     rate_penalty: float = 0.0  # training reward − rate_penalty · mean(Δresidual²) per agent step
+    penalty_gate: float | None = None  # m: the penalty weighted by exp(−(|ξ − c| / penalty_gate)²) (residual.py)
 
     def __post_init__(self) -> None:
         self.period = check_period(self.period)
         check_choice("residual.space", self.space, RESIDUAL_SPACES)
         check_range("residual.penalty", self.penalty, 0.0, 100.0)
         check_range("residual.rate_penalty", self.rate_penalty, 0.0, 100.0)
+        if self.penalty_gate is not None:
+            check_range("residual.penalty_gate", self.penalty_gate, 0.0, 1.0, lo_open=True)
         if self.task_scale is not None and self.space != "task":
             raise ConfigError("residual.task_scale is for residual.space: task")
 

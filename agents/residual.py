@@ -22,6 +22,8 @@ after the residual is known, so it runs once per env step inside :meth:`step`, a
 
 from __future__ import annotations
 
+import math
+
 import gymnasium as gym
 import numpy as np
 
@@ -52,13 +54,19 @@ class ResidualActionWrapper(gym.Wrapper):
             step's clipped residual (zero after a reset): the legged-RL action-rate term, against a residual that
             chatters from one agent step to the next (training only). ``info["residual_penalty"]``: the agent
             step's two penalties together.
+        penalty_gate: None, or s > 0 (m): the ``penalty`` of each env step is weighted by exp(-(|ξ - c| / s)²), ξ the
+            capture point and c the midpoint of the soles after that step (the Stand reward's balance term, from the
+            simulation's state: training only), so that a residual costs its full price where the base already
+            balances and nothing once a push has moved ξ away: the price against an offset at rest without one
+            against the large residual a large push needs. MuJoCo humanoid envs only.
     """
 
     def __init__(self, env: gym.Env, base_policy, scale: float = 0.2, clip: float = 1.0, base_in_obs: bool = True,
                  period: int = 1, space: str = "torque", task_scale=None, penalty: float = 0.0,
-                 rate_penalty: float = 0.0):
+                 rate_penalty: float = 0.0, penalty_gate: float | None = None):
         super().__init__(env)
         self.penalty = check_range("residual_penalty", penalty, 0.0, 100.0)
+        self.penalty_gate = check_gate(env, penalty_gate)
         self.rate_penalty = check_range("residual_rate_penalty", rate_penalty, 0.0, 100.0)
         self.period = check_period(period)
         self.space = check_choice("residual_space", space, RESIDUAL_SPACES)
@@ -139,7 +147,7 @@ class ResidualActionWrapper(gym.Wrapper):
         dr = r - self._last_residual
         self._last_residual = r
         rate_cost = self.rate_penalty * float(dr @ dr) / r.size  # per agent step
-        total = -rate_cost
+        total, charged = 0.0, rate_cost
         for k in range(1, self.period + 1):
             if self.task is None:
                 base = self._base_action.copy()
@@ -147,13 +155,38 @@ class ResidualActionWrapper(gym.Wrapper):
             else:
                 base = applied = self._base_action = self._base(self._raw_obs)
             obs, reward, terminated, truncated, info = self.env.step(applied)
-            total += float(reward) - cost
+            total += float(reward)
+            charged += cost * self._gate(info) if cost else 0.0
             obs = self._obs(obs)
             if terminated or truncated:
                 break
         info["base_action"], info["residual_action"], info["applied_action"] = base, r, applied
-        info["env_steps"], info["residual_penalty"] = k, k * cost + rate_cost
-        return obs, total, terminated, truncated, info
+        info["env_steps"], info["residual_penalty"] = k, charged
+        return obs, total - charged, terminated, truncated, info
+
+    def _gate(self, info: dict) -> float:
+        """exp(-(|ξ - c| / s)²) after the env step just taken (1 without ``penalty_gate``, or after a diverged
+        step, whose state is not finite)."""
+        if self.penalty_gate is None or info.get("physics_diverged"):
+            return 1.0
+        s = self.penalty_gate
+        # a HumanoidPushEnv's physics (checked at construction), read each time: an env may rebuild it on reset
+        physics = self.env.unwrapped.physics  # type: ignore[attr-defined]
+        ex, ey = physics.step_state().capture_offset()
+        return math.exp(-(ex * ex + ey * ey) / (s * s))
+
+
+def check_gate(env: gym.Env, penalty_gate) -> float | None:
+    """``penalty_gate`` checked: None, or 0 < s ≤ 1 m on an env with a
+    :class:`~humanoid_push_envs.physics.RobotPhysics` (its capture point and soles)."""
+    if penalty_gate is None:
+        return None
+    s = check_range("residual_penalty_gate", penalty_gate, 0.0, 1.0, lo_open=True)
+    physics = getattr(env.unwrapped, "physics", None)
+    if physics is None or not callable(getattr(physics, "step_state", None)):
+        raise ConfigError(f"residual_penalty_gate needs a MuJoCo humanoid env (its capture point and soles); "
+                          f"{type(env.unwrapped).__name__} has none")
+    return s
 
 
 def task_seam(base, space: str, task_scale=None):
@@ -185,10 +218,10 @@ def make_residual_env(env_id: str = "HumanoidPush/Stand-v0", base_policy: str = 
                       residual_scale: float = 0.2, residual_clip: float = 1.0, base_in_obs: bool = True,
                       residual_period: int = 1, residual_space: str = "torque", task_scale=None,
                       residual_penalty: float = 0.0, residual_rate_penalty: float = 0.0,
-                      **env_kwargs) -> ResidualActionWrapper:
+                      residual_penalty_gate: float | None = None, **env_kwargs) -> ResidualActionWrapper:
     """Factory behind ``HumanoidPush/Residual-v0``: ``gym.make(env_id, **env_kwargs)`` wrapped for residual RL."""
     if not env_id.startswith("HumanoidPush/") or env_id == "HumanoidPush/Residual-v0":
         raise ConfigError(f"env_id={env_id!r} must be a HumanoidPush env other than Residual-v0")
     return ResidualActionWrapper(gym.make(env_id, **env_kwargs), base_policy, residual_scale, residual_clip,
                                  base_in_obs, residual_period, residual_space, task_scale, residual_penalty,
-                                 residual_rate_penalty)
+                                 residual_rate_penalty, residual_penalty_gate)

@@ -32,7 +32,8 @@ def _env_fn(cfg: TrainConfig, rank: int, monitor_dir: Path | None):
             env = gym.make("HumanoidPush/Residual-v0", env_id=cfg.env.id, base_policy=r.base_policy,
                            residual_scale=r.scale, residual_clip=r.clip, base_in_obs=r.base_in_obs,
                            residual_period=r.period, residual_space=r.space, task_scale=r.task_scale,
-                           residual_penalty=r.penalty, residual_rate_penalty=r.rate_penalty, **cfg.env.kwargs)
+                           residual_penalty=r.penalty, residual_rate_penalty=r.rate_penalty,
+                           residual_penalty_gate=r.penalty_gate, **cfg.env.kwargs)
         else:
             env = gym.make(cfg.env.id, **cfg.env.kwargs)
         return Monitor(env, str(monitor_dir / f"env{rank}") if monitor_dir else None)

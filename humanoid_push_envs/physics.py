@@ -75,6 +75,11 @@ class StepState:
         """Pelvis yaw (rad), as :meth:`RobotPhysics.heading`."""
         return self._p.heading()
 
+    def capture_offset(self) -> tuple[float, float]:
+        """(x, y) m, the capture point minus the midpoint of the soles (world frame): the standing balance error."""
+        (lx, ly, _), (rx, ry, _) = self.soles
+        return self.capture_point[0] - 0.5 * (lx + rx), self.capture_point[1] - 0.5 * (ly + ry)
+
     @property
     def foot_contact(self) -> list[bool]:
         """(left, right): each foot's normal force above the contact threshold (as the snapshot's)."""

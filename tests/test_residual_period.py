@@ -129,3 +129,37 @@ def test_the_rate_penalty_charges_w_mean_dr2_per_agent_step_from_zero_after_rese
         ResidualActionWrapper(_lipm(), StateBase(), rate_penalty=-1.0)
     with pytest.raises(ConfigError, match=r"residual.rate_penalty"):
         ResidualSpec(base_policy="hpe_baselines.policies:pd_hold", rate_penalty=1e3)
+
+
+def test_the_penalty_gate_weights_the_penalty_by_the_capture_points_distance_from_the_feet():
+    """penalty_gate s: each env step charges w · mean(r²) · exp(-(|ξ - c| / s)²), the same Gaussian as Stand-v0's
+    capture-point reward term (weight 0.5, scale 0.05 m), read here from that term: with s = 0.05 m the gate is
+    term / 0.5, with s = 0.1 m its (0.05 / 0.1)² power; the physics is untouched."""
+    kw = {"model": "thesis72", "action_mode": "pd", "push": {"impulse_range": [20.0, 20.0], "first_time": 0.02,
+                                                              "direction_deg": 0.0}}
+    envs = {s: gym.make("HumanoidPush/Residual-v0", env_id="HumanoidPush/Stand-v0",
+                        base_policy="hpe_baselines.policies:pd_hold", residual_scale=0.01, residual_penalty=0.4,
+                        residual_penalty_gate=s, **kw) for s in (None, 0.05, 0.1)}
+    for env in envs.values():
+        env.reset(seed=3)
+    r = np.full(envs[None].action_space.shape, 0.5, np.float32)  # mean r² = 0.25
+    gates = []
+    for _ in range(120):  # 0.3 s: the push moves ξ ahead of the feet
+        out = {s: env.step(r) for s, env in envs.items()}
+        (o0, rew0, *_, info0), (o1, rew1, *_, info1), (o2, rew2, *_, info2) = out[None], out[0.05], out[0.1]
+        np.testing.assert_array_equal(o0, o1)
+        np.testing.assert_array_equal(o0, o2)
+        gate = info1["reward_terms"]["capture_point"] / 0.5
+        gates.append(gate)
+        assert info0["residual_penalty"] == pytest.approx(0.4 * 0.25, abs=1e-9)
+        assert info1["residual_penalty"] == pytest.approx(0.4 * 0.25 * gate, abs=1e-9)
+        assert info2["residual_penalty"] == pytest.approx(0.4 * 0.25 * gate ** 0.25, abs=1e-9)
+        assert rew1 - rew0 == pytest.approx(0.4 * 0.25 * (1.0 - gate), abs=1e-9)
+        assert rew2 - rew0 == pytest.approx(0.4 * 0.25 * (1.0 - gate ** 0.25), abs=1e-9)
+    assert max(gates) > 0.8 and min(gates) < 0.2  # both ends of the gate were exercised
+    with pytest.raises(ConfigError, match=r"residual_penalty_gate.*MuJoCo humanoid"):
+        ResidualActionWrapper(_lipm(), StateBase(), penalty=1.0, penalty_gate=0.05)
+    with pytest.raises(ConfigError, match=r"residual_penalty_gate"):
+        ResidualActionWrapper(envs[None].unwrapped, StateBase(), penalty_gate=0.0)
+    with pytest.raises(ConfigError, match=r"residual.penalty_gate"):
+        ResidualSpec(base_policy="hpe_baselines.policies:pd_hold", penalty_gate=2.0)

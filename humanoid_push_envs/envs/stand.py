@@ -48,9 +48,7 @@ class StandEnv(HumanoidPushEnv):
         if wa:
             da = action - self._prev_action
             self._prev_action = action  # a fresh array per step (validate_action copies), never the caller's
-        (lx, ly, _), (rx, ry, _) = st.soles
-        cx, cy = st.capture_point
-        ex, ey = cx - 0.5 * (lx + rx), cy - 0.5 * (ly + ry)
+        ex, ey = st.capture_offset()
         vx, vy, _ = st.com_vel
         v2 = vx * vx + vy * vy
         wr, wq = w["rest"], w["joint_velocity"]
