@@ -9,7 +9,7 @@ import pytest
 from hpe_baselines.stepping.config import SteppingConfig
 from hpe_baselines.stepping.policy import SteppingPolicy
 from humanoid_push_envs.core.errors import ConfigError
-from tests.test_stepping_policy import _env, _run
+from tests.helpers.rollouts import pushed_stand_env, run_episode
 
 
 @pytest.mark.slow
@@ -18,7 +18,7 @@ def test_ik_posture_steps_onto_the_plan_and_the_ik_follows_the_features():
     While swinging, the IK's swing sole (forward kinematics of its configuration) stays within 2 cm of the swing
     target and its stance sole within 5 mm of where it touched down; the legs' posture reference is the IK's
     joints, inside the joint ranges."""
-    env = _env(30.0)
+    env = pushed_stand_env(30.0)
     pol = SteppingPolicy(env)  # leg_posture='ik' is the default
     tasks = pol.tasks
     swing_err, stance_err, ticks = [], [], []
@@ -37,7 +37,7 @@ def test_ik_posture_steps_onto_the_plan_and_the_ik_follows_the_features():
         assert np.all(q_ik >= tasks.q_min - 1e-9) and np.all(q_ik <= tasks.q_max + 1e-9)
         ticks.append(p.t)
 
-    _, fell, info = _run(env, pol, hook=hook)
+    _, fell, info = run_episode(env, pol, hook=hook)
     assert not fell, info.get("termination")
     assert pol.steps >= 1 and len(ticks) > 20
     for planned, landed in pol.landings:

@@ -1,5 +1,5 @@
-"""The PR-MPC + DBFC stepping policy: no needless step, steps that land on the plan, contact transitions from the
-F/T sensors (early and late), re-targeting, robustness and determinism."""
+"""The PR-MPC + DBFC stepping policy: no needless step, the trigger, steps that land on the plan, robustness and
+determinism (the contact transitions and the swing's re-targeting: ``test_stepping_transitions.py``)."""
 
 from __future__ import annotations
 
@@ -10,47 +10,25 @@ import numpy as np
 import pytest
 
 from hpe_baselines.stepping.config import SteppingConfig
-from hpe_baselines.stepping.policy import SIDES, SteppingPolicy
-from hpe_baselines.stepping.support import lowest_corner
+from hpe_baselines.stepping.policy import SteppingPolicy
 from hpe_baselines.wbc.standing import ankle
-from hpe_baselines.wbc.swing import SwingTrajectory, landing_height
+from hpe_baselines.wbc.swing import landing_height
 from humanoid_push_envs.adapter import adapted
-from humanoid_push_envs.contact import ContactEvents
 from humanoid_push_envs.core.errors import ConfigError
-from tests.helpers.rollouts import assert_same_actions
-
-
-def _env(J: float, direction: float = 0.0, seconds: float = 4.0, **kw):
-    return gym.make("HumanoidPush/Stand-v0", model="thesis72", episode_length_s=seconds,
-                    push={"impulse_range": (J, J), "direction_deg": direction, "first_time": 1.0, "max_pushes": 1},
-                    **kw)
-
-
-def _run(env, pol, seed=0, hook=None):
-    obs, _ = env.reset(seed=seed)
-    log, term = [], False
-    while True:
-        a, _ = pol.predict(obs)
-        assert np.all(np.isfinite(a))
-        obs, _, term, trunc, info = env.step(a)
-        log.append(dict(getattr(pol, "last", {}), time=info["time"]))
-        if hook is not None:
-            hook(pol, info)
-        if term or trunc:
-            return log, term, info
+from tests.helpers.rollouts import assert_same_actions, pushed_stand_env, run_episode
 
 
 def test_below_the_trigger_it_is_the_standing_policy():
     """A push the ankle strategy holds (10 N·s): no plan, no step; with the feet's corners kept (``corner=2``) and
     the plain COM velocity (``momentum_in_plan=False``) the standing policy's actions exactly; the default (the
     corners cut, the standing phase's COM feedback on the momentum-adjusted velocity) the same phases, no step."""
-    e1, e2 = _env(10.0), _env(10.0)
+    e1, e2 = pushed_stand_env(10.0), pushed_stand_env(10.0)
     step, stand = SteppingPolicy(e1, SteppingConfig(corner=2.0, momentum_in_plan=False)), ankle(e2)
     assert_same_actions((e1, e2), (step, stand), seed=3, ticks=800)
     assert step.steps == 0 and step.last["phase"] == "stand"
-    env = _env(10.0, seconds=3.0)
+    env = pushed_stand_env(10.0, seconds=3.0)
     pol = SteppingPolicy(env)
-    log, fell, _ = _run(env, pol, seed=3)
+    log, fell, _ = run_episode(env, pol, seed=3)
     assert not fell and pol.steps == 0 and {r["phase"] for r in log} == {"stand"}
 
 
@@ -65,15 +43,15 @@ def test_off_axis_push_keeps_the_loaded_foot_flat_with_the_corners_cut(seed, dir
 
     turns = {}
     for corner in (2.0, 1.6):
-        env = _env(28.0, direction, seconds=4.15)
+        env = pushed_stand_env(28.0, direction, seconds=4.15)
         yaw0 = foot_yaws(env.reset(seed=seed)[1]["foot_quat"])
         turn = [0.0]
 
         def hook(p, info, turn=turn, yaw0=yaw0):
             turn[0] = max(turn[0], foot_turn(info["foot_quat"], yaw0))
 
-        _, fell, info = _run(env, SteppingPolicy(env, SteppingConfig(corner=corner, stall_residual=None)), seed=seed,
-                          hook=hook)
+        pol = SteppingPolicy(env, SteppingConfig(corner=corner, stall_residual=None))
+        _, fell, info = run_episode(env, pol, seed=seed, hook=hook)
         turns[corner] = (fell, np.degrees(turn[0]), float(np.hypot(*info["com_vel"][:2])))
     assert turns[2.0][0] and turns[2.0][1] > 30.0, turns
     assert not turns[1.6][0] and turns[1.6][1] < 10.0 and turns[1.6][2] < 0.1, turns
@@ -100,17 +78,17 @@ def test_a_stalled_ankle_strategy_steps_before_the_capture_point_leaves_the_box(
     plain = {"momentum_in_plan": False}
     for cfg in (SteppingConfig(stall_residual=None, edge_time=None, support_region="box", **plain),
                 SteppingConfig(stall_residual=None, edge_time=None, **plain)):
-        env = _env(37.0, 60.0, seconds=4.0)
-        log, fell, _ = _run(env, SteppingPolicy(env, cfg))
+        env = pushed_stand_env(37.0, 60.0, seconds=4.0)
+        log, fell, _ = run_episode(env, SteppingPolicy(env, cfg))
         starts = [r["time"] for r in log if r["phase"] == "shift"]
         assert not starts or starts[0] > 1.3, starts
         assert fell or cfg.support_region == "hull"
     for cfg, trigger in ((SteppingConfig(edge_time=None, **plain), "stall"), (SteppingConfig(**plain), "edge"),
                          (SteppingConfig(), "edge"), (SteppingConfig(edge_time=None), "capture_point")):
-        env = _env(37.0, 60.0, seconds=4.0)
+        env = pushed_stand_env(37.0, 60.0, seconds=4.0)
         pol = SteppingPolicy(env, cfg)
         triggers: list = []
-        log, fell, info = _run(env, pol, hook=lambda p, _, triggers=triggers: triggers.append(p.trigger))
+        log, fell, info = run_episode(env, pol, hook=lambda p, _, triggers=triggers: triggers.append(p.trigger))
         start = next(r["time"] for r in log if r["phase"] == "shift")
         first = next(t for t in triggers if t is not None)
         assert not fell and first == trigger and pol.steps >= 1, (first, pol.steps)
@@ -126,12 +104,12 @@ def test_a_capture_point_held_at_the_edge_of_the_support_steps(direction):
     0.1 s) the step starts 0.1 s after ξ reached the edge band, the foot nearest ξ swinging, and one step brings
     the robot to rest."""
     one = {"strategies": ("NS", "LS1", "RS1")}
-    env = _env(35.0, direction)
-    log, fell, _ = _run(env, SteppingPolicy(env, SteppingConfig(edge_time=None, **one)))
+    env = pushed_stand_env(35.0, direction)
+    log, fell, _ = run_episode(env, SteppingPolicy(env, SteppingConfig(edge_time=None, **one)))
     assert fell and next(r["time"] for r in log if r["phase"] == "shift") > 1.6
-    env = _env(35.0, direction)
+    env = pushed_stand_env(35.0, direction)
     pol = SteppingPolicy(env, SteppingConfig(**one))
-    log, fell, info = _run(env, pol)
+    log, fell, info = run_episode(env, pol)
     start, strategy = next((r["time"], r["strategy"]) for r in log if r["phase"] == "shift")
     assert not fell and pol.steps == 1 and pol.trigger == "edge" and start < 1.3, (pol.trigger, start)
     assert strategy == ("LS1" if direction == 90.0 else "RS1")  # the loaded foot, nearest ξ, steps out
@@ -142,7 +120,7 @@ def test_the_edge_trigger_counts_consecutive_ticks_in_the_band():
     """``_stalled`` on a scripted violation sequence (m): "edge" after ``edge_time`` of consecutive standing ticks
     within ``stall_depth`` inside the edge, not before, not after a tick deeper inside, never beyond the
     trigger margin (that is the capture-point trigger's) and never with ``edge_time=None``."""
-    env = _env(0.0)
+    env = pushed_stand_env(0.0)
     pol = SteppingPolicy(env)
     n = round(pol.cfg.edge_time / pol.dt)
     assert [pol._stalled(-0.01) for _ in range(n)][-2:] == [None, "edge"]
@@ -164,7 +142,7 @@ def test_the_trigger_tests_the_capture_point_against_the_hull_of_the_feet():
 
     from hpe_baselines.mpc.support import signed_distance, support_polygon
 
-    env = _env(1.0)
+    env = pushed_stand_env(1.0)
     hull, box = SteppingPolicy(env), SteppingPolicy(env, SteppingConfig(support_region="box"))
     half = hull.foot_half
     rng = np.random.default_rng(7)
@@ -187,12 +165,12 @@ def test_a_staggered_stance_steps_again_where_the_box_would_wait():
     """45 N·s at 135°, seed 3: after the first step the feet are staggered and ξ sits in a corner of their
     bounding box outside the hull. Tested against the box the policy waits there and falls; against the hull
     (the default) it steps again and comes to rest."""
-    env = _env(45.0, 135.0)
-    _, fell, _ = _run(env, SteppingPolicy(env, SteppingConfig(support_region="box")), seed=3)
+    env = pushed_stand_env(45.0, 135.0)
+    _, fell, _ = run_episode(env, SteppingPolicy(env, SteppingConfig(support_region="box")), seed=3)
     assert fell
-    env = _env(45.0, 135.0)
+    env = pushed_stand_env(45.0, 135.0)
     pol = SteppingPolicy(env)
-    _, fell, info = _run(env, pol, seed=3)
+    _, fell, info = run_episode(env, pol, seed=3)
     assert not fell and pol.steps >= 2 and float(np.hypot(*info["com_vel"][:2])) < 0.1, (pol.steps, info["com_vel"])
 
 
@@ -201,23 +179,23 @@ def test_through_the_hydraulic_adapter_the_stall_trigger_is_off():
     valves the same stall step falls (its balance phase loses the new stance), while the ankle strategy alone
     holds the push. So the default policy is built without the trigger there and recovers. The momentum-adjusted
     velocity is off through the valves too (``momentum_actuations``), on in torque mode."""
-    env = _env(32.5, 90.0, seconds=3.0)
+    env = pushed_stand_env(32.5, 90.0, seconds=3.0)
     pol = SteppingPolicy(env)
-    _, fell, _ = _run(env, pol)
+    _, fell, _ = run_episode(env, pol)
     assert pol.stall_on and pol.momentum_on and not fell and pol.trigger == "stall"
-    env = _env(32.5, 90.0, seconds=3.0, action_mode="hydraulic")
+    env = pushed_stand_env(32.5, 90.0, seconds=3.0, action_mode="hydraulic")
     made = {}
     policy = adapted(lambda e: made.setdefault("p", SteppingPolicy(e)))(env)
-    _, fell, info = _run(env, policy)
+    _, fell, info = run_episode(env, policy)
     step = made["p"]
     assert not step.stall_on and not step.momentum_on and not fell and step.trigger != "stall", step.trigger
     on = adapted(lambda e: SteppingPolicy(e, SteppingConfig(momentum_actuations=("torque", "hydraulic"))))(env)
     assert on.policy.momentum_on
-    env = _env(32.5, 90.0, seconds=3.0, action_mode="hydraulic")
+    env = pushed_stand_env(32.5, 90.0, seconds=3.0, action_mode="hydraulic")
     both = SteppingConfig(stall_actuations=("torque", "hydraulic"))
     forced = {}
     policy = adapted(lambda e: forced.setdefault("p", SteppingPolicy(e, both)))(env)
-    _, fell, _ = _run(env, policy)
+    _, fell, _ = run_episode(env, policy)
     assert forced["p"].stall_on and fell  # forced on through the valves: the stall step and a fall
     for field in ("stall_actuations", "momentum_actuations"):
         with pytest.raises(ConfigError, match=f"{field} entry='valves'"):
@@ -228,153 +206,16 @@ def test_through_the_hydraulic_adapter_the_stall_trigger_is_off():
 def test_a_push_beyond_the_ankle_strategy_is_recovered_with_a_step_on_the_plan():
     """25 N·s forward: the ankle strategy falls (its maximum is ~20 N·s), the stepping policy steps and comes to
     rest; every foot lands within 3 cm of its planned footstep."""
-    env = _env(25.0)
-    _, fell, _ = _run(env, ankle(env))
+    env = pushed_stand_env(25.0)
+    _, fell, _ = run_episode(env, ankle(env))
     assert fell
     pol = SteppingPolicy(env)
-    log, fell, _ = _run(env, pol)
+    log, fell, _ = run_episode(env, pol)
     assert not fell and pol.steps >= 1
     assert float(np.hypot(*pol.stand.dyn.com_vel[:2])) < 0.1
     assert {"shift", "swing"} <= {r["phase"] for r in log}
     for planned, landed in pol.landings:
         assert np.linalg.norm(landed - planned) < 0.03
-
-
-class _ForcedContact:
-    """Wraps the policy's F/T detector: from ``after`` (s since lift-off, or since the planned touchdown when
-    ``late``) the swing foot's contact is reported as ``value``; before it, the opposite (early: the foot is
-    reported down while still in the air; late: reported in the air although it landed)."""
-
-    def __init__(self, pol, after: float, late: bool):
-        self.pol, self.inner, self.after, self.late = pol, pol.contact, after, late
-        self.lift: float | None = None
-
-    def reset(self, obs):
-        self.inner.reset(obs)
-
-    def update(self, obs) -> ContactEvents:
-        ev = self.inner.update(obs)
-        p = self.pol
-        if p.phase != "swing" or p.swing_foot is None:
-            return ev
-        self.lift = p.t if self.lift is None else self.lift
-        contact = list(ev.contact)
-        if self.late:
-            contact[p.swing_foot] = p.t - p.t0 >= float(p.plan_.touchdown_times[0]) + self.after
-        else:
-            contact[p.swing_foot] = p.t - self.lift >= self.after
-        return dataclasses.replace(ev, contact=tuple(contact))
-
-
-@pytest.mark.parametrize("late", [False, True])
-def test_touchdown_early_and_late_advances_the_plan_on_the_real_touchdown(late):
-    env = _env(26.0, seconds=2.0)
-    pol = SteppingPolicy(env)
-    swing = pol.cfg.step_time  # the planned swing lasts one step time
-    pol.contact = _ForcedContact(pol, 0.1 if late else 0.7 * swing, late)
-    below = []
-
-    def hook(p, info):
-        if p.phase == "swing" and p.t - p.t0 > float(p.plan_.touchdown_times[0]) + 0.02:
-            below.append(p.last["swing_target"][2] < p.traj.end[2] - 1e-3)
-
-    log, _, _ = _run(env, pol, hook=hook)
-    first = next(r for r in log if "touchdown" in r)
-    if late:  # 0.1 s after the planned touchdown; meanwhile the swing target kept descending below the ground
-        assert first["touchdown_error"] == pytest.approx(0.1, abs=0.01)
-        assert below and all(below)
-    else:  # 70 % into the swing: the plan advances at once
-        assert first["touchdown_error"] == pytest.approx(-0.3 * swing, abs=0.01)
-    nxt = log[log.index(first)]
-    assert nxt["phase"] in ("balance", "shift")
-
-
-@pytest.mark.parametrize("clearance", [None, 0.03])
-def test_a_contact_read_with_the_swing_foot_in_the_air_is_not_its_touchdown(clearance):
-    """The F/T sensor reads a swinging foot's own inertia as load; reported in contact from lift-off on, the foot
-    lands at once (after ``touchdown_after`` of the swing) without the kinematic check, at its clearance height,
-    and with it only once the lowest corner of its sole is within ``touchdown_clearance`` of the ground."""
-    env = _env(26.0, seconds=2.0)
-    pol = SteppingPolicy(env, SteppingConfig(touchdown_clearance=clearance))
-    pol.contact = _ForcedContact(pol, 0.0, late=False)
-    at_touchdown = []
-
-    def hook(p, info):
-        if "touchdown" in p.last:
-            i = SIDES.index(p.last["touchdown"])
-            d = p.stand.dyn
-            at_touchdown.append((lowest_corner(d.foot_pos[i], d.foot_rot[i], p.foot_half), p.last["touchdown_error"]))
-
-    _run(env, pol, hook=hook)
-    height, early = at_touchdown[0]
-    swing = pol.cfg.step_time
-    if clearance is None:
-        assert height > 0.03 and early == pytest.approx(-(1 - pol.cfg.touchdown_after) * swing, abs=0.01)
-    else:
-        assert height <= clearance and early > -(1 - pol.cfg.touchdown_after) * swing + 0.02
-    with pytest.raises(ConfigError, match="touchdown_clearance"):
-        SteppingConfig(touchdown_clearance=0.0)
-
-
-def test_swing_retarget_is_smooth_and_lands_on_the_new_footstep():
-    s = SwingTrajectory([0, -0.12, 0], [0.25, -0.15, 0.0], 1.0, 0.4)
-    r = s.retarget(1.2, np.array([0.35, -0.2, 0.0]))
-    for t in (1.2 - 1e-9, 1.2 + 1e-9):
-        for a, b in zip(s.at(t), r.at(t)):
-            np.testing.assert_allclose(a, b, atol=1e-6)  # position, velocity, acceleration continuous
-    np.testing.assert_allclose(r.at(1.4)[0], [0.35, -0.2, 0.0], atol=1e-12)
-    np.testing.assert_allclose(r.at(1.4)[1], 0.0, atol=1e-12)
-    twice = r.retarget(1.3, np.array([0.3, -0.25, 0.0]))
-    np.testing.assert_allclose(twice.at(1.4)[0], [0.3, -0.25, 0.0], atol=1e-12)
-
-
-def _smooth(u: float) -> np.ndarray:
-    return np.array([10 * u ** 3 - 15 * u ** 4 + 6 * u ** 5, 30 * u ** 2 - 60 * u ** 3 + 30 * u ** 4,
-                     60 * u - 180 * u ** 2 + 120 * u ** 3])
-
-
-@pytest.mark.parametrize("kind", ["quintic", "minimum_jerk"])
-def test_swing_retargeted_every_tick_matches_the_sum_of_its_blends(kind):
-    """A walker re-targets on every tick: the summed polynomial must equal the blends taken one by one
-    (pos, vel, acc of the horizontal path), at the last retarget, between ticks, at touchdown and after; a
-    retarget after touchdown changes nothing."""
-    rng = np.random.default_rng(3)
-    start, t0, T = np.array([0.0, -0.12, 0.0]), 1.0, 0.25
-    s = SwingTrajectory(start, [0.25, -0.15, 0.0], t0, T, kind=kind)
-    ends, times = [s.end], []
-    for t in np.arange(t0, t0 + T + 0.05, 0.0025):
-        s = s.retarget(t, s.end + np.r_[rng.normal(0.0, 0.01, 2), 0.0])
-        ends.append(s.end)
-        times.append(t)
-        for tq in (t, t + 0.001, t0 + T, t0 + T + 0.1):
-            ref = _smooth(min(max((tq - t0) / T, 0.0), 1.0)) / [1.0, T, T ** 2]
-            exp = np.outer(ref, ends[0][:2] - start[:2])  # the first end's path, then each blend that has begun
-            exp[0] += start[:2]
-            for tb, e0, e1 in zip(times, ends[:-1], ends[1:]):
-                if t0 + T - tb > 1e-6 * T and tq >= tb:
-                    span = t0 + T - tb
-                    exp += np.outer(_smooth(min((tq - tb) / span, 1.0)) / [1.0, span, span ** 2], e1[:2] - e0[:2])
-            got = np.array([x[:2] for x in s.at(tq)])
-            np.testing.assert_allclose(got, exp, rtol=0, atol=1e-9 * (1 + np.abs(exp).max()))
-    last_in_time = max(i for i, tb in enumerate(times) if t0 + T - tb > 1e-6 * T)
-    landed = s.at(t0 + T + 1.0)[0][:2]
-    np.testing.assert_allclose(landed, ends[last_in_time + 1][:2], atol=1e-12)  # the last retarget in time
-    assert not np.allclose(s.end[:2], landed)  # the later ones moved ``end`` only
-
-
-@pytest.mark.slow
-def test_every_tick_replanning_retargets_the_swing_foot():
-    env = _env(30.0, seconds=2.0)
-    pol = SteppingPolicy(env, SteppingConfig(replan="every_tick"))
-    ends = []
-
-    def hook(p, info):
-        if p.phase == "swing":
-            ends.append(p.traj.end[:2].copy())
-            np.testing.assert_allclose(p.traj.end[:2], p.plan_.footsteps[0], atol=1e-12)
-
-    _run(env, pol, hook=hook)
-    assert len(ends) > 10 and np.ptp(np.array(ends), axis=0).max() > 1e-3  # the footstep moved, the foot followed
 
 
 @pytest.mark.slow
@@ -401,9 +242,9 @@ def test_random_pushes_10000_ticks_never_nan_and_falls_end_cleanly():
 def test_same_seed_same_trajectory():
     runs = []
     for _ in range(2):
-        env = _env(26.0, seconds=1.8)
+        env = pushed_stand_env(26.0, seconds=1.8)
         pol = SteppingPolicy(env)
-        log, _, info = _run(env, pol)
+        log, _, info = run_episode(env, pol)
         runs.append((np.array([r["tau"] for r in log]), info["com_pos"] if "com_pos" in info else None))
     np.testing.assert_array_equal(runs[0][0], runs[1][0])
 
@@ -436,11 +277,10 @@ def test_stepping_on_its_estimated_state_with_sensor_noise(velocity, impulse, di
     velocity (the kinematic one fused with the accelerometer): 40 N·s to the left (ankle: 34.06 N·s) and 45 N·s
     backward (ankle: 23.75); with the kinematic one alone (the policy before), 40 N·s to the left, not backward,
     where a slipping stance foot misleads it (README); with the EKF's (``velocity="ekf"``), 30 N·s backward."""
-    import dataclasses
 
     from hpe_baselines.stepping.policy import SteppingPolicy, prmpc_dbfc_estimated
 
-    env = _env(impulse, direction, sensor_noise={"joint_pos": 0.001, "imu_gyro": 0.01, "ft_force": 2.0})
+    env = pushed_stand_env(impulse, direction, sensor_noise={"joint_pos": 0.001, "imu_gyro": 0.01, "ft_force": 2.0})
     pol = prmpc_dbfc_estimated(env)
     if velocity != "fused":
         cfg = pol.cfg
@@ -453,7 +293,7 @@ def test_stepping_on_its_estimated_state_with_sensor_noise(velocity, impulse, di
         fed = p.stand.dyn.com_vel[:2] if velocity != "ekf" else p.stand.source.estimator.ekf.x[2:4]
         errs.append(fed - info["com_vel"][:2])
 
-    _, fell, info = _run(env, pol, seed=1, hook=hook)
+    _, fell, info = run_episode(env, pol, seed=1, hook=hook)
     assert not fell, info.get("termination")
     assert pol.steps >= 1
     rms = np.sqrt(np.mean(np.square(errs[400:])))
@@ -463,7 +303,7 @@ def test_stepping_on_its_estimated_state_with_sensor_noise(velocity, impulse, di
 def test_the_standing_estimator_variant_assumes_both_feet_planted():
     from hpe_baselines.stepping.policy import prmpc_dbfc_standing_estimator
 
-    assert prmpc_dbfc_standing_estimator(_env(0.0)).stand.source.name == "estimated"
+    assert prmpc_dbfc_standing_estimator(pushed_stand_env(0.0)).stand.source.name == "estimated"
 
 
 @pytest.mark.parametrize("yaw", [0.0, 0.7, -2.5])
@@ -488,7 +328,7 @@ def test_pr_mpc_plans_on_the_real_or_the_force_controllers_feet():
     from hpe_baselines.stepping.policy import prmpc_dbfc_controller_feet
     from hpe_baselines.walking.config import walking_stepping
 
-    env = _env(0.0)
+    env = pushed_stand_env(0.0)
     real = SteppingPolicy(env).foot_half
     np.testing.assert_allclose(real, [0.1, 0.05])
     cases = ((SteppingConfig(), real), (walking_stepping(), real), (SteppingConfig(plan_support_scale=0.5), 0.5 * real),
