@@ -2,13 +2,13 @@
 
 from __future__ import annotations
 
-import gymnasium as gym
 import numpy as np
 import pytest
 
 from humanoid_push_envs.contact import ContactDetectorConfig, FootContactDetector
 from humanoid_push_envs.core.errors import ConfigError
 from humanoid_push_envs.sensors import ObservationLayout
+from tests.helpers.rollouts import pushed_stand_env
 
 LAYOUT = ObservationLayout([("ft_l", 6), ("ft_r", 6)])
 M, FOOT = 72.0, 1.0  # kg
@@ -61,8 +61,7 @@ def test_agrees_with_the_simulated_contacts_through_a_fall():
     contact state equals the one the true ground forces give with the same thresholds on >= 97 % of ticks."""
     from hpe_baselines.wbc.standing import ankle
 
-    env = gym.make("HumanoidPush/Stand-v0", model="thesis72", episode_length_s=4.0,
-                   push={"impulse_range": (40.0, 40.0), "direction_deg": 90.0, "first_time": 1.0, "max_pushes": 1})
+    env = pushed_stand_env(40.0, 90.0)
     obs, info = env.reset(seed=0)
     pol, det = ankle(env), FootContactDetector.from_env(env)
     det.reset(obs)

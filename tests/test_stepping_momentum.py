@@ -3,7 +3,6 @@ the trigger, PR-MPC's start and the plan's tracking, checked against MuJoCo's ow
 
 from __future__ import annotations
 
-import gymnasium as gym
 import mujoco
 import numpy as np
 import pytest
@@ -12,12 +11,7 @@ from hpe_baselines.stepping.config import SteppingConfig
 from hpe_baselines.stepping.policy import SteppingPolicy
 from humanoid_push_envs.core.capture import capture_point, lipm_omega
 from humanoid_push_envs.core.errors import ConfigError
-from tests.helpers.rollouts import assert_same_actions
-
-
-def _env(J: float, direction: float):
-    return gym.make("HumanoidPush/Stand-v0", model="thesis72", episode_length_s=4.0,
-                    push={"impulse_range": (J, J), "direction_deg": direction, "first_time": 1.0, "max_pushes": 1})
+from tests.helpers.rollouts import assert_same_actions, pushed_stand_env
 
 
 def _until_trigger(env, pol, seed=0):
@@ -41,7 +35,7 @@ def test_the_plan_starts_from_the_momentum_adjusted_velocity_and_tracks_it(gain)
     with L from MuJoCo (not the policy's Pinocchio model), and the capture point the COM tracking regulates is
     the plan's own at the start: no tracking error from a velocity the robot does not have (the bug of the
     first version, which tracked the plan with the plain velocity and pushed the COM toward the virtual one)."""
-    env = _env(40.0, 45.0)
+    env = pushed_stand_env(40.0, 45.0)
     pol = SteppingPolicy(env, SteppingConfig(momentum_in_plan=True, momentum_gain=gain))
     vel, L, _ = _until_trigger(env, pol)
     assert np.hypot(L[0], L[1]) > 3.0  # the push gave the body real angular momentum
@@ -54,7 +48,7 @@ def test_the_plan_starts_from_the_momentum_adjusted_velocity_and_tracks_it(gain)
 
 
 def test_gain_zero_is_the_policy_without_the_adjustment():
-    e1, e2 = _env(35.0, 45.0), _env(35.0, 45.0)
+    e1, e2 = pushed_stand_env(35.0, 45.0), pushed_stand_env(35.0, 45.0)
     p1 = SteppingPolicy(e1, SteppingConfig(momentum_in_plan=True, momentum_gain=0.0))
     p2 = SteppingPolicy(e2, SteppingConfig(momentum_in_plan=False))
     assert_same_actions((e1, e2), (p1, p2), seed=1, ticks=700)
@@ -65,7 +59,7 @@ def test_gain_zero_is_the_policy_without_the_adjustment():
 def test_a_diagonal_push_the_inconsistent_version_lost_is_recovered():
     """33 N·s at 45°, seed 0: the first version of the option fell here (two steps, the second 0.42 m long);
     with the consistent velocity one step recovers it."""
-    env = _env(33.0, 45.0)
+    env = pushed_stand_env(33.0, 45.0)
     pol = SteppingPolicy(env, SteppingConfig(momentum_in_plan=True))
     obs, _ = env.reset(seed=0)
     for _ in range(1600):
@@ -88,7 +82,7 @@ def test_the_adjusted_velocity_is_the_stepping_default_and_the_walker_keeps_the_
     from hpe_baselines.stepping.policy import prmpc_dbfc_damping_only
     from hpe_baselines.walking.config import WalkingConfig
 
-    env = _env(1.0, 0.0)
+    env = pushed_stand_env(1.0, 0.0)
     assert SteppingConfig().momentum_in_plan and SteppingPolicy(env).cfg.momentum_in_plan
     for cfg in (prmpc_dbfc_damping_only(env).cfg, WalkingConfig().stepping):
         assert not cfg.momentum_in_plan and cfg.momentum_damping == SteppingConfig().momentum_damping > 0
