@@ -211,6 +211,29 @@ def test_walking_objective_steps_forward():
     assert np.mean(plan.com_vel[:20, 0]) == pytest.approx(0.4, abs=0.15)
 
 
+def test_step_width_weight_holds_the_width_and_leaves_the_length():
+    """``w_step_width`` weighs only the footsteps' lateral offset from nominal (x and y are separate QP blocks): the
+    step lengths equal those of the plan without it, to 1e-9, and every step's width is within 3 cm of the nominal
+    0.25 m (the free plan's strays by more than 5 cm); ``w_step`` (both axes) would pull the lengths toward v_des·T
+    too."""
+    state = lipm_state([0.0, 0.0], [0.25, 0.1], [0.0, 0.0])
+    plans = {}
+    for name, kw in {"free": {}, "width": {"w_step_width": 10.0}, "both": {"w_step": 10.0}}.items():
+        cfg = PRMPCConfig(n_steps=3, desired_velocity=(0.4, 0.0), first_swing="left", step_time=0.35, **kw)
+        plans[name] = PRMPC(cfg).plan(state, LEFT, RIGHT)
+        assert plans[name].ok
+    np.testing.assert_allclose(plans["width"].footsteps[:, 0], plans["free"].footsteps[:, 0], atol=1e-9)
+    assert np.max(np.abs(plans["both"].footsteps[:, 0] - plans["free"].footsteps[:, 0])) > 0.02
+
+    def width_error(p):
+        ys = np.concatenate([[RIGHT[1]], p.footsteps[:, 1]])  # the first stance foot is the right one
+        return np.abs(np.abs(np.diff(ys)) - 0.25)
+
+    assert np.max(width_error(plans["width"])) < 0.03 and np.max(width_error(plans["free"])) > 0.05
+    with pytest.raises(ConfigError, match="w_step_width"):
+        PRMPCConfig(w_step_width=-1.0)
+
+
 def test_update_replans_per_the_configured_mode():
     X = lipm_state([0, 0], [0.4, 0], [0, 0])
     td = PRMPC(PRMPCConfig(n_steps=1, replan="touchdown"))

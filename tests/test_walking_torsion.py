@@ -20,7 +20,7 @@ NOISE = {"sensor_noise": {"joint_pos": 0.001, "imu_gyro": 0.01, "ft_force": 2.0}
 def _walker(torsion):
     def factory(env):
         stepping = dataclasses.replace(walking_stepping(StandingConfig(state="feet_ekf")), torsion=torsion)
-        return WalkingPolicy(env, WalkingConfig(stepping=stepping))
+        return WalkingPolicy(env, WalkingConfig(stepping=stepping, w_step_width=None))  # the gait it was found on
     return factory
 
 
@@ -28,9 +28,9 @@ def _walker(torsion):
 def test_the_wrench_cone_keeps_the_stance_foot_from_spinning_after_a_push():
     """primus on its own sensors (the feet EKF, the README's noise example), 37.5 N·s at 225° at mid left single
     support, seed 1, one trial of ``hpe-eval --config walk_thesis72`` (a pocket of the estimated row before the
-    cone): with the COP-blind yaw bound the force controller asks the stance foot for its full yaw moment with the
-    COP in a corner of the sole, the sole pivots on that corner (above 8 rad/s) and the walker falls; with the cone
-    it recovers and no loaded foot turns faster than 4 rad/s."""
+    cone, on the free step width ``w_step_width=None``): with the COP-blind yaw bound the force controller asks the
+    stance foot for its full yaw moment with the COP in a corner of the sole, the sole pivots on that corner (above
+    8 rad/s) and the walker falls; with the cone it recovers and no loaded foot turns faster than 4 rad/s."""
     from humanoid_push_envs.evaluation.protocol import DEFAULT_RULE, PushScenario, run_trial
 
     scenario = PushScenario(env_id="HumanoidPush/Walk-v0", settle_time=3.0, gait_phase="left:0.5",

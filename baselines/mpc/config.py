@@ -35,6 +35,8 @@ class PRMPCConfig:
         w_com, w_vel, w_input, w_step: w1-w4 of Eq. (4.17) (COM position, COM velocity, COP rate, footstep
             against its reference). With ``objective="capture_point"`` (4.37) w1 weighs the capture point,
             w2 is unused, w3/w4 as before.
+        w_step_width: w4 of the footsteps' lateral (y) coordinate only (``None``: ``w_step``), so that the step
+            width can be held near ``nominal_step_width`` without also tying the step length to v_des·T.
         objective: ``"com"`` (4.17) or ``"capture_point"`` (4.37-4.39; with ``desired_velocity`` ≠ 0 the
             walking goal of 4.40).
         desired_velocity: (ẋ, ẏ) of the walking objective (4.40), m/s.
@@ -65,6 +67,7 @@ class PRMPCConfig:
     w_vel: float = 1.0
     w_input: float = 1e-3
     w_step: float = 1e-2
+    w_step_width: float | None = None
     objective: str = "com"
     desired_velocity: tuple[float, float] = (0.0, 0.0)
     foot_half_length: float | None = None
@@ -91,6 +94,8 @@ class PRMPCConfig:
             raise ConfigError(f"step_time={self.step_time!r} is out of range; allowed (0, 5]")
         for name in ("w_com", "w_vel", "w_input", "w_step"):
             check_range(name, getattr(self, name), 0.0, 1e9)
+        if self.w_step_width is not None:
+            check_range("w_step_width", self.w_step_width, 0.0, 1e9)
         if self.w_input <= 0:
             raise ConfigError("w_input must be > 0 (it keeps the QP strictly convex); allowed (0, 1e9]")
         check_choice("objective", self.objective, OBJECTIVES)

@@ -114,7 +114,7 @@ class PhaseQP:
                 off[:, lay.one] = tl.side * cfg.nominal_step_width
             Gs.append(step_G)
             Ps.append(step_P - off)
-            ws += [cfg.w_step] * K
+            ws += [cfg.w_step if ax == 0 or cfg.w_step_width is None else cfg.w_step_width] * K
             # COP regions, Eqs. (4.24)-(4.28) (box knots) and the double-support bounding box (exact knots).
             Gb, Pb = seq_terms(tl.knot_center)
             d = np.zeros((N, lay.size))

@@ -62,6 +62,12 @@ class WalkingConfig:
         w_com, w_vel, w_input, w_step: the walking PR-MPC's weights w1-w4 (Eq. 4.17: COM position toward the
             final feet, COM velocity toward v_des, COP rate, footstep against its reference; with the
             capture-point objective w_com weighs the capture point and w_vel is unused).
+        w_step_width: the footsteps' lateral weight alone (``None``: ``w_step``; PRMPCConfig). **Decision**
+            (beyond the thesis): 10, so the walk keeps the robot's standing stance width (0.25 m) instead of the
+            0.16-0.17 m the velocity and COP terms settle on with 0.01: a sideways push in double support meets
+            the stance the standing ankle policy holds its maxima on. With ``w_step=10`` (both axes) the steps
+            were as wide, but each step's length was pulled toward v_des·T too and the walks fell 0.05-0.25 m/s
+            short of the command; weighting the width alone they keep it (README, walking decisions).
         max_stance_width: PR-MPC's footstep reach (m): |Δx| and |Δy| of a footstep from its stance foot.
             **Decision:** 0.6, not Table 4.1's 0.5: pushed sideways toward the foot that stays, the catching
             step of the quick step below lands at the reach limit with the capture point at its outer edge
@@ -100,6 +106,7 @@ class WalkingConfig:
     w_vel: float = 1.0
     w_input: float = 1e-3
     w_step: float = 1e-2
+    w_step_width: float | None = 10.0
     max_stance_width: float = 0.6
     objective: str = "com"
     start_shift_time: float = 0.3
@@ -125,6 +132,8 @@ class WalkingConfig:
         check_range("w_vel", self.w_vel, 0.0, 1e9)
         check_range("w_input", self.w_input, 0.0, 1e9, lo_open=True)
         check_range("w_step", self.w_step, 0.0, 1e9)
+        if self.w_step_width is not None:
+            check_range("w_step_width", self.w_step_width, 0.0, 1e9)
         check_range("max_stance_width", self.max_stance_width, 0.2, 3.0)
         check_range("step_time", self.step_time, 0.05, 2.0)
         check_range("double_support_time", self.double_support_time, 0.0, 1.0)

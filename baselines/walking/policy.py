@@ -74,7 +74,8 @@ class WalkingPolicy(SteppingPolicy):
         self.cycle = w.step_time + w.double_support_time
         base = PRMPCConfig(**self.cfg.mpc).replace(
             objective=w.objective, n_steps=w.lookahead, step_time=self.cycle, replan="every_tick",
-            w_com=w.w_com, w_vel=w.w_vel, w_input=w.w_input, w_step=w.w_step, max_stance_width=w.max_stance_width)
+            w_com=w.w_com, w_vel=w.w_vel, w_input=w.w_input, w_step=w.w_step, w_step_width=w.w_step_width,
+            max_stance_width=w.max_stance_width)
         p = simple_params(u.desc.params)
         self.walk = {(side, start): PRMPC(base.replace(first_swing=side, shift_time=w.start_shift_time if start
                                                        else 0.0), params=p)
