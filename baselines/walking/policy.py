@@ -285,9 +285,9 @@ def prmpc_walk_switch_feet(env) -> WalkingPolicy:
 
 
 def prmpc_walk_fixed_timing(env) -> WalkingPolicy:
-    """The walker before the quick step: the thesis's fixed step timing (4.3.1, ``quick_step_ratio=0``) and
-    Table 4.1's 0.5 m footstep reach (``max_stance_width=0.5``)."""
-    return WalkingPolicy(env, WalkingConfig(quick_step_ratio=0.0, max_stance_width=0.5))
+    """The walker before the quick step: the thesis's fixed step timing (4.3.1, ``quick_step_ratio=0``),
+    Table 4.1's 0.5 m footstep reach (``max_stance_width=0.5``) and the free step width (``w_step_width=None``)."""
+    return WalkingPolicy(env, WalkingConfig(quick_step_ratio=0.0, max_stance_width=0.5, w_step_width=None))
 
 
 def prmpc_walk_free_pelvis(env) -> WalkingPolicy:
@@ -300,5 +300,7 @@ def prmpc_walk_free_pelvis(env) -> WalkingPolicy:
 
 def prmpc_walk_half_size(env) -> WalkingPolicy:
     """The walker before the contact wrench cone: the feet's yaw moment bounded by μ' min(d_x, d_y) f_z wherever
-    the COP is (``torsion="half_size"``, the stepping policy's default)."""
-    return WalkingPolicy(env, WalkingConfig(stepping=dataclasses.replace(walking_stepping(), torsion="half_size")))
+    the COP is (``torsion="half_size"``, the stepping policy's default), on the free step width of then
+    (``w_step_width=None``)."""
+    return WalkingPolicy(env, WalkingConfig(stepping=dataclasses.replace(walking_stepping(), torsion="half_size"),
+                                            w_step_width=None))
