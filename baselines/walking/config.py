@@ -69,9 +69,13 @@ class WalkingConfig:
             were as wide, but each step's length was pulled toward v_des·T too and the walks fell 0.05-0.25 m/s
             short of the command; weighting the width alone they keep it (README, walking decisions).
         max_stance_width: PR-MPC's footstep reach (m): |Δx| and |Δy| of a footstep from its stance foot.
-            **Decision:** 0.6, not Table 4.1's 0.5: pushed sideways toward the foot that stays, the catching
+            **Decision:** 0.7, not Table 4.1's 0.5: pushed sideways toward the foot that stays, the catching
             step of the quick step below lands at the reach limit with the capture point at its outer edge
-            (measured; the README's walking decisions have the rows). Unpushed walks never reach it.
+            (measured with 0.5 and 0.6; the README's walking decisions have the rows). With the held 0.25 m
+            stance (``w_step_width``) the sideways double-support maxima met the planner's own LIPM capacity at
+            0.6 (99-110 %); 0.7 raises it (primus, pushed toward the staying foot at mid double support: 0.55
+            -> 0.65 m/s) and the humanoid follows; 0.75 and 0.8 gained nothing more on the humanoid (README).
+            Unpushed walks never reach it.
         objective: the walking PR-MPC's objective: ``"com"`` (Eq. 4.17 with Ċ_des = v_des; default) or
             ``"capture_point"`` (Eqs. 4.37-4.40, the thesis's forward walking). **Decision:** Eq. 4.40's goal is
             constant within each support phase (the stance foot + v_des/ω), so it asks the capture point to
@@ -107,7 +111,7 @@ class WalkingConfig:
     w_input: float = 1e-3
     w_step: float = 1e-2
     w_step_width: float | None = 10.0
-    max_stance_width: float = 0.6
+    max_stance_width: float = 0.7
     objective: str = "com"
     start_shift_time: float = 0.3
     switch_ratio: float = 0.0
