@@ -352,16 +352,17 @@ def test_the_momentum_adjusted_velocity_catches_a_torso_pitching_backward_push()
     0 and 1 and recovers 30 and 40 N·s on seed 1): the push pitches the torso back, and the walker planning on the
     momentum-adjusted COM velocity (``momentum_in_plan=True``, as ``prmpc_walk_momentum``) recovers where the plain
     velocity falls (torso tilt). Both with PR-MPC's desired speed unbounded (``max_speed_lead`` and ``max_speed_lag``
-    None), the COP-blind yaw bound (``torsion="half_size"``) and the free step width (``w_step_width=None``): the
-    walker this band was found on; the default (the bounds, the contact wrench cone, the held width) recovers it
-    too."""
+    None), the COP-blind yaw bound (``torsion="half_size"``), the free step width (``w_step_width=None``) and the
+    0.6 m reach: the walker this band was found on; the default (the bounds, the contact wrench cone, the held
+    width, the 0.7 m reach) recovers it too."""
     push = {"impulse_range": (28.75, 28.75), "direction_deg": 180, "max_pushes": 1, "first_time": 3.0,
             "gait_phase": "left:0.5"}
 
     def walker(momentum: bool):
         stepping = dataclasses.replace(walking_stepping(), momentum_in_plan=momentum, torsion="half_size")
         return lambda env: WalkingPolicy(env, WalkingConfig(stepping=stepping, max_speed_lead=None,
-                                                            max_speed_lag=None, w_step_width=None))
+                                                            max_speed_lag=None, w_step_width=None,
+                                                            max_stance_width=0.6))
 
     for seed in (0, 1):
         plain = run_walk(walker(False), "primus", 0.4, seed=seed, duration=6.5, window=1.0, push=push)
@@ -375,11 +376,11 @@ def test_the_momentum_adjusted_velocity_catches_a_torso_pitching_backward_push()
 @pytest.mark.slow
 def test_the_bounded_speed_lead_keeps_the_walk_after_a_large_push():
     """primus, 65 N·s at 45° at mid double support, seeds 0 and 2, on the walker the bounds were found with (the
-    COP-blind yaw bound ``torsion="half_size"``, the free step width ``w_step_width=None``): with PR-MPC's desired
-    speed unbounded (``max_speed_lead=max_speed_lag=None``) the walker brakes toward 0.4 m/s at once and falls
-    (torso tilt); with the default bounds it recovers, and on every walking tick the desired velocity is the
-    heading times a speed within 0.2 m/s of the COM's forward speed. The default walker (the bounds, the contact
-    wrench cone, the held width) recovers it too."""
+    COP-blind yaw bound ``torsion="half_size"``, the free step width ``w_step_width=None``, the 0.6 m reach): with
+    PR-MPC's desired speed unbounded (``max_speed_lead=max_speed_lag=None``) the walker brakes toward 0.4 m/s at
+    once and falls (torso tilt); with the default bounds it recovers, and on every walking tick the desired
+    velocity is the heading times a speed within 0.2 m/s of the COM's forward speed. The default walker (the
+    bounds, the contact wrench cone, the held width, the 0.7 m reach) recovers it too."""
     push = {"impulse_range": (65.0, 65.0), "direction_deg": 45, "max_pushes": 1, "first_time": 3.0,
             "gait_phase": "double:0.5"}
 
@@ -387,10 +388,10 @@ def test_the_bounded_speed_lead_keeps_the_walk_after_a_large_push():
 
     def unbounded(env):
         return WalkingPolicy(env, WalkingConfig(stepping=half, max_speed_lead=None, max_speed_lag=None,
-                                                w_step_width=None))
+                                                w_step_width=None, max_stance_width=0.6))
 
     def bounded(env):
-        return WalkingPolicy(env, WalkingConfig(stepping=half, w_step_width=None))
+        return WalkingPolicy(env, WalkingConfig(stepping=half, w_step_width=None, max_stance_width=0.6))
 
     gaps = []
 

@@ -38,6 +38,16 @@ def test_the_quick_step_raises_the_capacity_toward_the_staying_foot():
     assert quick > fixed + 0.05
 
 
+def test_the_reach_decision_raises_the_capacity_toward_the_staying_foot():
+    # the walker's 0.7 m reach (WalkingConfig.max_stance_width) against the 0.6 m before it: the catching step
+    # lands at the reach limit, so the planner's capacity toward the foot that stays grows with the reach
+    assert _C.max_stance_width == 0.7
+    before = walker_kwargs(WalkingConfig(max_stance_width=0.6), "primus")
+    old = lipm_push_capacity(270.0, "left", MID_DS, resolution=0.02, **before)
+    new = lipm_push_capacity(270.0, "left", MID_DS, resolution=0.02, **KW)
+    assert new > old + 0.04
+
+
 @pytest.mark.parametrize("kwargs, match", [({"swing": "middle"}, "swing="), ({"elapsed": 0.5}, "elapsed=")])
 def test_pushed_walk_errors(kwargs, match):
     args = {"dv": 0.1, "direction_deg": 0.0, "swing": "left", "elapsed": MID_DS, **kwargs}

@@ -20,7 +20,7 @@ NOISE = {"sensor_noise": {"joint_pos": 0.001, "imu_gyro": 0.01, "ft_force": 2.0}
 def _walker(torsion):
     def factory(env):
         stepping = dataclasses.replace(walking_stepping(StandingConfig(state="feet_ekf")), torsion=torsion)
-        return WalkingPolicy(env, WalkingConfig(stepping=stepping, w_step_width=None))  # the gait it was found on
+        return WalkingPolicy(env, WalkingConfig(stepping=stepping, w_step_width=None, max_stance_width=0.6))  # as found
     return factory
 
 

@@ -300,7 +300,7 @@ def prmpc_walk_free_pelvis(env) -> WalkingPolicy:
 
 def prmpc_walk_half_size(env) -> WalkingPolicy:
     """The walker before the contact wrench cone: the feet's yaw moment bounded by μ' min(d_x, d_y) f_z wherever
-    the COP is (``torsion="half_size"``, the stepping policy's default), on the free step width of then
-    (``w_step_width=None``)."""
+    the COP is (``torsion="half_size"``, the stepping policy's default), on the free step width and the 0.6 m
+    reach of then (``w_step_width=None``, ``max_stance_width=0.6``)."""
     return WalkingPolicy(env, WalkingConfig(stepping=dataclasses.replace(walking_stepping(), torsion="half_size"),
-                                            w_step_width=None))
+                                            w_step_width=None, max_stance_width=0.6))
