@@ -74,8 +74,9 @@ class WalkingConfig:
             (measured with 0.5 and 0.6; the README's walking decisions have the rows). With the held 0.25 m
             stance (``w_step_width``) the sideways double-support maxima met the planner's own LIPM capacity at
             0.6 (99-110 %); 0.7 raises it (primus, pushed toward the staying foot at mid double support: 0.55
-            -> 0.65 m/s) and the humanoid follows; 0.75 and 0.8 gained nothing more on the humanoid (README).
-            Unpushed walks never reach it.
+            -> 0.62 m/s) and the humanoid follows (sideways double-support maxima +4-9 N·s); 0.75 and 0.8 added
+            1-2 of 24 grid trials, within the seeds' spread (README, *Reach 0.7 m*). Unpushed walks never reach
+            it.
         objective: the walking PR-MPC's objective: ``"com"`` (Eq. 4.17 with Ċ_des = v_des; default) or
             ``"capture_point"`` (Eqs. 4.37-4.40, the thesis's forward walking). **Decision:** Eq. 4.40's goal is
             constant within each support phase (the stance foot + v_des/ω), so it asks the capture point to
