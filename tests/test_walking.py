@@ -11,7 +11,7 @@ import pytest
 from hpe_baselines.estimation.feet import IVX, IVY
 from hpe_baselines.mpc import PRMPC, PRMPCConfig, lipm_state
 from hpe_baselines.stepping.config import SteppingConfig
-from hpe_baselines.walking.config import WalkingConfig, walking_stepping
+from hpe_baselines.walking.config import WalkingConfig, earlier_gait, walking_stepping
 from hpe_baselines.walking.policy import WalkingPolicy, prmpc_walk
 from humanoid_push_envs.core.errors import ConfigError
 from humanoid_push_envs.evaluation.walking import gait_statistics, run_walk
@@ -360,9 +360,8 @@ def test_the_momentum_adjusted_velocity_catches_a_torso_pitching_backward_push()
 
     def walker(momentum: bool):
         stepping = dataclasses.replace(walking_stepping(), momentum_in_plan=momentum, torsion="half_size")
-        return lambda env: WalkingPolicy(env, WalkingConfig(stepping=stepping, max_speed_lead=None,
-                                                            max_speed_lag=None, w_step_width=None,
-                                                            max_stance_width=0.6))
+        return lambda env: WalkingPolicy(env, earlier_gait(WalkingConfig(stepping=stepping, max_speed_lead=None,
+                                                                         max_speed_lag=None)))
 
     for seed in (0, 1):
         plain = run_walk(walker(False), "primus", 0.4, seed=seed, duration=6.5, window=1.0, push=push)
@@ -387,11 +386,10 @@ def test_the_bounded_speed_lead_keeps_the_walk_after_a_large_push():
     half = dataclasses.replace(walking_stepping(), torsion="half_size")
 
     def unbounded(env):
-        return WalkingPolicy(env, WalkingConfig(stepping=half, max_speed_lead=None, max_speed_lag=None,
-                                                w_step_width=None, max_stance_width=0.6))
+        return WalkingPolicy(env, earlier_gait(WalkingConfig(stepping=half, max_speed_lead=None, max_speed_lag=None)))
 
     def bounded(env):
-        return WalkingPolicy(env, WalkingConfig(stepping=half, w_step_width=None, max_stance_width=0.6))
+        return WalkingPolicy(env, earlier_gait(WalkingConfig(stepping=half)))
 
     gaps = []
 

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 from hpe_baselines.stepping.config import SteppingConfig
 from hpe_baselines.wbc.standing import StandingConfig
@@ -154,3 +154,11 @@ class WalkingConfig:
         check_range("quick_step_ratio", self.quick_step_ratio, 0.0, 1.0)
         check_choice("objective", self.objective, ("com", "capture_point"))
         check_choice("stepping.replan", self.stepping.replan, ("touchdown", "every_tick"))
+
+
+def earlier_gait(cfg: WalkingConfig | None = None) -> WalkingConfig:
+    """``cfg`` (default: the defaults) on the footsteps of the walker before the held step width and the 0.7 m reach
+    (twenty-seventh session: ``w_step_width=None``, ``max_stance_width=0.6``), the gait the older README rows,
+    :func:`~hpe_baselines.walking.policy.prmpc_walk_half_size` and the tests that pin a band found on it were
+    measured on."""
+    return replace(cfg or WalkingConfig(), w_step_width=None, max_stance_width=0.6)

@@ -45,7 +45,7 @@ from hpe_baselines.mpc import PRMPC, PRMPCConfig, lipm_state
 from hpe_baselines.mpc.plan import MPCPlan
 from hpe_baselines.stepping.policy import SIDES, SteppingPolicy
 from hpe_baselines.stepping.support import support_box
-from hpe_baselines.walking.config import WalkingConfig, walking_stepping
+from hpe_baselines.walking.config import WalkingConfig, earlier_gait, walking_stepping
 from hpe_baselines.wbc.standing import StandingConfig
 from humanoid_push_envs.models.simple import simple_params
 
@@ -301,6 +301,6 @@ def prmpc_walk_free_pelvis(env) -> WalkingPolicy:
 def prmpc_walk_half_size(env) -> WalkingPolicy:
     """The walker before the contact wrench cone: the feet's yaw moment bounded by μ' min(d_x, d_y) f_z wherever
     the COP is (``torsion="half_size"``, the stepping policy's default), on the free step width and the 0.6 m
-    reach of then (``w_step_width=None``, ``max_stance_width=0.6``)."""
-    return WalkingPolicy(env, WalkingConfig(stepping=dataclasses.replace(walking_stepping(), torsion="half_size"),
-                                            w_step_width=None, max_stance_width=0.6))
+    reach of then (:func:`~hpe_baselines.walking.config.earlier_gait`)."""
+    return WalkingPolicy(env, earlier_gait(WalkingConfig(stepping=dataclasses.replace(walking_stepping(),
+                                                                                      torsion="half_size"))))
