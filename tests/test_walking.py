@@ -10,7 +10,7 @@ import pytest
 
 from hpe_baselines.estimation.feet import IVX, IVY
 from hpe_baselines.mpc import PRMPC, PRMPCConfig, lipm_state
-from hpe_baselines.stepping.config import SteppingConfig
+from hpe_baselines.stepping.config import STEP_WEIGHTS, SteppingConfig
 from hpe_baselines.walking.config import WalkingConfig, earlier_gait, walking_stepping
 from hpe_baselines.walking.policy import WalkingPolicy, prmpc_walk
 from humanoid_push_envs.core.errors import ConfigError
@@ -346,20 +346,26 @@ def test_quick_step_ratio_errors():
             WalkingConfig(quick_step_ratio=bad)
 
 
+#: the force controller of the walker the bands below were found on (with ``earlier_gait``'s footsteps): the COP-blind
+#: yaw bound and the stepping default's momentum-damping weight, before the walker's 1e-2 (thirtieth session)
+_FOUND_ON = dataclasses.replace(walking_stepping(), torsion="half_size", weights=dict(STEP_WEIGHTS))
+
+
 @pytest.mark.slow
 def test_the_momentum_adjusted_velocity_catches_a_torso_pitching_backward_push():
     """primus, 28.75 N·s backward at mid left single support (a band where the plain-velocity walker falls on seeds
     0 and 1 and recovers 30 and 40 N·s on seed 1): the push pitches the torso back, and the walker planning on the
     momentum-adjusted COM velocity (``momentum_in_plan=True``, as ``prmpc_walk_momentum``) recovers where the plain
     velocity falls (torso tilt). Both with PR-MPC's desired speed unbounded (``max_speed_lead`` and ``max_speed_lag``
-    None), the COP-blind yaw bound (``torsion="half_size"``), the free step width (``w_step_width=None``) and the
-    0.6 m reach: the walker this band was found on; the default (the bounds, the contact wrench cone, the held
-    width, the 0.7 m reach) recovers it too."""
+    None), the COP-blind yaw bound (``torsion="half_size"``), the free step width (``w_step_width=None``), the
+    0.6 m reach and the stepping default's momentum-damping weight 1e-3: the walker this band was found on (with the
+    walker's weight 1e-2 the plain velocity recovers it too); the default (the bounds, the contact wrench cone, the
+    held width, the 0.7 m reach, the weight 1e-2) recovers it."""
     push = {"impulse_range": (28.75, 28.75), "direction_deg": 180, "max_pushes": 1, "first_time": 3.0,
             "gait_phase": "left:0.5"}
 
     def walker(momentum: bool):
-        stepping = dataclasses.replace(walking_stepping(), momentum_in_plan=momentum, torsion="half_size")
+        stepping = dataclasses.replace(_FOUND_ON, momentum_in_plan=momentum)
         return lambda env: WalkingPolicy(env, earlier_gait(WalkingConfig(stepping=stepping, max_speed_lead=None,
                                                                          max_speed_lag=None)))
 
@@ -375,15 +381,15 @@ def test_the_momentum_adjusted_velocity_catches_a_torso_pitching_backward_push()
 @pytest.mark.slow
 def test_the_bounded_speed_lead_keeps_the_walk_after_a_large_push():
     """primus, 65 N·s at 45° at mid double support, seeds 0 and 2, on the walker the bounds were found with (the
-    COP-blind yaw bound ``torsion="half_size"``, the free step width ``w_step_width=None``, the 0.6 m reach): with
-    PR-MPC's desired speed unbounded (``max_speed_lead=max_speed_lag=None``) the walker brakes toward 0.4 m/s at
-    once and falls (torso tilt); with the default bounds it recovers, and on every walking tick the desired
-    velocity is the heading times a speed within 0.2 m/s of the COM's forward speed. The default walker (the
-    bounds, the contact wrench cone, the held width, the 0.7 m reach) recovers it too."""
+    COP-blind yaw bound ``torsion="half_size"``, the free step width ``w_step_width=None``, the 0.6 m reach, the
+    momentum weight 1e-3): with PR-MPC's desired speed unbounded (``max_speed_lead=max_speed_lag=None``) the walker
+    brakes toward 0.4 m/s at once and falls (torso tilt); with the default bounds it recovers, and on every walking
+    tick the desired velocity is the heading times a speed within 0.2 m/s of the COM's forward speed. The default
+    walker (the bounds, the contact wrench cone, the held width, the 0.7 m reach, the weight 1e-2) recovers it too."""
     push = {"impulse_range": (65.0, 65.0), "direction_deg": 45, "max_pushes": 1, "first_time": 3.0,
             "gait_phase": "double:0.5"}
 
-    half = dataclasses.replace(walking_stepping(), torsion="half_size")
+    half = _FOUND_ON
 
     def unbounded(env):
         return WalkingPolicy(env, earlier_gait(WalkingConfig(stepping=half, max_speed_lead=None, max_speed_lag=None)))

@@ -27,10 +27,15 @@ def walking_stepping(standing: StandingConfig | None = None) -> SteppingConfig:
     cone (``torsion="cwc"``, twenty-sixth session): with the COP-blind bound the force controller asked a stance
     foot for its full yaw moment with the COP in a corner of the sole, where the box sole rests on one contact
     point; the sole pivoted on it (up to 15 rad/s) and, on the robot's own sensors, the feet EKF, which nails a
-    loaded foot to the ground, read the pivot as COM motion (README)."""
+    loaded foot to the ground, read the pivot as COM motion (README). The momentum-damping task (Ḣ_des = −K_H L)
+    weighs 1e-2, ten times the stepping default (thirtieth session): pushed at 135° in mid single support, primus's
+    pelvis spun 27° in 0.1 s on the weight 1e-3, both hip-yaw joints hit their ±0.6 rad limits and the walk ran away
+    to 1.3 m/s (fell at 40 N·s); with 1e-2 the spin is damped and the trial recovers to ≥ 100 N·s. A stiffer hip-yaw
+    posture instead (weight 100) made it worse (32 of 36 single-support grid trials against 35; 1e-2: 36)."""
     return SteppingConfig(standing=standing or StandingConfig(), replan="every_tick", cop_lead=0.005,
                           hip_yaw_weight=10.0, leg_posture="touchdown", corner=2.0, stall_residual=None, edge_time=None,
-                          support_region="box", momentum_in_plan=False, touchdown_clearance=None, torsion="cwc")
+                          support_region="box", momentum_in_plan=False, touchdown_clearance=None, torsion="cwc",
+                          weights={"ANG": 1e-2})
 
 
 @dataclass
