@@ -9,17 +9,15 @@ import dataclasses
 import numpy as np
 import pytest
 
-from hpe_baselines.stepping.config import STEP_WEIGHTS
-from hpe_baselines.walking.config import WalkingConfig, earlier_gait, walking_stepping
+from hpe_baselines.walking.config import WalkingConfig, earlier_walker, walking_stepping
 from hpe_baselines.walking.policy import WalkingPolicy
 from humanoid_push_envs.core.errors import ConfigError
 from humanoid_push_envs.evaluation.walking import run_walk
 
 POLICY = "hpe_baselines.walking.policy:prmpc_walk"
 
-#: the force controller of the walker the bands below were found on (with ``earlier_gait``'s footsteps): the COP-blind
-#: yaw bound and the stepping default's momentum-damping weight, before the walker's 1e-2 (thirtieth session)
-_FOUND_ON = dataclasses.replace(walking_stepping(), torsion="half_size", weights=dict(STEP_WEIGHTS))
+#: the stepping settings of the walker the bands below were found on (with ``earlier_walker``): the COP-blind yaw bound
+_FOUND_ON = dataclasses.replace(walking_stepping(), torsion="half_size")
 
 
 @pytest.mark.slow
@@ -37,7 +35,7 @@ def test_the_momentum_adjusted_velocity_catches_a_torso_pitching_backward_push()
 
     def walker(momentum: bool):
         stepping = dataclasses.replace(_FOUND_ON, momentum_in_plan=momentum)
-        return lambda env: WalkingPolicy(env, earlier_gait(WalkingConfig(stepping=stepping, max_speed_lead=None,
+        return lambda env: WalkingPolicy(env, earlier_walker(WalkingConfig(stepping=stepping, max_speed_lead=None,
                                                                          max_speed_lag=None)))
 
     for seed in (0, 1):
@@ -60,13 +58,12 @@ def test_the_bounded_speed_lead_keeps_the_walk_after_a_large_push():
     push = {"impulse_range": (65.0, 65.0), "direction_deg": 45, "max_pushes": 1, "first_time": 3.0,
             "gait_phase": "double:0.5"}
 
-    half = _FOUND_ON
-
     def unbounded(env):
-        return WalkingPolicy(env, earlier_gait(WalkingConfig(stepping=half, max_speed_lead=None, max_speed_lag=None)))
+        return WalkingPolicy(env, earlier_walker(WalkingConfig(stepping=_FOUND_ON, max_speed_lead=None,
+                                                               max_speed_lag=None)))
 
     def bounded(env):
-        return WalkingPolicy(env, earlier_gait(WalkingConfig(stepping=half)))
+        return WalkingPolicy(env, earlier_walker(WalkingConfig(stepping=_FOUND_ON)))
 
     gaps = []
 

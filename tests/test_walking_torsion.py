@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from hpe_baselines.stepping.config import STEP_WEIGHTS, SteppingConfig
-from hpe_baselines.walking.config import WalkingConfig, earlier_gait, walking_stepping
+from hpe_baselines.walking.config import WalkingConfig, earlier_walker, walking_stepping
 from hpe_baselines.walking.policy import WalkingPolicy
 from hpe_baselines.wbc.standing import StandingConfig
 from humanoid_push_envs.core.errors import ConfigError
@@ -20,9 +20,8 @@ NOISE = {"sensor_noise": {"joint_pos": 0.001, "imu_gyro": 0.01, "ft_force": 2.0}
 
 def _walker(torsion):
     def factory(env):
-        stepping = dataclasses.replace(walking_stepping(StandingConfig(state="feet_ekf")), torsion=torsion,
-                                       weights=dict(STEP_WEIGHTS))  # the stepping default's momentum weight 1e-3
-        return WalkingPolicy(env, earlier_gait(WalkingConfig(stepping=stepping)))  # the gait it was found on
+        stepping = dataclasses.replace(walking_stepping(StandingConfig(state="feet_ekf")), torsion=torsion)
+        return WalkingPolicy(env, earlier_walker(WalkingConfig(stepping=stepping)))  # the walker it was found on
     return factory
 
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
 
-from hpe_baselines.stepping.config import SteppingConfig
+from hpe_baselines.stepping.config import STEP_WEIGHTS, SteppingConfig
 from hpe_baselines.wbc.standing import StandingConfig
 from humanoid_push_envs.core.errors import ConfigError, check_choice, check_range
 
@@ -161,9 +161,12 @@ class WalkingConfig:
         check_choice("stepping.replan", self.stepping.replan, ("touchdown", "every_tick"))
 
 
-def earlier_gait(cfg: WalkingConfig | None = None) -> WalkingConfig:
-    """``cfg`` (default: the defaults) on the footsteps of the walker before the held step width and the 0.7 m reach
-    (twenty-seventh session: ``w_step_width=None``, ``max_stance_width=0.6``), the gait the older README rows,
-    :func:`~hpe_baselines.walking.policy.prmpc_walk_half_size` and the tests that pin a band found on it were
-    measured on."""
-    return replace(cfg or WalkingConfig(), w_step_width=None, max_stance_width=0.6)
+def earlier_walker(cfg: WalkingConfig | None = None) -> WalkingConfig:
+    """``cfg`` (default: the defaults) as the walker before the held step width, the 0.7 m reach and the momentum
+    weight 1e-2 (twenty-seventh to thirtieth sessions): the free step width (``w_step_width=None``), footsteps
+    within 0.6 m (``max_stance_width``) and the stepping policy's momentum-damping weight (``weights["ANG"]``). The
+    walker the older README rows, :func:`~hpe_baselines.walking.policy.prmpc_walk_half_size` and the tests that pin
+    a band found on it were measured on."""
+    cfg = cfg or WalkingConfig()
+    stepping = replace(cfg.stepping, weights={**cfg.stepping.weights, "ANG": STEP_WEIGHTS["ANG"]})
+    return replace(cfg, w_step_width=None, max_stance_width=0.6, stepping=stepping)

@@ -43,10 +43,9 @@ import numpy as np
 
 from hpe_baselines.mpc import PRMPC, PRMPCConfig, lipm_state
 from hpe_baselines.mpc.plan import MPCPlan
-from hpe_baselines.stepping.config import STEP_WEIGHTS
 from hpe_baselines.stepping.policy import SIDES, SteppingPolicy
 from hpe_baselines.stepping.support import support_box
-from hpe_baselines.walking.config import WalkingConfig, earlier_gait, walking_stepping
+from hpe_baselines.walking.config import WalkingConfig, earlier_walker, walking_stepping
 from hpe_baselines.wbc.standing import StandingConfig
 from humanoid_push_envs.models.simple import simple_params
 
@@ -302,7 +301,7 @@ def prmpc_walk_free_pelvis(env) -> WalkingPolicy:
 def prmpc_walk_half_size(env) -> WalkingPolicy:
     """The walker before the contact wrench cone: the feet's yaw moment bounded by μ' min(d_x, d_y) f_z wherever
     the COP is (``torsion="half_size"``, the stepping policy's default), on the free step width and the 0.6 m
-    reach of then (:func:`~hpe_baselines.walking.config.earlier_gait`) and the stepping policy's momentum-damping
-    weight (1e-3, the walker's 1e-2 since the thirtieth session)."""
-    stepping = dataclasses.replace(walking_stepping(), torsion="half_size", weights=dict(STEP_WEIGHTS))
-    return WalkingPolicy(env, earlier_gait(WalkingConfig(stepping=stepping)))
+    reach and the stepping policy's momentum-damping weight of then
+    (:func:`~hpe_baselines.walking.config.earlier_walker`)."""
+    stepping = dataclasses.replace(walking_stepping(), torsion="half_size")
+    return WalkingPolicy(env, earlier_walker(WalkingConfig(stepping=stepping)))
