@@ -9,6 +9,7 @@ import pytest
 
 import humanoid_push_envs  # noqa: F401
 from hpe_baselines.estimation.inertial import InertialVelocityFilter
+from hpe_baselines.stepping.config import earlier_stepping
 from hpe_baselines.stepping.policy import SteppingPolicy
 from hpe_baselines.wbc.standing import StandingBalancePolicy, StandingConfig
 from humanoid_push_envs.core import GRAVITY, ConfigError
@@ -133,10 +134,12 @@ def test_a_bad_option_names_the_option_and_its_range(option, value):
 
 @pytest.mark.parametrize("seed", [1, 4])
 def test_the_fused_com_velocity_survives_the_stance_foot_slipping_in_a_recovery_step(seed):
-    """Stand-v0 pushed 45 N·s backward, the privileged stepping policy recovering with one step: its stance foot
-    slides and spins under the swing (up to ~0.25 m/s and ~2.7 rad/s, traced) and the landing foot hits the
-    ground. The feet-EKF sources read alongside (the README's sensor noise, plus 0.1 m/s² of noise and a bias of
-    (0.1, −0.1, 0.05) m/s² on the accelerometer, ``model_error``): over the 3 s after the push the fused COM
+    """Stand-v0 pushed 45 N·s backward, the privileged stepping policy recovering with one step (the earlier one,
+    :func:`~hpe_baselines.stepping.config.earlier_stepping`, the slip this was measured on; the default's stance
+    foot slides less, the kinematic velocity's peak error 0.35 m/s on seed 1): its stance foot slides and spins
+    under the swing (up to ~0.25 m/s and ~2.7 rad/s, traced) and the landing foot hits the ground. The feet-EKF
+    sources read alongside (the README's sensor noise, plus 0.1 m/s² of noise and a bias of (0.1, −0.1, 0.05) m/s²
+    on the accelerometer, ``model_error``): over the 3 s after the push the fused COM
     velocity (the default) stays within 0.2 m/s of the truth with an RMS below 0.08 m/s, the kinematic one's RMS
     is over 1.6 times as large and its peak above 0.5 m/s (measured, seeds 0-5: fused RMS 0.045-0.067, peak
     0.09-0.16; kinematic 0.111-0.129 and 0.66-1.02; the linear correction, ``slip_speed=None``, 0.062-0.078 and
@@ -146,7 +149,7 @@ def test_the_fused_com_velocity_survives_the_stance_foot_slipping_in_a_recovery_
             "max_pushes": 1}
     bias = {"sensor_offsets": {"imu_accel": (0.1, -0.1, 0.05)}}
     env = gym.make("HumanoidPush/Stand-v0", model="thesis72", sensor_noise=noise, push=push, model_error=bias)
-    actor = SteppingPolicy(env)
+    actor = SteppingPolicy(env, earlier_stepping())
     readers = {v: StandingBalancePolicy(env, StandingConfig(state="feet_ekf", state_options={"velocity": v}))
                for v in ("fused", "kinematic")}
     assert StandingBalancePolicy(env, StandingConfig(state="feet_ekf")).source.velocity == "fused"

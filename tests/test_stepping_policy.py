@@ -276,14 +276,16 @@ def test_stepping_on_its_estimated_state_with_sensor_noise(velocity, impulse, di
     privileged ankle policy's maximum, and the fed-back COM velocity tracks the truth. With the default COM
     velocity (the kinematic one fused with the accelerometer): 40 N·s to the left (ankle: 34.06 N·s) and 45 N·s
     backward (ankle: 23.75); with the kinematic one alone (the policy before), 40 N·s to the left, not backward,
-    where a slipping stance foot misleads it (README); with the EKF's (``velocity="ekf"``), 30 N·s backward."""
-
+    where a slipping stance foot misleads it (README); with the EKF's (``velocity="ekf"``), 30 N·s backward on the
+    earlier stepping policy (:func:`~hpe_baselines.stepping.config.earlier_stepping`, where the band was found: on
+    the default, which plans on smaller feet, this push fells seed 1)."""
+    from hpe_baselines.stepping.config import earlier_stepping
     from hpe_baselines.stepping.policy import SteppingPolicy, prmpc_dbfc_estimated
 
     env = pushed_stand_env(impulse, direction, sensor_noise={"joint_pos": 0.001, "imu_gyro": 0.01, "ft_force": 2.0})
     pol = prmpc_dbfc_estimated(env)
     if velocity != "fused":
-        cfg = pol.cfg
+        cfg = pol.cfg if velocity != "ekf" else earlier_stepping(pol.cfg)
         pol = SteppingPolicy(env, dataclasses.replace(cfg, standing=dataclasses.replace(
             cfg.standing, state_options={"velocity": velocity})))
     assert pol.stand.source.name == "feet_ekf" and pol.stand.source.velocity == velocity
@@ -322,17 +324,19 @@ def test_lateral_gap_and_foot_yaw_in_the_heading_frame(yaw):
 
 
 def test_pr_mpc_plans_on_the_real_or_the_force_controllers_feet():
-    """``plan_support_scale`` (decision: 1.0, the real feet): every strategy's PR-MPC has the feet's half-sizes
-    times it, None gives the force controller's ``support_scale`` (``prmpc_dbfc_controller_feet``), an explicit
-    ``mpc`` override wins, and a scale outside [0.1, 1] is refused with the field's name."""
-    from hpe_baselines.stepping.policy import prmpc_dbfc_controller_feet
+    """``plan_support_scale`` (decision: None, the force controller's ``support_scale`` of each foot): every
+    strategy's PR-MPC has the feet's half-sizes times it, 1.0 gives the real feet (``prmpc_dbfc_real_feet``, the
+    walker's and the earlier default's), an explicit ``mpc`` override wins, and a scale outside [0.1, 1] is refused
+    with the field's name."""
+    from hpe_baselines.stepping.config import earlier_stepping
+    from hpe_baselines.stepping.policy import prmpc_dbfc_real_feet
     from hpe_baselines.walking.config import walking_stepping
 
     env = pushed_stand_env(0.0)
     real = SteppingPolicy(env).foot_half
     np.testing.assert_allclose(real, [0.1, 0.05])
-    cases = ((SteppingConfig(), real), (walking_stepping(), real), (SteppingConfig(plan_support_scale=0.5), 0.5 * real),
-             (prmpc_dbfc_controller_feet(env).cfg, 0.8 * real),
+    cases = ((SteppingConfig(), 0.8 * real), (walking_stepping(), real), (earlier_stepping(), real),
+             (SteppingConfig(plan_support_scale=0.5), 0.5 * real), (prmpc_dbfc_real_feet(env).cfg, real),
              (SteppingConfig(plan_support_scale=None, support_scale=0.7), 0.7 * real),
              (SteppingConfig(plan_support_scale=0.5, mpc={"foot_half_width": 0.03}), [0.05, 0.03]))
     for cfg, half in cases:

@@ -16,8 +16,10 @@ from humanoid_push_envs.core.errors import ConfigError, check_choice, check_rang
 
 #: Weights of the stepping force controller's objectives (Eq. 7.12's form). Unlike Table 7.1 (the hip strategy,
 #: which lets the COM drift to use the COP row), the COM is the main task in all three axes; the torso follows
-#: it, the swing foot is nearly a constraint, the posture is a regularizer.
-STEP_WEIGHTS = {"COM": (0.1, 0.1, 0.1), "ANG": 1e-3, "HIP": 1.0, "TOR": 1e-4, "COP": 0.0, "SWING": 10.0,
+#: it, the swing foot is nearly a constraint, the posture is a regularizer. The momentum-damping row (Ḣ_des =
+#: −K_H L) weighs 1e-2 (Table 7.1: 1e-4; thirty-first session, 1e-3 before: :func:`earlier_stepping`, decision
+#: under ``SteppingConfig.plan_support_scale``).
+STEP_WEIGHTS = {"COM": (0.1, 0.1, 0.1), "ANG": 1e-2, "HIP": 1.0, "TOR": 1e-4, "COP": 0.0, "SWING": 10.0,
                 "POSTURE": 1e-2}
 
 
@@ -125,12 +127,17 @@ class SteppingConfig:
             fraction of the foot (a COP on the edge lets the foot roll over it at the smallest model error).
         plan_support_scale: PR-MPC's COP regions (4.3.2), as a fraction of each foot's half-sizes; None: the same
             ``support_scale`` the COM tracking and the force controller use (an ``mpc`` override of
-            ``foot_half_length``/``foot_half_width`` wins). **Decision**: 1.0, the real feet. Planned on the
-            controller's feet (None, ``:prmpc_dbfc_controller_feet``; 4.3.2's "smaller-than-actual-size feet") the
-            policy steps sooner out of a staggered stance: on thesis72, 8 directions, the mean maximum rises
-            47.34 → 48.67 N·s on seeds 0-2 and 47.62 → 49.26 on seeds 3-5 and the non-monotone pairs fall 3 → 3
-            and 8 → 2 of 24, but backward drops 59.38 → 55.31 and 59.38 → 56.25, and on the feet EKF with sensor
-            noise a 30 N·s backward push fells 3 of 8 seeds against 1 (README, stepping).
+            ``foot_half_length``/``foot_half_width`` wins). **Decision** (thirty-first session, with the momentum
+            weight ``weights["ANG"]`` 1e-2 instead of 1e-3): None, 4.3.2's "smaller-than-actual-size feet", the
+            feet the force controller can put its COP on. Planned on the real feet (1.0, the default before:
+            :func:`earlier_stepping`) the plan counts on COP the controller cannot reach: after the first step
+            the capture point ends beyond the landed foot, no step looks cheapest while ξ leaves the staggered
+            stance, and near the maxima the recoveries run to 5-15 steps whose outcome flips from one probe to
+            the next. Measured (thesis72, 8 directions, README's stepping section): the two changes together lift
+            the sum of the maxima 378.8 → 395.0 N·s on seeds 0-2 and 380.9 → 402.2 on seeds 3-5 and cut the
+            non-monotone seed-direction pairs 3 → 2 and 8 → 2 of 24 (on the feet EKF with noise 7 → 4), for
+            backward −3.8 and −4.7 N·s; either alone does less (the weight alone: 397.8 / 394.4 N·s but 5 and 7
+            pairs; the feet alone: 8 → 2 pairs, backward −4.1 and −3.1).
         support_region: the base of support the capture point is tested against (the trigger, the stall's depth,
             the touchdown replan): ``"hull"``, the convex hull of the feet's rectangles (3.2's "the capture point
             remains inside the base of support"), or ``"box"``, their bounding box. **Decision**: the hull. The
@@ -190,7 +197,7 @@ class SteppingConfig:
     touchdown_after: float = 0.5
     touchdown_clearance: float | None = 0.03
     support_scale: float = 0.8
-    plan_support_scale: float | None = 1.0
+    plan_support_scale: float | None = None
     support_region: str = "hull"
     corner: float = 1.6
     torsion: str = "half_size"
@@ -251,3 +258,12 @@ class SteppingConfig:
             check_range("plan_support_scale", self.plan_support_scale, 0.1, 1.0)
         check_range("corner", self.corner, 1.0, 2.0)
         check_choice("torsion", self.torsion, TORSION_BOUNDS)
+
+
+def earlier_stepping(cfg: SteppingConfig | None = None) -> SteppingConfig:
+    """``cfg`` (default: the defaults) as the stepping policy before the thirty-first session: the momentum-damping
+    weight 1e-3 (``weights["ANG"]``) and PR-MPC planning on the real feet (``plan_support_scale=1.0``). The policy
+    the README's older stepping rows, :func:`~hpe_baselines.stepping.policy.prmpc_dbfc_earlier` and the tests
+    that pin a band found on it were measured on."""
+    cfg = cfg or SteppingConfig()
+    return dataclasses.replace(cfg, weights={**cfg.weights, "ANG": 1e-3}, plan_support_scale=1.0)

@@ -42,7 +42,7 @@ import numpy as np
 from hpe_baselines.mpc import PRMPCConfig, lipm_state
 from hpe_baselines.mpc.multi_strategy import MultiStrategyPRMPC
 from hpe_baselines.mpc.plan import MPCPlan
-from hpe_baselines.stepping.config import SteppingConfig
+from hpe_baselines.stepping.config import SteppingConfig, earlier_stepping
 from hpe_baselines.stepping.momentum import momentum_velocity
 from hpe_baselines.stepping.support import lowest_corner, support_box, support_violation
 from hpe_baselines.stepping.tasks import StepTasks
@@ -369,9 +369,15 @@ def prmpc_dbfc_damping_only(env) -> SteppingPolicy:
     return SteppingPolicy(env, SteppingConfig(momentum_in_plan=False))
 
 
-def prmpc_dbfc_controller_feet(env) -> SteppingPolicy:
-    """PR-MPC planning on the force controller's feet (``plan_support_scale=None``: ``support_scale`` of each)."""
-    return SteppingPolicy(env, SteppingConfig(plan_support_scale=None))
+def prmpc_dbfc_real_feet(env) -> SteppingPolicy:
+    """PR-MPC planning on the real feet (``plan_support_scale=1.0``; the default plans on the force controller's)."""
+    return SteppingPolicy(env, SteppingConfig(plan_support_scale=1.0))
+
+
+def prmpc_dbfc_earlier(env) -> SteppingPolicy:
+    """The stepping policy before the thirty-first session (:func:`~hpe_baselines.stepping.config.earlier_stepping`:
+    the momentum-damping weight 1e-3, PR-MPC on the real feet), the policy of the README's older stepping rows."""
+    return SteppingPolicy(env, earlier_stepping())
 
 
 def prmpc_dbfc_touchdown_posture(env) -> SteppingPolicy:

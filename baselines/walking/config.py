@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
 
-from hpe_baselines.stepping.config import STEP_WEIGHTS, SteppingConfig
+from hpe_baselines.stepping.config import SteppingConfig, earlier_stepping
 from hpe_baselines.wbc.standing import StandingConfig
 from humanoid_push_envs.core.errors import ConfigError, check_choice, check_range
 
@@ -28,14 +28,18 @@ def walking_stepping(standing: StandingConfig | None = None) -> SteppingConfig:
     foot for its full yaw moment with the COP in a corner of the sole, where the box sole rests on one contact
     point; the sole pivoted on it (up to 15 rad/s) and, on the robot's own sensors, the feet EKF, which nails a
     loaded foot to the ground, read the pivot as COM motion (README). The momentum-damping task (Ḣ_des = −K_H L)
-    weighs 1e-2, ten times the stepping default (thirtieth session): pushed at 135° in mid single support, primus's
+    weighs 1e-2, ten times the stepping default of then (thirtieth session; the stepping default since the
+    thirty-first, kept explicit here as the walker's own decision): pushed at 135° in mid single support, primus's
     pelvis spun 27° in 0.1 s on the weight 1e-3, both hip-yaw joints hit their ±0.6 rad limits and the walk ran away
     to 1.3 m/s (fell at 40 N·s); with 1e-2 the spin is damped and the trial recovers to ≥ 100 N·s. A stiffer hip-yaw
-    posture instead (weight 100) made it worse (32 of 36 single-support grid trials against 35; 1e-2: 36)."""
+    posture instead (weight 100) made it worse (32 of 36 single-support grid trials against 35; 1e-2: 36).
+    PR-MPC's push-recovery strategies (standing, before the walk starts) plan on the real feet
+    (``plan_support_scale=1.0``), as when the walking tables were measured; the stepping policy plans on the force
+    controller's since the thirty-first session."""
     return SteppingConfig(standing=standing or StandingConfig(), replan="every_tick", cop_lead=0.005,
                           hip_yaw_weight=10.0, leg_posture="touchdown", corner=2.0, stall_residual=None, edge_time=None,
                           support_region="box", momentum_in_plan=False, touchdown_clearance=None, torsion="cwc",
-                          weights={"ANG": 1e-2})
+                          weights={"ANG": 1e-2}, plan_support_scale=1.0)
 
 
 @dataclass
@@ -164,9 +168,10 @@ class WalkingConfig:
 def earlier_walker(cfg: WalkingConfig | None = None) -> WalkingConfig:
     """``cfg`` (default: the defaults) as the walker before the held step width, the 0.7 m reach and the momentum
     weight 1e-2 (twenty-seventh to thirtieth sessions): the free step width (``w_step_width=None``), footsteps
-    within 0.6 m (``max_stance_width``) and the stepping policy's momentum-damping weight (``weights["ANG"]``). The
+    within 0.6 m (``max_stance_width``) and the momentum-damping weight of the stepping policy then (``weights["ANG"]``
+    of :func:`~hpe_baselines.stepping.config.earlier_stepping`). The
     walker the older README rows, :func:`~hpe_baselines.walking.policy.prmpc_walk_half_size` and the tests that pin
     a band found on it were measured on."""
     cfg = cfg or WalkingConfig()
-    stepping = replace(cfg.stepping, weights={**cfg.stepping.weights, "ANG": STEP_WEIGHTS["ANG"]})
+    stepping = replace(cfg.stepping, weights={**cfg.stepping.weights, "ANG": earlier_stepping().weights["ANG"]})
     return replace(cfg, w_step_width=None, max_stance_width=0.6, stepping=stepping)
