@@ -78,10 +78,16 @@ class SteppingConfig:
             sideways); PR-MPC itself, left to choose, kept the no-step strategy at the edge.
         xi_gain: k_ξ of the plan's capture-point tracking.
         cop_lead: the COM tracking reads the plan's COP this far ahead of now (s). A plan re-optimized on every
-            tick starts from the current COP (the model's COP state), so read at "now" it gives that COP back
-            and the COP never moves but through the capture-point error; a lead of a tick or two applies the
-            plan's COP rate. 0 (the stepping default, with which its tables were measured): the COP moves
-            only at the step; the walker uses a lead (its double support must move the COP).
+            tick (the weight shift always, the swing with ``replan="every_tick"``) starts from the COP commanded
+            last (the model's COP state), so read at "now" it gives that COP back, and its capture point is the
+            measured one: the COP never moves. A lead applies the plan's COP rate (the receding horizon's first
+            input). **Decision** (thirty-second session): 0.005 s, the walker's value (two control ticks at
+            400 Hz). With 0, the default before (:func:`held_cop_stepping`), the 0.1 s weight shift held the COP
+            where the trigger had left it, PR-MPC's planned COP motion was never applied, and the COP jumped onto
+            the stance foot at lift-off. Measured (thesis72, 8 directions, README's stepping section): the sums
+            of the maxima 395.0 → 407.5 N·s on seeds 0-2, 402.2 → 416.3 on seeds 3-5, 393.1 → 399.7 on seeds
+            100-102 (non-monotone pairs 2 → 4, 2 → 1, 4 → 8 of 24); one tick (0.0025) 405.0 and 406.2, 0.01
+            400.0 and 409.7 on the first two.
         momentum_damping: K_H (1/s) of Ḣ_des = −K_H L once stepping; 0 disables.
         momentum_in_plan: use the momentum-adjusted COM velocity ċ + κ (L_y, −L_x)/(m z) (L: the centroidal
             angular momentum) everywhere the policy reads the COM velocity: the trigger's capture point,
@@ -175,7 +181,7 @@ class SteppingConfig:
     stall_actuations: tuple[str, ...] = ("torque",)
     edge_time: float | None = 0.1
     xi_gain: float = 1.5
-    cop_lead: float = 0.0
+    cop_lead: float = 0.005
     momentum_damping: float = 2.0
     momentum_in_plan: bool = True
     momentum_gain: float = 1.0
@@ -260,10 +266,17 @@ class SteppingConfig:
         check_choice("torsion", self.torsion, TORSION_BOUNDS)
 
 
+def held_cop_stepping(cfg: SteppingConfig | None = None) -> SteppingConfig:
+    """``cfg`` (default: the defaults) as the stepping policy of the thirty-first session: the weight shift's COP held
+    where the trigger left it (``cop_lead=0``; decision under ``SteppingConfig.cop_lead``)."""
+    return dataclasses.replace(cfg or SteppingConfig(), cop_lead=0.0)
+
+
 def earlier_stepping(cfg: SteppingConfig | None = None) -> SteppingConfig:
     """``cfg`` (default: the defaults) as the stepping policy before the thirty-first session: the momentum-damping
-    weight 1e-3 (``weights["ANG"]``) and PR-MPC planning on the real feet (``plan_support_scale=1.0``). The policy
-    the README's older stepping rows, :func:`~hpe_baselines.stepping.policy.prmpc_dbfc_earlier` and the tests
-    that pin a band found on it were measured on."""
-    cfg = cfg or SteppingConfig()
+    weight 1e-3 (``weights["ANG"]``), PR-MPC planning on the real feet (``plan_support_scale=1.0``) and the weight
+    shift's COP held (:func:`held_cop_stepping`). The policy the README's older stepping rows,
+    :func:`~hpe_baselines.stepping.policy.prmpc_dbfc_earlier` and the tests that pin a band found on it were
+    measured on."""
+    cfg = held_cop_stepping(cfg)
     return dataclasses.replace(cfg, weights={**cfg.weights, "ANG": 1e-3}, plan_support_scale=1.0)

@@ -22,7 +22,8 @@ new trigger plans again). Replanning at touchdown (4.3.6) by default; ``replan="
 the chosen strategy every tick of the swing and re-targets the foot. **Decision:** the chosen strategy is also
 re-optimized on every tick of the double-support weight shift, before the foot lifts: the trigger fires while
 the push is still acting (its end is not observable), and a footstep fixed at the trigger was measured to be
-too short for every push above ~25 N·s; from lift-off to touchdown the footstep is fixed.
+too short for every push above ~25 N·s; from lift-off to touchdown the footstep is fixed. The tracking reads each
+re-optimized plan's COP ``cop_lead`` ahead, so that the shift applies PR-MPC's COP motion (decision there).
 
 **Force controller (decision):** the weighted-objective inverse dynamics of 7.3 rather than DBFC's pseudo-inverse
 (:mod:`hpe_baselines.stepping.tasks` says why and what was measured).
@@ -42,7 +43,7 @@ import numpy as np
 from hpe_baselines.mpc import PRMPCConfig, lipm_state
 from hpe_baselines.mpc.multi_strategy import MultiStrategyPRMPC
 from hpe_baselines.mpc.plan import MPCPlan
-from hpe_baselines.stepping.config import SteppingConfig, earlier_stepping
+from hpe_baselines.stepping.config import SteppingConfig, earlier_stepping, held_cop_stepping
 from hpe_baselines.stepping.momentum import momentum_velocity
 from hpe_baselines.stepping.support import lowest_corner, support_box, support_violation
 from hpe_baselines.stepping.tasks import StepTasks
@@ -372,6 +373,12 @@ def prmpc_dbfc_damping_only(env) -> SteppingPolicy:
 def prmpc_dbfc_real_feet(env) -> SteppingPolicy:
     """PR-MPC planning on the real feet (``plan_support_scale=1.0``; the default plans on the force controller's)."""
     return SteppingPolicy(env, SteppingConfig(plan_support_scale=1.0))
+
+
+def prmpc_dbfc_held_cop(env) -> SteppingPolicy:
+    """The default of the thirty-first session: the weight shift's COP held where the trigger left it
+    (:func:`~hpe_baselines.stepping.config.held_cop_stepping`, ``cop_lead=0``)."""
+    return SteppingPolicy(env, held_cop_stepping())
 
 
 def prmpc_dbfc_earlier(env) -> SteppingPolicy:
