@@ -10,7 +10,7 @@ the feet unable to hold the capture point.
                 -> force control on the feet in contact with the swing foot's acceleration row (5.34) and a
                    posture row toward the IK pose (7.2.1) -> torque-mode action
 
-The README's stepping section has the measured tables (thesis72: 41-59 N·s with 0.25 s steps, the ankle
+The README's stepping section has the measured tables (thesis72: 45-59 N·s with 0.25 s steps, the ankle
 strategy 20-34) and what is still weak.
 
 Phases: ``stand`` (the standing DBFC-VMC ankle policy with the corners of the feet cut from its COP region,
