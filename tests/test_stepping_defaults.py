@@ -9,6 +9,7 @@ import pytest
 from hpe_baselines.stepping.config import STEP_WEIGHTS, SteppingConfig, earlier_stepping, held_cop_stepping
 from hpe_baselines.stepping.policy import SteppingPolicy, prmpc_dbfc, prmpc_dbfc_earlier, prmpc_dbfc_held_cop
 from humanoid_push_envs.evaluation.protocol import PushScenario, run_trial
+from tests.helpers.rollouts import pushed_stand_env, run_episode
 
 
 def test_the_default_and_the_earlier_settings():
@@ -26,19 +27,15 @@ def test_the_default_and_the_earlier_settings():
 
 
 def _shift_cops(cfg: SteppingConfig, impulse: float, direction: float, seed: int) -> np.ndarray:
-    """COP_des (m, world) on every tick of the first step's weight shift of one protocol probe."""
-    cops, holder = [], {}
+    """COP_des (m, world) on every tick of the first step's weight shift after one push."""
+    cops: list = []
 
-    def factory(env):
-        holder["policy"] = SteppingPolicy(env, cfg)
-        return holder["policy"]
-
-    def observe(env, info):
-        p = holder["policy"]
+    def hook(p, info):
         if p.last.get("phase") == "shift" and p.steps == 0:
             cops.append(p.last["cop_des"].copy())
 
-    run_trial(PushScenario(env_kwargs={"model": "thesis72"}), factory, impulse, direction, seed, observer=observe)
+    env = pushed_stand_env(impulse, direction)
+    run_episode(env, SteppingPolicy(env, cfg), seed=seed, hook=hook)
     return np.array(cops)
 
 

@@ -383,7 +383,8 @@ def prmpc_dbfc_held_cop(env) -> SteppingPolicy:
 
 def prmpc_dbfc_earlier(env) -> SteppingPolicy:
     """The stepping policy before the thirty-first session (:func:`~hpe_baselines.stepping.config.earlier_stepping`:
-    the momentum-damping weight 1e-3, PR-MPC on the real feet), the policy of the README's older stepping rows."""
+    the momentum-damping weight 1e-3, PR-MPC on the real feet, the weight shift's COP held), the policy of the
+    README's older stepping rows."""
     return SteppingPolicy(env, earlier_stepping())
 
 
